@@ -1,0 +1,175 @@
+"""The ``swept`` command: a thin layer over the Python API (DESIGN.md, the command line).
+
+Exit status 0 on success, 2 on a bad spec or bad arguments (one line on stderr, no
+traceback), 1 on an internal failure.
+"""
+
+from __future__ import annotations
+
+import sys
+import warnings
+from pathlib import Path
+from typing import Annotated
+
+import typer
+from rich.console import Console
+from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
+
+from swept import examples
+from swept.errors import SpecError, SweptError
+
+app = typer.Typer(
+    add_completion=False,
+    no_args_is_help=True,
+    pretty_exceptions_enable=False,
+    help="Exact swept volumes: closed-form boundary strata, meshes, report and views.",
+)
+out = Console(soft_wrap=True)
+err = Console(stderr=True, soft_wrap=True)
+
+
+class BadArguments(SweptError):
+    """A command-line value that cannot be used (exit status 2)."""
+
+
+def resolve_spec(spec: str) -> Path | str:
+    """A built-in example name, or a path to a spec file."""
+    builtin = examples.path(spec)
+    if builtin is not None and not Path(spec).exists():
+        return builtin
+    path = Path(spec)
+    if not path.is_file():
+        raise BadArguments(f"{spec}: no such spec file or built-in example (see `swept examples`)")
+    return path
+
+
+def load_spec(spec: str):
+    from swept.spec import load
+
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        sweep = load(resolve_spec(spec))
+    for w in caught:
+        err.print(f"[yellow]warning:[/yellow] {w.message}", highlight=False)
+    return sweep
+
+
+def parse_formats(text: str) -> list[str]:
+    from swept.output.export import check_format
+
+    try:
+        return [check_format(f.strip()) for f in text.split(",") if f.strip()]
+    except ValueError as exc:
+        raise BadArguments(f"--format: {exc}") from None
+
+
+def run_sweep(
+    spec: str,
+    out_dir: Path | None,
+    formats: str,
+    resolution: int | None,
+    tolerance: float,
+    budget: float,
+    view: bool,
+) -> None:
+    from swept.solve import solve
+
+    if resolution is not None and resolution < 2:
+        raise BadArguments(f"--resolution: must be at least 2, got {resolution}")
+    if not 0 < tolerance < 1:
+        raise BadArguments(f"--tolerance: must be between 0 and 1, got {tolerance}")
+    names = parse_formats(formats)
+    sweep = load_spec(spec)
+    with Progress(
+        TextColumn("{task.description}"),
+        BarColumn(),
+        TimeElapsedColumn(),
+        console=err,
+        transient=True,
+    ) as bar:
+        tasks: dict[str, int] = {}
+
+        def progress(stage: str, index: int, total: int) -> None:
+            if stage not in tasks:
+                tasks[stage] = bar.add_task(stage, total=total)
+            bar.update(tasks[stage], completed=index + 1)
+
+        result = solve(
+            sweep, tolerance=tolerance, resolution=resolution, budget=budget, progress=progress
+        )
+        target = out_dir or Path("swept-out") / sweep.name
+        bar.add_task("writing output", total=None)
+        paths = result.save(target, names, view)
+    out.print(str(result), highlight=False)
+    for note in result.notes:
+        out.print(f"note: {note}", highlight=False)
+    out.print(f"wrote {', '.join(p.name for p in paths)} to {target}", highlight=False)
+
+
+FormatOption = Annotated[str, typer.Option("--format", help="Mesh formats: stl,ply,obj,glb.")]
+OutOption = Annotated[Path | None, typer.Option("--out", help="Output folder.")]
+ResolutionOption = Annotated[
+    int | None, typer.Option("--resolution", help="Fixed N x N grid per stratum.")
+]
+ToleranceOption = Annotated[
+    float, typer.Option("--tolerance", help="Chordal error / bounding-box diagonal.")
+]
+BudgetOption = Annotated[
+    float, typer.Option("--budget", help="Symbolic seconds per face before numbers.")
+]
+
+
+@app.command()
+def run(
+    spec: Annotated[str, typer.Argument(help="Spec file (TOML) or built-in example name.")],
+    out_dir: OutOption = None,
+    formats: FormatOption = "stl",
+    resolution: ResolutionOption = None,
+    tolerance: ToleranceOption = 1e-3,
+    budget: BudgetOption = 3.0,
+    no_view: Annotated[bool, typer.Option("--no-view", help="Skip view.html/view.png.")] = False,
+) -> None:
+    """Compute the strata of a sweep and write report, meshes and views."""
+    run_sweep(spec, out_dir, formats, resolution, tolerance, budget, not no_view)
+
+
+@app.command()
+def demo(out_dir: OutOption = None, formats: FormatOption = "stl") -> None:
+    """Run the built-in default example (seed 000's rotated surface)."""
+    run_sweep(examples.DEFAULT, out_dir, formats, None, 1e-3, 3.0, True)
+
+
+@app.command("examples")
+def list_examples() -> None:
+    """List the built-in examples (`swept run NAME` runs one)."""
+    for name in examples.names():
+        out.print(
+            f"[bold]{name}[/bold]  {examples.description(name).splitlines()[0]}", highlight=False
+        )
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Entry point: runs the app and maps errors to exit statuses and one-line messages."""
+    try:
+        app(args=argv, standalone_mode=False)
+    except (SpecError, BadArguments) as exc:
+        return fail(str(exc), 2)
+    except typer.Exit as exc:
+        return exc.exit_code
+    except typer.Abort:
+        return fail("aborted", 1)
+    except typer.TyperException as exc:  # click's usage errors, as typer re-exports them
+        message = exc.format_message() if hasattr(exc, "format_message") else str(exc)
+        return fail(message, 2)
+    except Exception as exc:  # an internal failure: one line, status 1
+        return fail(f"internal error: {type(exc).__name__}: {exc}", 1)
+    return 0
+
+
+def fail(message: str, status: int) -> int:
+    err.print(f"swept: error: {message}", highlight=False, markup=False, soft_wrap=True)
+    return status
+
+
+if __name__ == "__main__":
+    sys.exit(main())

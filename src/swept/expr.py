@@ -1,0 +1,144 @@
+"""Safe parsing of spec expressions into SymPy.
+
+A spec is untrusted input, so expressions are never evaluated: the text is parsed by
+:func:`ast.parse` (which only builds a tree) and the tree is walked against a whitelist of
+arithmetic nodes, names and functions. Decimal literals become exact rationals
+(``0.412 -> 103/250``) so that the polynomial algebra downstream stays over QQ.
+"""
+
+from __future__ import annotations
+
+import ast
+from collections.abc import Mapping
+
+import sympy as sp
+
+from swept.errors import SpecError
+
+FUNCTIONS: dict[str, sp.Function] = {
+    "sin": sp.sin,
+    "cos": sp.cos,
+    "tan": sp.tan,
+    "asin": sp.asin,
+    "acos": sp.acos,
+    "atan": sp.atan,
+    "atan2": sp.atan2,
+    "sinh": sp.sinh,
+    "cosh": sp.cosh,
+    "tanh": sp.tanh,
+    "exp": sp.exp,
+    "log": sp.log,
+    "sqrt": sp.sqrt,
+    "abs": sp.Abs,
+    "deg": lambda x: x * sp.pi / 180,
+}
+ARITY = {"atan2": 2}
+BUILTIN_NAMES: dict[str, sp.Expr] = {"pi": sp.pi, "e": sp.E}
+
+MAX_LENGTH = 4000
+MAX_EXPONENT = 64
+
+
+def number(value: float | int | str) -> sp.Rational:
+    """An exact rational for a TOML number (floats through their shortest repr)."""
+    if isinstance(value, bool):
+        raise ValueError("a boolean is not a number")
+    if isinstance(value, int):
+        return sp.Integer(value)
+    if isinstance(value, float):
+        if value != value or value in (float("inf"), float("-inf")):
+            raise ValueError(f"{value} is not a finite number")
+        return sp.Rational(repr(value))
+    return sp.Rational(value)
+
+
+def parse_expression(text: object, names: Mapping[str, sp.Expr], where: str) -> sp.Expr:
+    """Parse ``text`` (a string or a TOML number) into a SymPy expression.
+
+    ``names`` maps the allowed identifiers (parameters, constants) to their values;
+    ``where`` (``"file: key"``) prefixes every error message.
+    """
+    if isinstance(text, bool) or not isinstance(text, (str, int, float)):
+        raise SpecError(f"{where}: expected a number or an expression string, got {text!r}")
+    if not isinstance(text, str):
+        try:
+            return number(text)
+        except ValueError as exc:
+            raise SpecError(f"{where}: {exc}") from None
+    if len(text) > MAX_LENGTH:
+        raise SpecError(f"{where}: expression longer than {MAX_LENGTH} characters")
+    source = text.strip()
+    if not source:
+        raise SpecError(f"{where}: empty expression")
+    try:
+        tree = ast.parse(source, mode="eval")
+    except SyntaxError as exc:
+        raise SpecError(f"{where}: cannot parse {text!r} ({exc.msg})") from None
+    except (ValueError, RecursionError, MemoryError):
+        raise SpecError(f"{where}: cannot parse {text!r}") from None
+    try:
+        return _Converter(names, where).visit(tree.body)
+    except RecursionError:
+        raise SpecError(f"{where}: expression nested too deeply") from None
+
+
+class _Converter:
+    """Walks a whitelisted Python AST and builds the SymPy expression."""
+
+    def __init__(self, names: Mapping[str, sp.Expr], where: str):
+        self.names = names
+        self.where = where
+
+    def fail(self, problem: str) -> SpecError:
+        return SpecError(f"{self.where}: {problem}")
+
+    def visit(self, node: ast.AST) -> sp.Expr:
+        if isinstance(node, ast.Constant):
+            if isinstance(node.value, (int, float)) and not isinstance(node.value, bool):
+                return number(node.value)
+            raise self.fail(f"{node.value!r} is not a number")
+        if isinstance(node, ast.Name):
+            if node.id in self.names:
+                return self.names[node.id]
+            if node.id in BUILTIN_NAMES:
+                return BUILTIN_NAMES[node.id]
+            if node.id in FUNCTIONS:
+                raise self.fail(f"function {node.id!r} used without arguments")
+            raise self.fail(f"unknown name {node.id!r}")
+        if isinstance(node, ast.UnaryOp) and isinstance(node.op, (ast.UAdd, ast.USub)):
+            operand = self.visit(node.operand)
+            return -operand if isinstance(node.op, ast.USub) else operand
+        if isinstance(node, ast.BinOp):
+            return self.binary(node)
+        if isinstance(node, ast.Call):
+            return self.call(node)
+        raise self.fail(f"{type(node).__name__.lower()} is not allowed in an expression")
+
+    def binary(self, node: ast.BinOp) -> sp.Expr:
+        left, right = self.visit(node.left), self.visit(node.right)
+        op = node.op
+        if isinstance(op, ast.Add):
+            return left + right
+        if isinstance(op, ast.Sub):
+            return left - right
+        if isinstance(op, ast.Mult):
+            return left * right
+        if isinstance(op, ast.Div):
+            if right == 0:
+                raise self.fail("division by zero")
+            return left / right
+        if isinstance(op, (ast.Pow, ast.BitXor)):
+            if right.is_number and abs(float(right)) > MAX_EXPONENT:
+                raise self.fail(f"exponent {right} too large (at most {MAX_EXPONENT})")
+            return left**right
+        raise self.fail(f"operator {type(op).__name__} is not allowed")
+
+    def call(self, node: ast.Call) -> sp.Expr:
+        if not isinstance(node.func, ast.Name) or node.func.id not in FUNCTIONS:
+            raise self.fail(f"unknown function {ast.unparse(node.func)!r}")
+        if node.keywords:
+            raise self.fail(f"keyword arguments are not allowed in {node.func.id}()")
+        arity = ARITY.get(node.func.id, 1)
+        if len(node.args) != arity:
+            raise self.fail(f"{node.func.id}() takes {arity} argument(s), got {len(node.args)}")
+        return FUNCTIONS[node.func.id](*(self.visit(arg) for arg in node.args))

@@ -1,0 +1,1 @@
+"""Meshes of strata: tessellation to a chordal tolerance."""

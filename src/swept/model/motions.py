@@ -1,0 +1,101 @@
+"""Rigid motions x -> R(v) x + Y(v), each in its own bounded parameters (MATH.md A.2).
+
+Every motion answers :meth:`rigid` with the exact 3x3 rotation R and translation Y; the
+sweep composes them, motion 1 first. A DH joint is one such motion, so a robot is a tool
+point carried by its joints from the last to the first.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Protocol
+
+import sympy as sp
+
+Vector = tuple[sp.Expr, sp.Expr, sp.Expr]
+
+
+class Motion(Protocol):
+    kind: str
+
+    def rigid(self) -> tuple[sp.Matrix, sp.Matrix]: ...
+
+
+def unit(axis: Vector) -> sp.Matrix:
+    n = sp.Matrix(axis)
+    return n / sp.sqrt(sum(c**2 for c in n))
+
+
+def axis_rotation(axis: Vector, angle: sp.Expr) -> sp.Matrix:
+    """Rodrigues: R = I + sin(angle) K + (1 - cos(angle)) K^2 for the unit axis n, K = [n]x."""
+    n = unit(axis)
+    k = sp.Matrix([[0, -n[2], n[1]], [n[2], 0, -n[0]], [-n[1], n[0], 0]])
+    return (sp.eye(3) + sp.sin(angle) * k + (1 - sp.cos(angle)) * k * k).applyfunc(sp.expand)
+
+
+def about_point(rotation: sp.Matrix, origin: Vector) -> tuple[sp.Matrix, sp.Matrix]:
+    """The rigid map x -> R (x - p) + p of a rotation about an axis through p."""
+    p = sp.Matrix(origin)
+    return rotation, (p - rotation * p).applyfunc(sp.expand)
+
+
+@dataclass(frozen=True)
+class Rotation:
+    axis: Vector
+    angle: sp.Expr
+    origin: Vector = (sp.Integer(0),) * 3
+    kind: str = "rotation"
+
+    def rigid(self) -> tuple[sp.Matrix, sp.Matrix]:
+        return about_point(axis_rotation(self.axis, self.angle), self.origin)
+
+
+@dataclass(frozen=True)
+class Translation:
+    offset: Vector
+    kind: str = "translation"
+
+    def rigid(self) -> tuple[sp.Matrix, sp.Matrix]:
+        return sp.eye(3), sp.Matrix(self.offset)
+
+
+@dataclass(frozen=True)
+class Screw:
+    """Rotation about the axis by ``angle`` and advance ``pitch * angle`` along it."""
+
+    axis: Vector
+    angle: sp.Expr
+    pitch: sp.Expr
+    origin: Vector = (sp.Integer(0),) * 3
+    kind: str = "screw"
+
+    def rigid(self) -> tuple[sp.Matrix, sp.Matrix]:
+        rotation, shift = about_point(axis_rotation(self.axis, self.angle), self.origin)
+        return rotation, (shift + self.pitch * self.angle * unit(self.axis)).applyfunc(sp.expand)
+
+
+@dataclass(frozen=True)
+class MatrixMotion:
+    rotation: tuple[Vector, Vector, Vector]
+    translation: Vector
+    kind: str = "matrix"
+
+    def rigid(self) -> tuple[sp.Matrix, sp.Matrix]:
+        return sp.Matrix(self.rotation), sp.Matrix(self.translation)
+
+
+@dataclass(frozen=True)
+class DHJoint:
+    """One standard Denavit-Hartenberg row: Rot_z(theta) Trans_z(d) Trans_x(a) Rot_x(alpha)."""
+
+    theta: sp.Expr
+    d: sp.Expr
+    a: sp.Expr
+    alpha: sp.Expr
+    kind: str = "dh"
+
+    def rigid(self) -> tuple[sp.Matrix, sp.Matrix]:
+        ct, st = sp.cos(self.theta), sp.sin(self.theta)
+        ca, sa = sp.cos(self.alpha), sp.sin(self.alpha)
+        rotation = sp.Matrix([[ct, -st * ca, st * sa], [st, ct * ca, -ct * sa], [0, sa, ca]])
+        return rotation, sp.Matrix([self.a * ct, self.a * st, self.d])

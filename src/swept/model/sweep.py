@@ -1,0 +1,100 @@
+"""The sweep: an entity carried by motions, i.e. the map x(q) on the box Q (MATH.md A.2)."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from functools import cached_property
+
+import numpy as np
+import sympy as sp
+
+from swept.model.entity import ParametricEntity
+from swept.model.motions import Motion
+from swept.model.parameter import Parameter
+
+
+@dataclass(frozen=True)
+class Sweep:
+    """x(q) = R_m( ... R_1 G(u) + Y_1 ... ) + Y_m on the parameter box Q.
+
+    Immutable; the symbolic map and its lambdified forms are computed once, on demand.
+    """
+
+    name: str
+    parameters: tuple[Parameter, ...]
+    entity: ParametricEntity
+    motions: tuple[Motion, ...] = ()
+    description: str = ""
+    constants: dict[str, sp.Expr] = field(default_factory=dict, compare=False)
+    source: str = field(default="<python>", compare=False)
+
+    @property
+    def symbols(self) -> tuple[sp.Symbol, ...]:
+        return tuple(p.symbol for p in self.parameters)
+
+    @property
+    def lower(self) -> np.ndarray:
+        return np.array([p.bounds[0] for p in self.parameters])
+
+    @property
+    def upper(self) -> np.ndarray:
+        return np.array([p.bounds[1] for p in self.parameters])
+
+    @cached_property
+    def point(self) -> sp.Matrix:
+        """x(q) as a 3x1 SymPy matrix, motions composed in order."""
+        x = self.entity.position
+        for motion in self.motions:
+            rotation, translation = motion.rigid()
+            x = rotation * x + translation
+        return x.applyfunc(sp.expand)
+
+    @cached_property
+    def jacobian(self) -> sp.Matrix:
+        """x_q, the 3 x N sweep Jacobian."""
+        return self.point.jacobian(self.symbols)
+
+    @cached_property
+    def evaluate(self):
+        """Vectorised x(q): an (..., N) array of parameters to (..., 3) points."""
+        return vectorise(list(self.point), self.symbols)
+
+    @cached_property
+    def evaluate_jacobian(self):
+        """Vectorised x_q: an (..., N) array to (..., 3, N) Jacobians."""
+        flat = vectorise(list(self.jacobian), self.symbols)
+        n = len(self.symbols)
+        return lambda q: flat(q).reshape(*np.shape(q)[:-1], 3, n)
+
+    def sample(self, count: int, seed: int = 0) -> np.ndarray:
+        """``count`` uniform random parameter vectors in Q."""
+        rng = np.random.default_rng(seed)
+        return rng.uniform(self.lower, self.upper, size=(count, len(self.parameters)))
+
+    def __str__(self) -> str:
+        params = ", ".join(str(p) for p in self.parameters)
+        return f"Sweep {self.name!r}: x({', '.join(p.name for p in self.parameters)}), {params}"
+
+    def _repr_html_(self) -> str:
+        rows = "".join(
+            f"<tr><td>{p.name}</td><td>{p.lower}</td><td>{p.upper}</td></tr>"
+            for p in self.parameters
+        )
+        point = "<br>".join(f"x{i + 1} = {c}" for i, c in enumerate(self.point))
+        return (
+            f"<b>Sweep {self.name}</b> <i>{self.description}</i><br>{point}"
+            f"<table><tr><th>parameter</th><th>lower</th><th>upper</th></tr>{rows}</table>"
+        )
+
+
+def vectorise(exprs: list[sp.Expr], symbols: tuple[sp.Symbol, ...]):
+    """Lambdify ``exprs`` once; the result maps an (..., N) array to (..., len(exprs))."""
+    fn = sp.lambdify(symbols, exprs, modules="numpy")
+
+    def evaluate(q: np.ndarray) -> np.ndarray:
+        q = np.asarray(q, dtype=float)
+        columns = fn(*np.moveaxis(q, -1, 0))
+        shape = q.shape[:-1]
+        return np.stack([np.broadcast_to(np.asarray(c, dtype=float), shape) for c in columns], -1)
+
+    return evaluate

@@ -1,0 +1,77 @@
+"""Outputs of a run: report.json, boundary meshes, the interactive view and a picture.
+
+:func:`save` writes them all as one folder, atomically: a failed run leaves no half folder.
+"""
+
+from __future__ import annotations
+
+import os
+import time
+from collections.abc import Mapping, Sequence
+from pathlib import Path
+from typing import Any
+
+import trimesh
+
+from swept.mesh.patch import Patch
+from swept.output.atomic import atomic_directory, write_bytes_atomic, write_text_atomic
+from swept.output.export import MESH_FORMATS, check_format, concatenate_patches, export_mesh
+from swept.output.picture import write_view_png
+from swept.output.report import format_summary, stratum_entries, to_json, write_report
+from swept.output.viewer import view_figure, write_view_html
+from swept.singular.stratum import Stratum
+
+__all__ = [
+    "MESH_FORMATS",
+    "atomic_directory",
+    "concatenate_patches",
+    "export_mesh",
+    "format_summary",
+    "save",
+    "stratum_entries",
+    "to_json",
+    "view_figure",
+    "write_bytes_atomic",
+    "write_report",
+    "write_text_atomic",
+    "write_view_html",
+    "write_view_png",
+]
+
+
+def save(
+    directory: str | os.PathLike[str],
+    report: Mapping[str, Any],
+    strata: Sequence[Stratum],
+    patches: Sequence[Patch],
+    formats: Sequence[str] = ("stl",),
+    view: bool = True,
+    *,
+    on_boundary: Mapping[str, str] | None = None,
+    solid: trimesh.Trimesh | None = None,
+) -> list[Path]:
+    """Write ``directory`` with report.json, boundary.<fmt> per format, view.html, view.png.
+
+    The boundary mesh is ``solid`` when given, else all patches concatenated. The folder is
+    built beside ``directory`` and moved into place only when every file is written (an
+    old folder there is replaced then). report.json is written last, with
+    ``timings.output`` set to the seconds this took. Returns the final paths, in order.
+    """
+    start = time.perf_counter()
+    names = list(dict.fromkeys(check_format(f) for f in formats))
+    target = Path(directory)
+    mesh = solid if solid is not None else concatenate_patches(patches)
+    title = str(report.get("name", "swept"))
+    written: list[str] = []
+    with atomic_directory(target) as work:
+        for name in names:
+            written.append(export_mesh(mesh, work / f"boundary.{name}").name)
+        if view:
+            html = write_view_html(
+                work / "view.html", strata, patches, title, on_boundary=on_boundary, solid=solid
+            )
+            png = write_view_png(work / "view.png", strata, patches, title, on_boundary=on_boundary)
+            written += [html.name, png.name]
+        timings = {**report.get("timings", {}), "output": time.perf_counter() - start}
+        written.append(write_report(work / "report.json", {**report, "timings": timings}).name)
+    return [target / name for name in written]

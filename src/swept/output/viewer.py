@@ -1,0 +1,143 @@
+"""The interactive view: one self-contained HTML file (plotly.js inlined) that works offline."""
+
+from __future__ import annotations
+
+import html
+import os
+import textwrap
+from collections.abc import Mapping, Sequence
+from pathlib import Path
+
+import numpy as np
+import plotly.graph_objects as go
+import trimesh
+
+from swept.mesh.patch import Patch
+from swept.output.atomic import write_text_atomic
+from swept.output.colours import DIMMED_OPACITY, SOLID_COLOUR, kind_colour
+from swept.output.decimate import decimate
+from swept.output.scene import Piece, view_pieces
+from swept.singular.stratum import Stratum
+
+# Above this many triangles in all, the view gets a coarser copy (the file stays a few MB).
+VIEW_MAX_TRIANGLES = 200_000
+_HOVER_WIDTH = 70
+_HOVER_MAX_CHARS = 400
+_LIGHTING = {"ambient": 0.55, "diffuse": 0.65, "specular": 0.1, "roughness": 0.6, "fresnel": 0.1}
+# Far above and in front of plotly's default camera (eye at (1.25, 1.25, 1.25)).
+_LIGHT_POSITION = {"x": 5e4, "y": 2e4, "z": 1e5}
+# The plot fills the window: no body margin, so no scroll bars.
+_PAGE_STYLE = "<style>html, body { margin: 0; height: 100%; overflow: hidden; }</style>"
+
+
+def hover_text(piece: Piece) -> str:
+    """The hover label: id, kind, boundary status when known, and the (wrapped) condition."""
+    stratum = piece.stratum
+    condition = stratum.condition
+    if len(condition) > _HOVER_MAX_CHARS:
+        condition = condition[: _HOVER_MAX_CHARS - 1] + "…"
+    lines = [f"<b>{html.escape(stratum.id)}</b> · {stratum.kind}"]
+    if piece.on_boundary is not None:
+        lines.append(f"on boundary: {html.escape(piece.on_boundary)}")
+    lines += [html.escape(line) for line in textwrap.wrap(condition, _HOVER_WIDTH)]
+    return "<br>".join(lines)
+
+
+def _mesh_trace(vertices: np.ndarray, faces: np.ndarray, **style: object) -> go.Mesh3d:
+    """A Mesh3d of float32 vertices and int32 faces (plotly stores them as compact base64)."""
+    v = np.asarray(vertices, dtype=np.float32)
+    f = np.asarray(faces, dtype=np.int32)
+    return go.Mesh3d(
+        x=v[:, 0],
+        y=v[:, 1],
+        z=v[:, 2],
+        i=f[:, 0],
+        j=f[:, 1],
+        k=f[:, 2],
+        flatshading=False,
+        lighting=_LIGHTING,
+        lightposition=_LIGHT_POSITION,
+        **style,
+    )
+
+
+def view_figure(
+    strata: Sequence[Stratum],
+    patches: Sequence[Patch],
+    title: str,
+    *,
+    on_boundary: Mapping[str, str] | None = None,
+    solid: trimesh.Trimesh | None = None,
+    max_triangles: int = VIEW_MAX_TRIANGLES,
+) -> go.Figure:
+    """The plotly figure that :func:`write_view_html` writes (also handy in a notebook)."""
+    traces = []
+    titled: set[str] = set()
+    for piece in view_pieces(strata, patches, max_triangles, on_boundary):
+        kind = piece.stratum.kind
+        traces.append(
+            _mesh_trace(
+                piece.vertices,
+                piece.faces,
+                name=f"{piece.stratum.id} ({kind}{', internal' if piece.internal else ''})",
+                color=kind_colour(kind),
+                opacity=DIMMED_OPACITY if piece.internal else 1.0,
+                legendgroup=kind,
+                legendgrouptitle_text=None if kind in titled else kind,
+                showlegend=True,
+                hovertext=hover_text(piece),
+                hoverinfo="text",
+            )
+        )
+        titled.add(kind)
+    if solid is not None:
+        vertices, faces = decimate(solid.vertices, solid.faces, max_triangles)
+        traces.append(
+            _mesh_trace(
+                vertices,
+                faces,
+                name="solid",
+                color=SOLID_COLOUR,
+                opacity=0.35,
+                showlegend=True,
+                visible="legendonly",
+                hovertext="watertight solid",
+                hoverinfo="text",
+            )
+        )
+    figure = go.Figure(traces)
+    figure.update_layout(
+        title={"text": html.escape(title)},
+        scene={"aspectmode": "data"},
+        legend={"groupclick": "toggleitem", "itemsizing": "constant"},
+        margin={"l": 0, "r": 0, "t": 48, "b": 0},
+        template="plotly_white",
+    )
+    return figure
+
+
+def write_view_html(
+    path: str | os.PathLike[str],
+    strata: Sequence[Stratum],
+    patches: Sequence[Patch],
+    title: str,
+    *,
+    on_boundary: Mapping[str, str] | None = None,
+    solid: trimesh.Trimesh | None = None,
+    max_triangles: int = VIEW_MAX_TRIANGLES,
+) -> Path:
+    """Write the interactive view: a Mesh3d per stratum in its kind's colour, legend toggles.
+
+    ``on_boundary`` (stratum id -> all | part | none) dims the strata off the true boundary;
+    ``solid`` adds the watertight solid as a hidden trace the legend shows. Patches above
+    ``max_triangles`` in all are shown coarser; exported mesh files never are.
+    """
+    figure = view_figure(
+        strata, patches, title, on_boundary=on_boundary, solid=solid, max_triangles=max_triangles
+    )
+    page = figure.to_html(
+        include_plotlyjs=True,
+        full_html=True,
+        config={"displaylogo": False, "responsive": True},
+    )
+    return write_text_atomic(path, page.replace("</head>", _PAGE_STYLE + "</head>", 1))

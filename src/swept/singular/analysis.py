@@ -1,0 +1,396 @@
+"""The Jacobian rank-deficiency analysis (MATH.md A.5-A.6): faces of Q -> strata.
+
+For every face F of the box (some parameters at limits, the rest free):
+- dim F = 2: the face itself is a stratum (dropped if its image is a curve or a point);
+- dim F >= 3: the set where every 3x3 minor of the Jacobian in F's free parameters
+  vanishes. The minors are computed once for the whole map, made polynomial in
+  c_i = cos, s_i = sin (modulo c_i^2 + s_i^2 = 1) and factored; a face only substitutes its
+  limits. Their common zero set is a case split over one factor of each minor, solved
+  exactly (:mod:`swept.singular.roots`); within the time budget, or else numerically.
+Pieces with more than two free parameters are stratified further (A.6) by their own
+limits; equal pieces are merged.
+"""
+
+from __future__ import annotations
+
+import itertools
+from dataclasses import dataclass, replace
+
+import numpy as np
+import sympy as sp
+
+from swept.model import Parameter, Sweep
+from swept.singular.budget import OutOfTime, time_limit
+from swept.singular.numeric import determinant_zero_set
+from swept.singular.polyform import PolyForm
+from swept.singular.roots import Unresolved, solve_factor
+from swept.singular.stratum import Kind, Stratum
+
+Minor = tuple[sp.Expr, ...] | None  # factors; () for a nonzero constant, None for zero
+Assignment = dict[sp.Symbol, sp.Expr]
+
+ZERO_TOL = 1e-9
+
+
+@dataclass(frozen=True)
+class Face:
+    """Parameters at limits (``fixed``) and the ones left free, in sweep order."""
+
+    fixed: Assignment
+    free: tuple[sp.Symbol, ...]
+
+
+@dataclass(frozen=True)
+class Candidate:
+    """A piece before merging: what a face and its rank condition gave."""
+
+    kind: Kind
+    fixed: Assignment
+    free: tuple[sp.Symbol, ...]
+    condition: str
+    face: tuple[sp.Symbol, ...]
+    solved: tuple[sp.Symbol, ...] = ()
+
+
+@dataclass(frozen=True)
+class Analysis:
+    strata: tuple[Stratum, ...]
+    notes: tuple[str, ...]
+
+
+def faces(params: tuple[Parameter, ...], dimension: int) -> list[Face]:
+    """The C(N, d) 2^(N-d) faces of the box of ``params`` of the given dimension."""
+    out = []
+    for free_idx in itertools.combinations(range(len(params)), dimension):
+        fixed_params = [p for i, p in enumerate(params) if i not in free_idx]
+        for limits in itertools.product((0, 1), repeat=len(fixed_params)):
+            fixed = {p.symbol: (p.lower, p.upper)[side] for p, side in zip(fixed_params, limits)}
+            out.append(Face(fixed, tuple(params[i].symbol for i in free_idx)))
+    return out
+
+
+def analyze(sweep: Sweep, budget: float = 3.0, progress=None) -> Analysis:
+    """All candidate boundary strata of x(Q). ``budget``: symbolic seconds per face."""
+    return _Analyzer(sweep, budget).run(progress)
+
+
+class _Analyzer:
+    def __init__(self, sweep: Sweep, budget: float):
+        self.sweep = sweep
+        self.budget = budget
+        self.form = PolyForm.of(list(sweep.point), sweep.symbols)
+        self.bounds = {p.symbol: (p.lower, p.upper) for p in sweep.parameters}
+        self.minors: dict[tuple[sp.Symbol, ...], Minor] = {}
+        self.notes: list[str] = []
+        self.unresolved: list[tuple[Assignment, sp.Expr | None, str]] = []
+        self.rng = np.random.default_rng(1)
+
+    # -- the minors, once for the whole map --------------------------------------------
+
+    def minor(self, columns: tuple[sp.Symbol, ...]) -> Minor:
+        if columns not in self.minors:
+            self.minors[columns] = self._factor_minor(columns)
+        return self.minors[columns]
+
+    def _factor_minor(self, columns: tuple[sp.Symbol, ...]) -> Minor:
+        block = self.sweep.jacobian[:, [self.sweep.symbols.index(c) for c in columns]]
+        numerator, _ = sp.fraction(sp.together(self.form.to_poly(block.det(method="berkowitz"))))
+        numerator = sp.expand(numerator)
+        if numerator == 0:
+            return None
+        gens = self.form.generators
+        if self.form.ideal and numerator.is_polynomial(*gens):
+            numerator = sp.reduced(numerator, self.form.ideal, *gens)[1]
+            if numerator == 0:
+                return None
+        try:
+            with time_limit(self.budget):
+                _, factors = sp.factor_list(numerator)
+        except OutOfTime:
+            return (numerator,)
+        return tuple(f for f, _ in factors if f.free_symbols)
+
+    # -- faces ------------------------------------------------------------------------
+
+    def run(self, progress=None) -> Analysis:
+        candidates: list[Candidate] = []
+        numeric: list[Stratum] = []
+        n = len(self.sweep.parameters)
+        all_faces = [f for d in range(2, n + 1) for f in faces(self.sweep.parameters, d)]
+        for index, face in enumerate(all_faces):
+            if progress:
+                progress(index, len(all_faces))
+            if len(face.free) == 2:
+                candidates.append(
+                    Candidate("face", face.fixed, face.free, _limits_text(face.fixed), face.free)
+                )
+                continue
+            kind: Kind = "interior" if not face.fixed else "mixed"
+            self.unresolved = []
+            try:
+                with time_limit(self.budget):
+                    branches = self.solve_face(face)
+            except OutOfTime as exc:
+                branches, self.unresolved = [], [({}, None, str(exc))]
+            for assignment, factor, reason in self.unresolved:
+                if len(face.free) == 3 and not assignment:
+                    numeric.append(self.numeric_stratum(face, kind, factor))
+                    self.notes.append(f"{_face_text(face)}: numeric zero set ({reason})")
+                else:
+                    solved = ", ".join(f"{k} = {v}" for k, v in assignment.items())
+                    self.notes.append(
+                        f"{_face_text(face)}{': ' + solved if solved else ''}: "
+                        f"unresolved ({reason}); not meshed"
+                    )
+            for assignment, free in branches:
+                condition = _condition_text(face, assignment)
+                fixed = {**face.fixed, **assignment}
+                for sub_fixed, sub_free in self.stratify(fixed, free):
+                    extra = "" if sub_free == free else "; further stratified (A.6)"
+                    candidates.append(
+                        Candidate(
+                            kind,
+                            sub_fixed,
+                            sub_free,
+                            condition + extra,
+                            face.free,
+                            tuple(assignment),
+                        )
+                    )
+        strata = self.build(candidates) + numeric
+        return Analysis(tuple(_renumber(strata)), tuple(self.notes))
+
+    def solve_face(self, face: Face) -> list[tuple[Assignment, tuple[sp.Symbol, ...]]]:
+        values = self.form.values(face.fixed)
+        systems = []
+        for columns in itertools.combinations(face.free, 3):
+            minor = self.minor(columns)
+            if minor is None:
+                continue
+            systems.append(self.refactor(f.xreplace(values) for f in minor))
+        return self.split(systems, {}, face.free)
+
+    def split(self, systems, assignment: Assignment, free: tuple[sp.Symbol, ...]):
+        """Case split: the common zeros of the minors, one factor of each at a time."""
+        live_systems = []
+        for factors in systems:
+            states = [self.state(f, assignment, free) for f in factors]
+            if "zero" in states:
+                continue
+            live = [f for f, s in zip(factors, states) if s == "open"]
+            if not live:
+                return []
+            live_systems.append(live)
+        if not live_systems:
+            return [(assignment, free)]
+        if len(free) <= 2:
+            return []  # a further condition cuts the surface down to a curve
+        functional = {q for q, v in assignment.items() if v.free_symbols}
+        values = self.form.values({q: v for q, v in assignment.items() if q not in functional})
+        live_systems = [self.refactor(f.xreplace(values) for f in fs) for fs in live_systems]
+        solvable = [
+            fs
+            for fs in live_systems
+            if not any(self.form.parameters_in(f) & functional for f in fs)
+        ]
+        if not solvable:
+            self.unresolved.append(
+                (assignment, live_systems[0][0], "conditions left on a curved solution")
+            )
+            return []
+        pick = min(solvable, key=self.difficulty)
+        rest = [s for s in live_systems if s is not pick]
+        out = []
+        for factor in pick:
+            try:
+                roots = solve_factor(factor, list(free), self.form, self.bounds)
+            except Unresolved as exc:
+                self.unresolved.append((assignment, factor, str(exc)))
+                continue
+            for root in roots:
+                sub = {q: v.xreplace({root.parameter: root.value}) for q, v in assignment.items()}
+                sub[root.parameter] = root.value
+                out += self.split(rest, sub, tuple(q for q in free if q != root.parameter))
+        return out
+
+    def difficulty(self, factors: list[sp.Expr]) -> tuple[int, int, int]:
+        """Solve first the minors whose factors give constants, then the smallest."""
+        curved = sum(len(self.form.parameters_in(f)) > 1 for f in factors)
+        return curved, len(factors), sum(sp.count_ops(f) for f in factors)
+
+    def refactor(self, factors) -> list[sp.Expr]:
+        """Factors again after substituting values: a factor may split at a special value.
+
+        Only over ZZ/QQ: factoring with irrational coefficients (cos(pi/18)) is slow in SymPy.
+        """
+        out: list[sp.Expr] = []
+        for f in factors:
+            f = sp.expand(f)
+            parts = [f]
+            gens = sorted(f.free_symbols, key=str)
+            if gens and sp.Poly(f, *gens).domain in (sp.ZZ, sp.QQ):
+                parts = [g for g, _ in sp.factor_list(f, *gens)[1] if g.free_symbols]
+            out += [g for g in parts if g not in out]
+        return out
+
+    def state(self, factor: sp.Expr, assignment: Assignment, free) -> str:
+        """'zero' (vanishes on the whole branch), 'nonzero' (nowhere) or 'open'."""
+        constant = {q: v for q, v in assignment.items() if not v.free_symbols}
+        g = sp.expand(factor.xreplace(self.form.values(constant)))
+        if g == 0:
+            return "zero"
+        curved = {q: v for q, v in assignment.items() if v.free_symbols}
+        if not g.free_symbols:
+            scale = sum(abs(complex(t)) for t in sp.Add.make_args(g))
+            return "zero" if abs(complex(g)) <= ZERO_TOL * scale else "nonzero"
+        if not curved:
+            return "open"
+        # on a curved solution: test whether the factor vanishes all along it
+        expr = self.form.to_expr(g).xreplace(curved)
+        scale = sum(sp.Abs(t) for t in sp.Add.make_args(expr))
+        fn = sp.lambdify(free, [expr, scale], modules="numpy")
+        samples = self.samples(free, 24)
+        with np.errstate(all="ignore"):
+            value, size = (
+                np.broadcast_to(np.asarray(a, dtype=float), (len(samples),)) for a in fn(*samples.T)
+            )
+        ok = np.isfinite(value) & np.isfinite(size)
+        if not ok.any():
+            return "nonzero"
+        if (np.abs(value[ok]) <= ZERO_TOL * np.maximum(size[ok], 1e-300)).all():
+            return "zero"
+        return "open" if any(q in expr.free_symbols for q in free) else "nonzero"
+
+    def samples(self, free, count: int) -> np.ndarray:
+        lo = np.array([float(self.bounds[q][0]) for q in free])
+        hi = np.array([float(self.bounds[q][1]) for q in free])
+        return self.rng.uniform(lo, hi, size=(count, len(free)))
+
+    def stratify(self, fixed: Assignment, free: tuple[sp.Symbol, ...]):
+        """A.6: a piece with r > 2 free parameters is covered by its 2-faces."""
+        if len(free) <= 2:
+            return [(fixed, free)] if len(free) == 2 else []
+        box = tuple(p for p in self.sweep.parameters if p.symbol in free)
+        return [({**fixed, **face.fixed}, face.free) for face in faces(box, 2)]
+
+    def numeric_stratum(self, face: Face, kind: Kind, factor: sp.Expr | None) -> Stratum:
+        """The zero set of ``factor`` (or of the whole determinant) over a 3-D face."""
+        function = None
+        if factor is not None:
+            expr = self.form.to_expr(factor)
+            symbols = self.sweep.symbols
+            lam = sp.lambdify(symbols, expr, modules="numpy")
+            function = lambda q: np.broadcast_to(lam(*np.moveaxis(q, -1, 0)), q.shape[:-1])  # noqa: E731
+        samples = determinant_zero_set(self.sweep, face.fixed, face.free, function)
+        return Stratum(
+            id="",
+            kind=kind,
+            fixed=dict(face.fixed),
+            free=face.free,
+            domain=tuple(tuple(float(b) for b in self.bounds[q]) for q in face.free),
+            condition=f"{_limits_text(face.fixed)}; det x_q = 0 in ({_names(face.free)})"
+            + (f", factor {factor} = 0" if factor is not None else "")
+            + " (numeric)",
+            face=face.free,
+            sweep=self.sweep,
+            closed_form=False,
+            samples=samples,
+        )
+
+    # -- from candidates to strata ----------------------------------------------------
+
+    def build(self, candidates: list[Candidate]) -> list[Stratum]:
+        strata: list[Stratum] = []
+        signatures: list[np.ndarray] = []
+        keys: set = set()
+        order = {q: i for i, q in enumerate(self.sweep.symbols)}
+        for candidate in candidates:
+            free = candidate.free
+            fixed = dict(sorted(candidate.fixed.items(), key=lambda kv: order[kv[0]]))
+            key = (tuple((str(k), sp.srepr(v)) for k, v in fixed.items()), free)
+            if key in keys:
+                continue
+            keys.add(key)
+            stratum = Stratum(
+                id="",
+                kind=candidate.kind,
+                fixed=fixed,
+                free=free,
+                domain=tuple(tuple(float(b) for b in self.bounds[q]) for q in free),
+                condition=candidate.condition,
+                face=candidate.face,
+                sweep=self.sweep,
+                closed_form=all(not v.atoms(sp.Float) for v in fixed.values()),
+                solved=candidate.solved,
+            )
+            signature = _signature(stratum)
+            if signature is None:
+                continue  # empty, or its image is a curve or a point
+            twin = next(
+                (
+                    i
+                    for i, s in enumerate(strata)
+                    if s.free == free and _same(signature, signatures[i])
+                ),
+                None,
+            )
+            if twin is not None:
+                strata[twin] = replace(strata[twin], also=strata[twin].also + (fixed,))
+                continue
+            strata.append(stratum)
+            signatures.append(signature)
+        return strata
+
+
+def _signature(stratum: Stratum, n: int = 33) -> np.ndarray | None:
+    """Points on a fixed grid of the domain, or None if the piece is empty or degenerate.
+
+    Degenerate: its area (the sum of |x_u x x_v| du dv over the valid grid cells) is
+    negligible against its extent squared, i.e. the image is a curve or a point.
+    """
+    points, _, valid = stratum.evaluate(stratum.grid(n, n))
+    if valid.sum() < 4:
+        return None
+    cell = valid[:-1, :-1] & valid[1:, :-1] & valid[:-1, 1:]
+    with np.errstate(invalid="ignore"):
+        du = points[1:, :-1] - points[:-1, :-1]
+        dv = points[:-1, 1:] - points[:-1, :-1]
+        area = np.linalg.norm(np.cross(du, dv), axis=-1)[cell].sum()
+    good = points[valid]
+    extent = np.linalg.norm(good.max(0) - good.min(0))
+    if area <= 1e-9 * max(extent**2, 1e-300):
+        return None
+    return np.where(valid[..., None], points, np.nan)
+
+
+def _same(a: np.ndarray | None, b: np.ndarray | None) -> bool:
+    if a is None or b is None or a.shape != b.shape:
+        return False
+    both = np.isfinite(a) & np.isfinite(b)
+    if not (np.isfinite(a) == np.isfinite(b)).all() or not both.any():
+        return False
+    scale = max(np.nanmax(np.abs(a)), 1.0)
+    return bool(np.abs(a[both] - b[both]).max() <= 1e-9 * scale)
+
+
+def _renumber(strata: list[Stratum]) -> list[Stratum]:
+    return [replace(s, id=f"S{i + 1}") for i, s in enumerate(strata)]
+
+
+def _names(symbols) -> str:
+    return ", ".join(map(str, symbols))
+
+
+def _limits_text(fixed: Assignment) -> str:
+    return ", ".join(f"{k} = {v}" for k, v in fixed.items()) + " (limits)" if fixed else ""
+
+
+def _face_text(face: Face) -> str:
+    return f"face [{_limits_text(face.fixed) or 'interior'}] free ({_names(face.free)})"
+
+
+def _condition_text(face: Face, assignment: Assignment) -> str:
+    solved = ", ".join(f"{k} = {v}" for k, v in assignment.items()) or "identically"
+    rank = f"rank of x_q in ({_names(face.free)}) < 3: {solved}"
+    limits = _limits_text(face.fixed)
+    return f"{limits}; {rank}" if limits else rank

@@ -1,0 +1,190 @@
+"""Solving one polynomial factor = 0 for one parameter, exactly where possible.
+
+A factor in the generators of one parameter gives constant values of it (its real roots
+inside the bounds); a factor in several parameters is solved for the one it is linear in,
+giving that parameter as a closed-form function of the others. What no closed form can be
+found for raises :class:`Unresolved`, and the caller falls back to numbers.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import sympy as sp
+from scipy.optimize import brentq
+
+from swept.singular.polyform import PolyForm
+
+SNAP = 1e-10  # a root this close to a bound (relative to the range) is the bound
+
+
+class Unresolved(Exception):
+    """No closed-form solution for this factor."""
+
+
+@dataclass(frozen=True)
+class Root:
+    """``parameter = value``; ``value`` is a constant, or an expression in other parameters."""
+
+    parameter: sp.Symbol
+    value: sp.Expr
+
+
+def solve_factor(
+    factor: sp.Expr,
+    unknowns: list[sp.Symbol],
+    form: PolyForm,
+    bounds: dict[sp.Symbol, tuple[sp.Expr, sp.Expr]],
+) -> list[Root]:
+    """All solutions of ``factor = 0`` (in generators) among ``unknowns``, values in bounds."""
+    involved = [q for q in unknowns if q in form.parameters_in(factor)]
+    if not involved:
+        raise Unresolved("factor has no unknown")
+    if len(involved) == 1:
+        return constant_roots(factor, involved[0], form, bounds[involved[0]])
+    for q in involved:
+        roots = function_roots(factor, q, form, bounds[q])
+        if roots is not None:
+            return roots
+    raise Unresolved(f"{factor} is not linear in any one parameter")
+
+
+def constant_roots(
+    factor: sp.Expr, q: sp.Symbol, form: PolyForm, bound: tuple[sp.Expr, sp.Expr]
+) -> list[Root]:
+    """Roots of a factor in one parameter's generators, inside ``bound``."""
+    angle = form.angle_of.get(q)
+    gens = factor.free_symbols
+    if angle is None or gens <= {angle.theta}:
+        variable = angle.theta if angle else q
+        scale = angle.factor if angle else sp.Integer(1)
+        values = [r / scale for r in _real_roots(factor, variable)]
+        return [Root(q, v) for v in _in_bounds(values, bound)]
+    if angle.theta in gens or not gens <= {angle.c, angle.s}:
+        return [Root(q, v) for v in _numeric_roots(factor, q, form, bound)]
+    thetas = [sp.atan2(s, c) for c, s in _circle_points(factor, angle.c, angle.s)]
+    return [Root(q, v) for v in _in_bounds(_periodic(thetas, angle.factor, bound), bound)]
+
+
+def function_roots(
+    factor: sp.Expr, q: sp.Symbol, form: PolyForm, bound: tuple[sp.Expr, sp.Expr]
+) -> list[Root] | None:
+    """``q`` as closed-form functions of the other parameters, if ``factor`` is linear in it."""
+    angle = form.angle_of.get(q)
+    if angle is None or not (factor.free_symbols & {angle.c, angle.s}):
+        variable = angle.theta if angle else q
+        poly = sp.Poly(factor, variable)
+        if poly.degree() != 1 or (angle and factor.free_symbols & {angle.c, angle.s}):
+            return None
+        f1, f0 = poly.all_coeffs()
+        value = -f0 / f1 / (angle.factor if angle else 1)
+        return [Root(q, form.to_expr(value))]
+    if angle.theta in factor.free_symbols:
+        return None
+    poly = sp.Poly(factor, angle.c, angle.s)
+    if poly.total_degree() != 1:
+        return None
+    a, b, c = (poly.coeff_monomial(m) for m in (angle.c, angle.s, 1))
+    # a cos(theta) + b sin(theta) + c = 0  <=>  theta = atan2(b, a) +- acos(-c / |(a, b)|)
+    base = sp.atan2(b, a)
+    spread = sp.acos(-c / sp.sqrt(a**2 + b**2))
+    # base +- spread lies in (-2 pi, 2 pi]: shift it by every 2 pi k that can reach the bounds
+    lo, hi = sorted(float(v) * float(angle.factor) for v in bound)
+    shifts = range(int(np.floor(lo / (2 * np.pi))) - 1, int(np.ceil(hi / (2 * np.pi))) + 1)
+    roots = []
+    for sign in (1, -1):
+        for k in shifts:
+            theta = base + sign * spread + 2 * sp.pi * k
+            roots.append(Root(q, form.to_expr(theta / angle.factor)))
+    return roots
+
+
+def _real_roots(factor: sp.Expr, variable: sp.Symbol) -> list[sp.Expr]:
+    poly = sp.Poly(factor, variable)
+    if poly.degree() <= 0:
+        return []
+    found = sp.roots(poly, multiple=True)
+    if len(found) < poly.degree():
+        try:
+            found = list(sp.real_roots(poly))
+        except (NotImplementedError, sp.PolynomialError):
+            found = [
+                sp.Float(complex(r).real) for r in poly.nroots() if abs(complex(r).imag) < 1e-12
+            ]
+    return _unique([r for r in found if _is_real(r)])
+
+
+def _circle_points(factor: sp.Expr, c: sp.Symbol, s: sp.Symbol) -> list[tuple[sp.Expr, sp.Expr]]:
+    """Real (c, s) with factor(c, s) = 0 and c^2 + s^2 = 1."""
+    gens = factor.free_symbols
+    if c not in gens:
+        pairs = [(sign * sp.sqrt(1 - v**2), v) for v in _real_roots(factor, s) for sign in (1, -1)]
+    elif s not in gens:
+        pairs = [(v, sign * sp.sqrt(1 - v**2)) for v in _real_roots(factor, c) for sign in (1, -1)]
+    else:
+        eliminated = sp.resultant(factor, c**2 + s**2 - 1, c)
+        pairs = [
+            (sign * sp.sqrt(1 - v**2), v) for v in _real_roots(eliminated, s) for sign in (1, -1)
+        ]
+        pairs = [(cv, sv) for cv, sv in pairs if _vanishes(factor.xreplace({c: cv, s: sv}))]
+    return _unique([(cv, sv) for cv, sv in pairs if _is_real(cv) and abs(complex(sv)) <= 1])
+
+
+def _periodic(thetas: list[sp.Expr], factor: sp.Expr, bound) -> list[sp.Expr]:
+    """q = (theta + 2 pi k) / factor for every k that can land in ``bound``."""
+    lo, hi = sorted(float(v) * float(factor) for v in bound)
+    values = []
+    for theta in thetas:
+        t = float(theta)
+        for k in range(
+            int(np.floor((lo - t) / (2 * np.pi))), int(np.ceil((hi - t) / (2 * np.pi))) + 1
+        ):
+            values.append(sp.expand((theta + 2 * sp.pi * k) / factor))
+    return values
+
+
+def _numeric_roots(factor: sp.Expr, q: sp.Symbol, form: PolyForm, bound) -> list[sp.Expr]:
+    """Roots of a transcendental factor in one parameter, by bracketing on a fine grid."""
+    expr = factor.xreplace(form.values({q: q}))
+    fn = sp.lambdify(q, expr, modules="numpy")
+    lo, hi = (float(v) for v in bound)
+    grid = np.linspace(lo, hi, 4001)
+    values = np.broadcast_to(np.asarray(fn(grid), dtype=float), grid.shape)
+    roots = [grid[i] for i in np.flatnonzero(values == 0)]
+    for i in np.flatnonzero(np.sign(values[:-1]) * np.sign(values[1:]) < 0):
+        roots.append(brentq(lambda t: float(fn(t)), grid[i], grid[i + 1], xtol=1e-14))
+    return [sp.Float(r, 15) for r in sorted(set(roots))]
+
+
+def _in_bounds(values: list[sp.Expr], bound) -> list[sp.Expr]:
+    lo, hi = (float(v) for v in bound)
+    tol = SNAP * max(hi - lo, 1.0)
+    kept = []
+    for v in values:
+        x = float(v)
+        if abs(x - lo) <= tol:
+            kept.append(bound[0])
+        elif abs(x - hi) <= tol:
+            kept.append(bound[1])
+        elif lo < x < hi:
+            kept.append(v)
+    return _unique(kept)
+
+
+def _is_real(value: sp.Expr) -> bool:
+    return abs(complex(sp.N(value)).imag) < 1e-12
+
+
+def _vanishes(value: sp.Expr) -> bool:
+    return abs(complex(sp.N(value))) < 1e-10
+
+
+def _unique(items: list) -> list:
+    seen, out = [], []
+    for item in items:
+        key = tuple(np.round(np.atleast_1d(np.array(item, dtype=complex)).real, 12))
+        if key not in seen:
+            seen.append(key)
+            out.append(item)
+    return out

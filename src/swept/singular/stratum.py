@@ -1,0 +1,100 @@
+"""A stratum: one candidate boundary surface of the swept solid (MATH.md A.5)."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from functools import cached_property
+from typing import Literal
+
+import numpy as np
+import sympy as sp
+
+from swept.model.sweep import Sweep
+
+Kind = Literal["face", "interior", "mixed"]
+
+
+@dataclass(frozen=True, eq=False)
+class Stratum:
+    """The image x(fixed, free) of a 2-parameter piece of the box Q.
+
+    ``fixed`` maps parameters to their values on the piece: limits of the box, roots of the
+    rank condition, or (for a curved piece) closed-form functions of the free parameters.
+    ``face`` lists the free parameters of the face of Q the piece was found on, the
+    ones whose Jacobian loses rank there. A stratum that no closed form was found for carries
+    its parameter-space triangles in ``samples`` instead (``closed_form`` false).
+    ``solved`` are the parameters whose values come from the rank condition (not limits).
+    ``also`` lists other values of ``fixed`` that give the same surface (merged duplicates).
+    """
+
+    id: str
+    kind: Kind
+    fixed: dict[sp.Symbol, sp.Expr]
+    free: tuple[sp.Symbol, ...]
+    domain: tuple[tuple[float, float], ...]
+    condition: str
+    face: tuple[sp.Symbol, ...]
+    sweep: Sweep = field(repr=False)
+    closed_form: bool = True
+    solved: tuple[sp.Symbol, ...] = ()
+    also: tuple[dict[sp.Symbol, sp.Expr], ...] = ()
+    samples: tuple[np.ndarray, np.ndarray] | None = field(default=None, repr=False)
+
+    @cached_property
+    def point(self) -> tuple[sp.Expr, sp.Expr, sp.Expr]:
+        """x on the stratum, in closed form in the free parameters."""
+        return tuple(sp.expand(c) for c in self.sweep.point.xreplace(self.fixed))
+
+    @cached_property
+    def _parameters(self):
+        exprs = [self.fixed.get(q, q) for q in self.sweep.symbols]
+        return sp.lambdify(self.free, exprs, modules="numpy")
+
+    def evaluate(self, uv: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Points, full parameters and validity at an (..., 2) array of free values.
+
+        A point is valid where it is finite and every solved parameter is inside its
+        bounds (a closed-form root may leave the box over part of the domain).
+        """
+        uv = np.asarray(uv, dtype=float)
+        shape = uv.shape[:-1]
+        with np.errstate(all="ignore"):
+            columns = self._parameters(*np.moveaxis(uv, -1, 0))
+            q = np.stack([np.broadcast_to(np.asarray(c, dtype=float), shape) for c in columns], -1)
+            points = self.sweep.evaluate(q)
+        lower, upper = self.sweep.lower, self.sweep.upper
+        slack = 1e-9 * np.maximum(upper - lower, 1.0)
+        valid = np.isfinite(q).all(-1) & np.isfinite(points).all(-1)
+        with np.errstate(invalid="ignore"):
+            valid &= ((q >= lower - slack) & (q <= upper + slack)).all(-1)
+        return points, q, valid
+
+    def grid(self, nu: int, nv: int) -> np.ndarray:
+        """An (nu, nv, 2) grid of free values spanning the domain."""
+        (u0, u1), (v0, v1) = self.domain
+        u, v = np.meshgrid(np.linspace(u0, u1, nu), np.linspace(v0, v1, nv), indexing="ij")
+        return np.stack([u, v], -1)
+
+    @property
+    def exact_values(self) -> bool:
+        """Whether every fixed value is an exact (not floating-point) expression."""
+        return all(not v.atoms(sp.Float) for v in self.fixed.values())
+
+    def describe(self) -> dict:
+        """The stratum's entry of report.json (without the mesh-derived fields)."""
+        return {
+            "id": self.id,
+            "kind": self.kind,
+            "fixed": {str(k): str(v) for k, v in self.fixed.items()},
+            "condition": self.condition,
+            "point": [str(c) for c in self.point],
+            "free": [str(s) for s in self.free],
+            "closed_form": self.closed_form,
+            "also": [{str(k): str(v) for k, v in alt.items()} for alt in self.also],
+        }
+
+    def __str__(self) -> str:
+        fixed = ", ".join(f"{k} = {v}" for k, v in self.fixed.items()) or "none fixed"
+        free = ", ".join(map(str, self.free))
+        form = "closed form" if self.closed_form else "numeric"
+        return f"{self.id} [{self.kind}] {fixed}; free {free} ({form})"

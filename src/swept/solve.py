@@ -1,0 +1,118 @@
+"""``solve``: a sweep -> its strata, their meshes and the report (the flow of DESIGN.md)."""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Callable
+from dataclasses import dataclass
+from functools import cached_property
+from pathlib import Path
+
+import numpy as np
+import trimesh
+
+from swept.mesh.patch import Patch
+from swept.mesh.tessellate import tessellate
+from swept.model import Sweep
+from swept.singular.analysis import analyze
+from swept.singular.stratum import Stratum
+
+Progress = Callable[[str, int, int], None]
+
+
+@dataclass(frozen=True, eq=False)
+class Result:
+    """What ``solve`` found: strata, one patch each, notes and stage timings."""
+
+    sweep: Sweep
+    strata: tuple[Stratum, ...]
+    patches: tuple[Patch, ...]
+    notes: tuple[str, ...]
+    timings: dict[str, float]
+    tolerance: float
+
+    @cached_property
+    def mesh(self) -> trimesh.Trimesh:
+        """All candidate strata together (the boundary is a subset of them)."""
+        from swept.output.export import concatenate_patches
+
+        return concatenate_patches(self.patches)
+
+    @cached_property
+    def report(self) -> dict:
+        """The dict of report.json (DESIGN.md)."""
+        from swept.output.report import stratum_entries
+
+        return {
+            "name": self.sweep.name,
+            "description": self.sweep.description,
+            "parameters": {p.name: list(p.bounds) for p in self.sweep.parameters},
+            "map": [str(c) for c in self.sweep.point],
+            "tolerance": self.tolerance,
+            "strata": stratum_entries(self.strata, self.patches),
+            "notes": list(self.notes),
+            "timings": dict(self.timings),
+        }
+
+    def save(
+        self, directory: str | Path | None = None, formats=("stl",), view: bool = True
+    ) -> list[Path]:
+        """Write report.json, boundary.<fmt>, view.html and view.png into ``directory``."""
+        from swept.output import save
+
+        target = Path(directory) if directory else Path("swept-out") / self.sweep.name
+        return save(target, self.report, self.strata, self.patches, formats, view)
+
+    def __str__(self) -> str:
+        from swept.output.report import format_summary
+
+        return format_summary(self.report)
+
+    def _repr_html_(self) -> str:
+        rows = "".join(
+            f"<tr><td>{s.id}</td><td>{s.kind}</td><td>{s.condition}</td></tr>" for s in self.strata
+        )
+        head = "<tr><th>id</th><th>kind</th><th>condition</th></tr>"
+        return f"<pre>{self}</pre><table>{head}{rows}</table>"
+
+
+def solve(
+    sweep: Sweep,
+    tolerance: float = 1e-3,
+    resolution: int | None = None,
+    budget: float = 3.0,
+    progress: Progress | None = None,
+) -> Result:
+    """Strata of ``sweep`` in closed form where possible, meshed.
+
+    ``tolerance`` is the chordal error relative to the diagonal of x(Q)'s bounding box;
+    ``resolution`` fixes an N x N grid per stratum instead; ``budget`` bounds the
+    symbolic seconds per face of Q before falling back to numbers.
+    """
+    timings: dict[str, float] = {}
+    start = time.perf_counter()
+    analysis = analyze(
+        sweep, budget, progress=(lambda i, n: progress("singular", i, n)) if progress else None
+    )
+    timings["singular"] = time.perf_counter() - start
+    start = time.perf_counter()
+    absolute = tolerance * bounding_diagonal(sweep)
+    patches = []
+    for i, stratum in enumerate(analysis.strata):
+        if progress:
+            progress("mesh", i, len(analysis.strata))
+        patches.append(tessellate(stratum, absolute, resolution))
+    timings["mesh"] = time.perf_counter() - start
+    return Result(sweep, analysis.strata, tuple(patches), analysis.notes, timings, absolute)
+
+
+def bounding_diagonal(sweep: Sweep, samples: int = 20_000) -> float:
+    """Diagonal of the bounding box of x(Q), from random and corner samples of Q."""
+    corners = (
+        np.array(np.meshgrid(*[p.bounds for p in sweep.parameters]))
+        .reshape(len(sweep.parameters), -1)
+        .T
+    )
+    points = sweep.evaluate(np.concatenate([sweep.sample(samples), corners]))
+    points = points[np.isfinite(points).all(1)]
+    return float(np.linalg.norm(points.max(0) - points.min(0))) or 1.0

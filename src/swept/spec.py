@@ -1,0 +1,306 @@
+"""TOML spec -> :class:`~swept.model.Sweep` (the format of DESIGN.md).
+
+The TOML structure is validated by pydantic models (unknown keys and wrong types are
+errors), expressions by :mod:`swept.expr` (never evaluated). Every problem is one
+:class:`~swept.errors.SpecError` line: ``file: key: problem``.
+"""
+
+from __future__ import annotations
+
+import math
+import warnings
+from pathlib import Path
+from typing import Annotated, Literal
+
+import numpy as np
+import sympy as sp
+import tomllib
+from pydantic import BaseModel, ConfigDict, Field, ValidationError
+
+from swept.errors import SpecError
+from swept.expr import BUILTIN_NAMES, FUNCTIONS, parse_expression
+from swept.model import (
+    DHJoint,
+    MatrixMotion,
+    Parameter,
+    ParametricEntity,
+    Rotation,
+    Screw,
+    Sweep,
+    Translation,
+)
+
+Scalar = float | int | str
+Triple = Annotated[list[Scalar], Field(min_length=3, max_length=3)]
+
+
+class _Raw(BaseModel):
+    model_config = ConfigDict(extra="forbid", strict=True)
+
+
+class RawParametric(_Raw):
+    type: Literal["parametric"]
+    point: Triple
+
+
+class RawRotation(_Raw):
+    type: Literal["rotation"]
+    axis: Triple
+    angle: Scalar
+    origin: Triple = [0, 0, 0]
+
+
+class RawTranslation(_Raw):
+    type: Literal["translation"]
+    offset: Triple
+
+
+class RawScrew(_Raw):
+    type: Literal["screw"]
+    axis: Triple
+    angle: Scalar
+    pitch: Scalar
+    origin: Triple = [0, 0, 0]
+
+
+class RawMatrix(_Raw):
+    type: Literal["matrix"]
+    rotation: Annotated[list[Triple], Field(min_length=3, max_length=3)]
+    translation: Triple = [0, 0, 0]
+
+
+class RawDHRow(_Raw):
+    theta: Scalar = 0
+    d: Scalar = 0
+    a: Scalar = 0
+    alpha: Scalar = 0
+
+
+class RawRobot(_Raw):
+    dh: Annotated[list[RawDHRow], Field(min_length=1)]
+    tool: Triple = [0, 0, 0]
+
+
+RawMotion = Annotated[
+    RawRotation | RawTranslation | RawScrew | RawMatrix, Field(discriminator="type")
+]
+
+
+class RawSpec(_Raw):
+    name: Annotated[str, Field(min_length=1, pattern=r"^[A-Za-z0-9_.\-]+$")]
+    description: str = ""
+    constants: dict[str, Scalar] = {}
+    parameters: dict[str, Annotated[list[Scalar], Field(min_length=2, max_length=2)]]
+    entity: Annotated[RawParametric, Field(discriminator="type")] | None = None
+    motions: list[RawMotion] = []
+    robot: RawRobot | None = None
+
+
+def read(source: str | Path) -> tuple[str, str]:
+    """(text, label): ``source`` is a path to a TOML file, or TOML text itself."""
+    if isinstance(source, Path) or (source.strip() and "\n" not in source and "=" not in source):
+        path = Path(source)
+        try:
+            return path.read_text(encoding="utf-8"), str(path)
+        except (OSError, UnicodeDecodeError) as exc:
+            raise SpecError(f"{path}: cannot read ({exc.strerror or exc})") from None
+    return source, "<spec>"
+
+
+def load(source: str | Path) -> Sweep:
+    """Parse a spec (path or TOML text) into a validated :class:`Sweep`."""
+    text, label = read(source)
+    if not text.strip():
+        raise SpecError(f"{label}: the spec is empty")
+    try:
+        data = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as exc:
+        raise SpecError(f"{label}: not valid TOML ({exc})") from None
+    try:
+        raw = RawSpec.model_validate(data)
+    except ValidationError as exc:
+        raise SpecError(f"{label}: {_validation_message(exc)}") from None
+    return _Builder(raw, label).build()
+
+
+_TAGS = {"parametric", "rotation", "translation", "screw", "matrix"}
+_SCALARS = {"float", "int", "str"}
+
+
+def _validation_message(exc: ValidationError) -> str:
+    """``key.path[i]: problem`` from pydantic's first error, without its union bookkeeping."""
+    error = exc.errors()[0]
+    key, scalar = "", False
+    for part in error["loc"]:
+        if isinstance(part, int):
+            key += f"[{part}]"
+        elif part in _SCALARS:
+            scalar = True
+        elif part not in _TAGS and "[" not in part:
+            key += f".{part}" if key else part
+    problem = error["msg"]
+    if scalar:
+        problem = f"expected a number or an expression string, got {error['input']!r}"
+    return f"{key or '(top level)'}: {problem}"
+
+
+class _Builder:
+    """Turns a validated :class:`RawSpec` into model objects, checking the semantics."""
+
+    def __init__(self, raw: RawSpec, label: str):
+        self.raw = raw
+        self.label = label
+        self.names: dict[str, sp.Expr] = {}
+        self.parameters_: list[Parameter] = []
+
+    def fail(self, key: str, problem: str) -> SpecError:
+        return SpecError(f"{self.label}: {key}: {problem}")
+
+    def expr(self, value: Scalar, key: str) -> sp.Expr:
+        return parse_expression(value, self.names, f"{self.label}: {key}")
+
+    def triple(self, values: list[Scalar], key: str) -> tuple[sp.Expr, sp.Expr, sp.Expr]:
+        return tuple(self.expr(v, f"{key}[{i}]") for i, v in enumerate(values))  # type: ignore[return-value]
+
+    def claim(self, name: str, key: str) -> None:
+        if not name.isidentifier():
+            raise self.fail(key, f"{name!r} is not a valid name")
+        if name in self.names:
+            raise self.fail(key, f"duplicate name {name!r}")
+        if name in BUILTIN_NAMES or name in FUNCTIONS:
+            raise self.fail(key, f"{name!r} is a built-in name")
+
+    def constant(self, value: Scalar, key: str) -> sp.Expr:
+        result = self.expr(value, key)
+        if result.free_symbols:
+            raise self.fail(key, "must not depend on a parameter")
+        try:
+            number = float(result)
+        except TypeError:
+            raise self.fail(key, f"{value!r} is not a real number") from None
+        if not math.isfinite(number):
+            raise self.fail(key, f"{value!r} is not finite")
+        return result
+
+    def build(self) -> Sweep:
+        raw = self.raw
+        constants = {}
+        for name, value in raw.constants.items():
+            key = f"constants.{name}"
+            self.claim(name, key)
+            constants[name] = self.names[name] = self.constant(value, key)
+        parameters = self.parameters_ = self.parameters()
+        if (raw.entity is None) == (raw.robot is None):
+            raise self.fail("entity", "give exactly one of [entity] or [robot]")
+        if raw.entity is not None:
+            entity = ParametricEntity(self.triple(raw.entity.point, "entity.point"))
+            motions = [self.motion(m, f"motions[{i}]") for i, m in enumerate(raw.motions)]
+        else:
+            entity, motions = self.robot(raw.robot)
+            motions += [self.motion(m, f"motions[{i}]") for i, m in enumerate(raw.motions)]
+        sweep = Sweep(
+            name=raw.name,
+            parameters=tuple(parameters),
+            entity=entity,
+            motions=tuple(motions),
+            description=raw.description,
+            constants=constants,
+            source=self.label,
+        )
+        used = sweep.point.free_symbols
+        for p in parameters:
+            if p.symbol not in used:
+                raise self.fail(f"parameters.{p.name}", "does not appear in the sweep map")
+        return sweep
+
+    def parameters(self) -> list[Parameter]:
+        parameters = []
+        for name, (lo_text, hi_text) in self.raw.parameters.items():
+            key = f"parameters.{name}"
+            self.claim(name, key)
+            lo, hi = self.constant(lo_text, key), self.constant(hi_text, key)
+            if float(lo) > float(hi):
+                raise self.fail(key, f"lower bound {lo} is above upper bound {hi}")
+            if float(lo) == float(hi):
+                warnings.warn(
+                    f"{self.label}: {key}: equal bounds; {name} is the constant {lo}",
+                    stacklevel=2,
+                )
+                self.names[name] = lo
+                continue
+            parameter = Parameter(name, lo, hi)
+            self.names[name] = parameter.symbol
+            parameters.append(parameter)
+        if len(parameters) < 3:
+            raise self.fail(
+                "parameters",
+                f"{len(parameters)} free parameter(s); a swept solid needs at least 3 "
+                "(fewer give a curve or a surface)",
+            )
+        return parameters
+
+    def motion(self, raw, key: str):
+        if isinstance(raw, RawRotation):
+            return Rotation(
+                self.axis(raw.axis, f"{key}.axis"),
+                self.expr(raw.angle, f"{key}.angle"),
+                self.triple(raw.origin, f"{key}.origin"),
+            )
+        if isinstance(raw, RawTranslation):
+            return Translation(self.triple(raw.offset, f"{key}.offset"))
+        if isinstance(raw, RawScrew):
+            return Screw(
+                self.axis(raw.axis, f"{key}.axis"),
+                self.expr(raw.angle, f"{key}.angle"),
+                self.expr(raw.pitch, f"{key}.pitch"),
+                self.triple(raw.origin, f"{key}.origin"),
+            )
+        rows = tuple(self.triple(row, f"{key}.rotation[{i}]") for i, row in enumerate(raw.rotation))
+        motion = MatrixMotion(rows, self.triple(raw.translation, f"{key}.translation"))
+        self.check_rotation(motion, f"{key}.rotation")
+        return motion
+
+    def axis(self, values: list[Scalar], key: str):
+        axis = self.triple(values, key)
+        for c in axis:
+            if c.free_symbols:
+                raise self.fail(key, "an axis must be constant")
+        if all(float(c) == 0 for c in axis):
+            raise self.fail(key, "the zero vector is not an axis")
+        return axis
+
+    def check_rotation(self, motion: MatrixMotion, key: str) -> None:
+        """R must be orthogonal with det +1; checked numerically at sample parameters."""
+        rotation = sp.Matrix(motion.rotation)
+        symbols = sorted(rotation.free_symbols, key=str)
+        fn = sp.lambdify(symbols, rotation, modules="numpy")
+        bounds = {p.symbol: p.bounds for p in self.parameters_}
+        rng = np.random.default_rng(0)
+        for _ in range(8):
+            values = [rng.uniform(*bounds[s]) for s in symbols]
+            r = np.array(fn(*values), dtype=float)
+            error = np.abs(r.T @ r - np.eye(3)).max()
+            if error > 1e-9 or np.linalg.det(r) < 0:
+                raise self.fail(
+                    key,
+                    f"not a rotation (|R^T R - I| = {error:.2g}, det = {np.linalg.det(r):.3g}) "
+                    f"at {dict(zip(map(str, symbols), np.round(values, 4)))}",
+                )
+
+    def robot(self, raw: RawRobot):
+        joints = []
+        symbols = {p.symbol for p in self.parameters_}
+        for i, row in enumerate(raw.dh):
+            key = f"robot.dh[{i}]"
+            joint = DHJoint(
+                *(self.expr(getattr(row, f), f"{key}.{f}") for f in ("theta", "d", "a", "alpha"))
+            )
+            variables = set().union(
+                *(e.free_symbols for e in (joint.theta, joint.d, joint.a, joint.alpha))
+            )
+            if len(variables & symbols) > 1:
+                names = ", ".join(sorted(map(str, variables)))
+                raise self.fail(key, f"a DH row takes one joint variable, got {names}")
+            joints.append(joint)
+        tool = ParametricEntity(self.triple(raw.tool, "robot.tool"))
+        return tool, joints[::-1]
