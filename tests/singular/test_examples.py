@@ -109,7 +109,7 @@ def test_samples_of_the_solid_lie_in_the_strata_bounding_box(solve_example, name
     vertices = np.concatenate([p.vertices for p in r.patches])
     lo, hi = vertices.min(0), vertices.max(0)
     points = r.sweep.evaluate(r.sweep.sample(20_000, seed=3))
-    slack = 1e-9 * np.linalg.norm(hi - lo)
+    slack = r.tolerance  # the mesh's chords may cut inside the exact surface by this much
     assert (points >= lo - slack).all() and (points <= hi + slack).all()
 
 
