@@ -1,0 +1,124 @@
+"""The interactive view and the picture: content, colours, budgets, offline HTML."""
+
+from __future__ import annotations
+
+import re
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+import trimesh
+from PIL import Image
+
+from swept.output.colours import DIMMED_OPACITY, KIND_COLOURS, hex_to_rgb
+from swept.output.picture import write_view_png
+from swept.output.scene import face_budgets
+from swept.output.viewer import VIEW_MAX_TRIANGLES, view_figure, write_view_html
+
+
+def test_one_trace_per_stratum_in_its_kind_colour(strata, patches) -> None:
+    figure = view_figure(strata, patches, "demo")
+    assert [t.name for t in figure.data] == ["S1 (face)", "S2 (interior)", "S3 (mixed)"]
+    assert [t.color for t in figure.data] == list(KIND_COLOURS.values())
+    assert len(set(KIND_COLOURS.values())) == 3
+    for trace, patch in zip(figure.data, patches, strict=True):
+        assert trace.type == "mesh3d" and trace.showlegend and trace.opacity == 1.0
+        assert len(trace.i) == len(patch.faces) and len(trace.x) == len(patch.vertices)
+    assert figure.layout.scene.aspectmode == "data"
+    assert figure.layout.legend.groupclick == "toggleitem"
+
+
+def test_hover_shows_id_kind_and_condition(strata, patches) -> None:
+    hover = view_figure(strata, patches, "demo").data[1].hovertext
+    assert hover.startswith("<b>S2</b> · interior")
+    assert "det(J) = 0 &lt; x &amp; y &gt; 0" in hover  # escaped: plotly reads it as HTML
+
+
+def test_patches_follow_strata_order_and_empty_ones_are_skipped(strata, patches) -> None:
+    empty = type(patches[0])("S2", np.zeros((0, 3)), np.zeros((0, 3), int), np.zeros((0, 3)))
+    figure = view_figure(strata, [patches[2], empty, patches[0]], "demo")
+    assert [t.name for t in figure.data] == ["S1 (face)", "S3 (mixed)"]
+
+
+def test_patch_of_unknown_stratum_is_an_error(strata, patches) -> None:
+    with pytest.raises(ValueError, match="unknown strata: S1"):
+        view_figure(strata[1:], patches, "demo")
+
+
+def test_internal_strata_are_dimmed_and_solid_is_optional(strata, patches) -> None:
+    solid = trimesh.creation.icosphere(subdivisions=2)
+    figure = view_figure(strata, patches, "demo", on_boundary={"S2": "none"}, solid=solid)
+    assert [t.opacity for t in figure.data[:3]] == [1.0, DIMMED_OPACITY, 1.0]
+    assert figure.data[1].name == "S2 (interior, internal)"
+    assert "on boundary: none" in figure.data[1].hovertext
+    assert figure.data[3].name == "solid" and figure.data[3].visible == "legendonly"
+    assert len(figure.data[3].i) == len(solid.faces)
+
+
+def test_big_patches_are_decimated_for_the_view_only(strata, fine_patches) -> None:
+    before = fine_patches[0].faces.copy()
+    figure = view_figure(strata, fine_patches, "fine")
+    assert sum(len(t.i) for t in figure.data) <= VIEW_MAX_TRIANGLES
+    assert len(figure.data[0].i) > VIEW_MAX_TRIANGLES / 2
+    assert [len(t.i) for t in figure.data[1:]] == [len(p.faces) for p in fine_patches[1:]]
+    np.testing.assert_array_equal(fine_patches[0].faces, before)
+
+
+def test_html_is_self_contained(tmp_path: Path, strata, fine_patches) -> None:
+    path = write_view_html(tmp_path / "view.html", strata, fine_patches, "demo <1>")
+    text = path.read_text(encoding="utf-8")
+    assert "<html>" in text[:100] and text.rstrip().endswith("</html>")
+    assert re.search(r"<script[^>]*\bsrc=", text) is None  # plotly.js is inline, not fetched
+    assert len(text) > 3e6  # ... and that is where its few megabytes went
+    assert "Plotly.newPlot" in text and "demo &lt;1&gt;" in text
+    assert path.stat().st_size < 20e6
+    assert [p.name for p in tmp_path.iterdir()] == ["view.html"]
+
+
+def colour_share(image: np.ndarray, colour: str) -> float:
+    """The share of pixels of ``colour``'s hue under any shading."""
+    rgb = image[..., :3].reshape(-1, 3).astype(float)
+    base = hex_to_rgb(colour) * 255
+    cosine = rgb @ base / (np.linalg.norm(rgb, axis=1) * np.linalg.norm(base) + 1e-9)
+    return float(((cosine > 0.995) & (rgb.max(axis=1) - rgb.min(axis=1) > 30)).mean())
+
+
+def test_picture_size_colours_and_speed(tmp_path: Path, strata, fine_patches) -> None:
+    start = time.perf_counter()
+    path = write_view_png(tmp_path / "view.png", strata, fine_patches, "fine")
+    assert time.perf_counter() - start < 10
+    image = np.asarray(Image.open(path))
+    assert image.shape[:2] == (900, 1200)
+    for kind, colour in KIND_COLOURS.items():
+        assert colour_share(image, colour) > 0.01, f"no {kind} surface in the picture"
+
+
+def test_picture_without_strata(tmp_path: Path) -> None:
+    image = np.asarray(Image.open(write_view_png(tmp_path / "view.png", [], [], "nothing")))
+    assert image.shape[:2] == (900, 1200)
+
+
+def test_budgets_spare_small_patches() -> None:
+    assert face_budgets([10, 1000, 50], 10_000) == [10, 1000, 50]
+    assert face_budgets([10, 1000, 50, 400], 500) == [10, 220, 50, 220]
+    assert sum(face_budgets([7, 3000, 3000], 1000)) <= 1000
+
+
+def test_non_finite_corners_are_left_out_of_the_views(tmp_path: Path, strata, patches) -> None:
+    vertices = patches[1].vertices.copy()
+    vertices[0] = np.nan
+    broken = type(patches[1])("S2", vertices, patches[1].faces, patches[1].parameters)
+    trace = view_figure(strata, [patches[0], broken], "nan").data[1]
+    kept = ~np.isin(patches[1].faces, [0]).any(axis=1)
+    assert len(trace.i) == kept.sum() and len(trace.x) == len(vertices) - 1
+    assert np.isfinite(trace.x).all()
+    write_view_png(tmp_path / "view.png", strata, [patches[0], broken], "nan")
+
+
+def test_picture_draws_internal_strata_faint(tmp_path: Path, strata, patches) -> None:
+    def mixed_share(on_boundary: dict[str, str] | None) -> float:
+        path = write_view_png(tmp_path / "view.png", strata, patches, "t", on_boundary=on_boundary)
+        return colour_share(np.asarray(Image.open(path)), KIND_COLOURS["mixed"])
+
+    assert mixed_share({"S3": "none"}) < 0.2 * mixed_share(None)
