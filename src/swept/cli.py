@@ -139,6 +139,41 @@ def demo(out_dir: OutOption = None, formats: FormatOption = "stl") -> None:
     run_sweep(examples.DEFAULT, out_dir, formats, None, 1e-3, 3.0, True)
 
 
+@app.command()
+def motion(
+    spec: Annotated[
+        str | None, typer.Argument(help="Spec file (TOML) or built-in example name.")
+    ] = None,
+    keyframes: Annotated[
+        Path | None, typer.Option("--keyframes", help="CSV of times, positions, rotations.")
+    ] = None,
+    markers: Annotated[
+        Path | None, typer.Option("--markers", help="CSV of tracked marker positions.")
+    ] = None,
+    out_dir: OutOption = None,
+) -> None:
+    """Sweep-differential-equation analysis: kind, screw axis, pitch, type 1/2."""
+    from swept.sde.command import run_motion_command
+
+    source = resolve_spec(spec) if spec is not None else None
+    if source is not None:
+        name = load_spec(spec).name
+    else:
+        name = Path(keyframes or markers or "motion").stem
+    for path, flag in ((keyframes, "--keyframes"), (markers, "--markers")):
+        if path is not None and not path.is_file():
+            raise BadArguments(f"{flag}: {path}: no such file")
+    target = out_dir or Path("swept-out") / name
+    summary, paths = run_motion_command(
+        str(source) if source else None,
+        str(keyframes) if keyframes else None,
+        str(markers) if markers else None,
+        target,
+    )
+    out.print(summary, highlight=False)
+    out.print(f"wrote {', '.join(p.name for p in paths)} to {target}", highlight=False)
+
+
 @app.command("examples")
 def list_examples() -> None:
     """List the built-in examples (`swept run NAME` runs one)."""

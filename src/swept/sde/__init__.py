@@ -1,0 +1,81 @@
+"""The sweep differential equation (Blackmore and Leu; MATH.md part B).
+
+Motions of time sigma_t(x) = xi(t) + A(t) x (from a spec, callables, keyframes or markers),
+their sweep vector field X_sigma = xi' + B (x - xi), the autonomy test of Theorem 3.2, the
+screw normal form, trajectories by solve_ivp (with the isometric frame path), type 1 / type 2
+(Theorems 4.2, 4.3) and the inverse problem. ``analyze_motion(sweep)`` does it all for a spec.
+"""
+
+from swept.sde.analysis import MotionAnalysis, MotionEntry, analyze_motion, analyze_time_motion
+from swept.sde.autonomy import Autonomy, autonomy_of
+from swept.sde.command import run_motion_command
+from swept.sde.field import SweepField, sweep_field
+from swept.sde.flow import Trajectories, integrate_frame, integrate_points, trajectories
+from swept.sde.inverse import (
+    ConvergenceStudy,
+    MarkerFit,
+    convergence_study,
+    fit_markers,
+    load_markers,
+    markers_of,
+)
+from swept.sde.keyframes import QUATERNION_ORDER, keyframe_motion, load_keyframes
+from swept.sde.motion import (
+    T,
+    TimeMotion,
+    callable_motion,
+    composed_motion,
+    rebased,
+    spec_motions,
+    symbolic_motion,
+)
+from swept.sde.normal_form import (
+    ScrewForm,
+    TimeChange,
+    instantaneous_screws,
+    planar_time_change,
+    screw_form,
+)
+from swept.sde.sweep_type import Arc, PlanarRegion, SweepType, region_of_entity, sweep_type
+
+__all__ = [
+    "QUATERNION_ORDER",
+    "Arc",
+    "Autonomy",
+    "ConvergenceStudy",
+    "MarkerFit",
+    "MotionAnalysis",
+    "MotionEntry",
+    "PlanarRegion",
+    "ScrewForm",
+    "SweepField",
+    "SweepType",
+    "T",
+    "TimeChange",
+    "TimeMotion",
+    "Trajectories",
+    "analyze_motion",
+    "analyze_time_motion",
+    "autonomy_of",
+    "callable_motion",
+    "composed_motion",
+    "convergence_study",
+    "fit_markers",
+    "instantaneous_screws",
+    "integrate_frame",
+    "integrate_points",
+    "keyframe_motion",
+    "load_keyframes",
+    "load_markers",
+    "markers_of",
+    "planar_time_change",
+    "rebased",
+    "region_of_entity",
+    "run_motion_command",
+    "screw_form",
+    "spec_motions",
+    "sweep_field",
+    "sweep_type",
+    "symbolic_motion",
+    "trajectories",
+]

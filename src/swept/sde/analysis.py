@@ -1,0 +1,133 @@
+"""The motion analysis of a sweep: per motion, the SVF, autonomy, normal form and type.
+
+For a spec, each motion that has a parameter becomes a motion of time (its parameters mapped
+affinely onto [0, 1]); where one parameter drives all motions, their composition is analysed
+too. The entry that is the whole sweep of the entity (the only motion, or the composition)
+also gets the type 1 / type 2 decision when the entity is a convex planar region.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from functools import cached_property
+
+import numpy as np
+
+from swept.model import Sweep
+from swept.model.sweep import vectorise
+from swept.sde.autonomy import Autonomy, autonomy_of
+from swept.sde.field import SweepField, sweep_field
+from swept.sde.motion import TimeMotion, composed_motion, spec_motions
+from swept.sde.normal_form import (
+    ScrewForm,
+    TimeChange,
+    instantaneous_screws,
+    planar_time_change,
+    screw_form,
+)
+from swept.sde.sweep_type import Arc, PlanarRegion, SweepType, region_of_entity, sweep_type
+
+INSTANT_TIMES = np.linspace(0.0, 1.0, 11)
+
+
+@dataclass(frozen=True, eq=False)
+class MotionEntry:
+    """Everything the SDE says about one motion of time."""
+
+    motion: TimeMotion
+    field: SweepField
+    autonomy: Autonomy
+    screw: ScrewForm | None
+    instantaneous: tuple[tuple[float, ScrewForm], ...]
+    time_change: TimeChange | None
+    sweep_type: SweepType | None
+
+    @property
+    def kind(self) -> str:
+        return "general" if self.screw is None else self.screw.kind
+
+    def __str__(self) -> str:
+        lines = [f"{self.motion.label}", f"  {self.autonomy}"]
+        if self.screw is not None:
+            lines.append(f"  {self.screw}")
+        else:
+            lines.append("  general motion; instantaneous screw axes:")
+            lines += [f"    t = {t:.2f}: {s}" for t, s in self.instantaneous[::5]]
+        if self.time_change is not None:
+            lines.append(f"  change of time: {self.time_change}")
+        if self.sweep_type is not None:
+            lines.append(f"  {self.sweep_type}")
+        lines += [f"  note: {n}" for n in self.motion.notes]
+        return "\n".join(lines)
+
+
+def analyze_time_motion(
+    motion: TimeMotion, region: Arc | PlanarRegion | None = None, tol: float | None = None
+) -> MotionEntry:
+    """Field, autonomy (Thm 3.2), normal form or instantaneous screws, change of time, type."""
+    svf = sweep_field(motion)
+    autonomy = autonomy_of(svf, tol)
+    tol = motion.tolerance if tol is None else tol
+    screw = screw_form(autonomy.B, autonomy.b, tol) if autonomy.autonomous else None
+    instantaneous = () if screw else instantaneous_screws(svf, INSTANT_TIMES, tol)
+    change = planar_time_change(svf, tol) if motion.dim == 2 else None
+    kind = sweep_type(svf, region, screw) if region is not None else None
+    return MotionEntry(motion, svf, autonomy, screw, instantaneous, change, kind)
+
+
+@dataclass(frozen=True, eq=False)
+class MotionAnalysis:
+    """The analysis of a sweep's motions; ``report`` is the dict of report.json."""
+
+    name: str
+    entries: tuple[MotionEntry, ...]
+    composed: MotionEntry | None = None
+    points: np.ndarray | None = field(default=None, repr=False)
+    extra: dict = field(default_factory=dict)
+
+    @property
+    def whole(self) -> MotionEntry | None:
+        """The entry that moves the entity as the sweep does, if there is one."""
+        if self.composed is not None:
+            return self.composed
+        return self.entries[0] if len(self.entries) == 1 else None
+
+    @cached_property
+    def report(self) -> dict:
+        from swept.sde.report import analysis_report
+
+        return analysis_report(self)
+
+    def __str__(self) -> str:
+        parts = [f"motion analysis of {self.name}"] + [str(e) for e in self.entries]
+        if self.composed is not None:
+            parts.append(str(self.composed))
+        return "\n".join(parts)
+
+
+def entity_points(sweep: Sweep, per_axis: int = 7) -> np.ndarray:
+    """A grid of the entity's points over its parameter box (for pictures)."""
+    params = [p for p in sweep.parameters if p.symbol in sweep.entity.position.free_symbols]
+    if not params:
+        return np.array([[float(c) for c in sweep.entity.point]])
+    axes = [np.linspace(*p.bounds, per_axis) for p in params]
+    grid = np.stack(np.meshgrid(*axes, indexing="ij"), -1).reshape(-1, len(params))
+    return vectorise(list(sweep.entity.point), tuple(p.symbol for p in params))(grid)
+
+
+def analyze_motion(source: Sweep | TimeMotion, tol: float | None = None) -> MotionAnalysis:
+    """Analyse a spec's sweep (each motion, and the composition) or one motion of time."""
+    if isinstance(source, TimeMotion):
+        return MotionAnalysis(source.label, (analyze_time_motion(source, tol=tol),))
+    motions = spec_motions(source)
+    composed = composed_motion(source)
+    whole = composed if composed is not None else (motions[0] if len(motions) == 1 else None)
+    region = region_of_entity(source) if whole is not None else None
+    if region is not None:
+        region = region.moved(*whole.start) if whole.start is not None else region
+    entries = tuple(analyze_time_motion(m, region if m is whole else None, tol) for m in motions)
+    entry = analyze_time_motion(composed, region, tol) if composed is not None else None
+    points = entity_points(source)
+    if whole is not None:
+        points = whole.placed(points)
+    return MotionAnalysis(source.name, entries, entry, points)

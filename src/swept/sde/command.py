@@ -1,0 +1,56 @@
+"""``swept motion SPEC | --keyframes FILE | --markers FILE [--out DIR]`` as a plain function."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+from swept.errors import SpecError
+from swept.output.atomic import write_bytes_atomic, write_text_atomic
+from swept.sde.analysis import MotionAnalysis, analyze_motion
+from swept.sde.inverse import load_markers
+from swept.sde.keyframes import QUATERNION_ORDER, load_keyframes
+from swept.sde.plot import motion_png
+from swept.spec import load
+
+
+def motion_analysis(spec: str | None, keyframes: str | None, markers: str | None) -> MotionAnalysis:
+    """The analysis of exactly one of: a spec, a keyframe CSV, a marker CSV."""
+    given = [x for x in (spec, keyframes, markers) if x is not None]
+    if len(given) != 1:
+        raise SpecError("swept motion: give exactly one of SPEC, --keyframes FILE, --markers FILE")
+    if spec is not None:
+        return analyze_motion(load(spec))
+    if keyframes is not None:
+        analysis = analyze_motion(load_keyframes(keyframes))
+        extra = {"source": {"keyframes": str(keyframes), "quaternion_order": QUATERNION_ORDER}}
+    else:
+        fit = load_markers(markers)
+        analysis = analyze_motion(fit.motion)
+        extra = {
+            "source": {"markers": str(markers)},
+            "inverse": {
+                "samples": fit.samples,
+                "arm_lengths": fit.lengths.tolist(),
+                "angle_deg": fit.angle_deg,
+                "procrustes_residual_rms": fit.residual_rms,
+            },
+        }
+    return MotionAnalysis(
+        Path(given[0]).stem, analysis.entries, analysis.composed, analysis.points, extra
+    )
+
+
+def run_motion_command(
+    spec: str | None, keyframes: str | None, markers: str | None, out: Path
+) -> tuple[str, list[Path]]:
+    """Analyse, write out/report.json and out/motion.png atomically; (summary, paths)."""
+    analysis = motion_analysis(spec, keyframes, markers)
+    entry = analysis.whole or analysis.entries[0]
+    out = Path(out)
+    report = write_text_atomic(out / "report.json", json.dumps(analysis.report, indent=2) + "\n")
+    title = f"{analysis.name}: {entry.kind}"
+    if entry.sweep_type is not None:
+        title += f", type {entry.sweep_type.type}"
+    picture = write_bytes_atomic(out / "motion.png", motion_png(entry, analysis.points, title))
+    return str(analysis), [report, picture]
