@@ -10,7 +10,7 @@ from swept import examples
 
 @functools.cache
 def solved(name: str) -> swept.Result:
-    return swept.solve(swept.load(examples.path(name)))
+    return swept.solve(swept.load(examples.path(name)), solid=False)
 
 
 @pytest.fixture(scope="session")

@@ -11,7 +11,9 @@ from pathlib import Path
 import numpy as np
 import trimesh
 
+from swept.mesh.classify import boundary_shares, on_boundary
 from swept.mesh.patch import Patch
+from swept.mesh.solid import Solid, Unbuilt, assemble
 from swept.mesh.tessellate import tessellate
 from swept.model import Sweep
 from swept.singular.analysis import analyze
@@ -22,7 +24,10 @@ Progress = Callable[[str, int, int], None]
 
 @dataclass(frozen=True, eq=False)
 class Result:
-    """What ``solve`` found: strata, one patch each, notes and stage timings."""
+    """What ``solve`` found: strata, one patch each, the solid, notes and stage timings.
+
+    ``shares`` gives, per stratum id, the share of it on the solid's boundary.
+    """
 
     sweep: Sweep
     strata: tuple[Stratum, ...]
@@ -30,13 +35,26 @@ class Result:
     notes: tuple[str, ...]
     timings: dict[str, float]
     tolerance: float
+    solid: Solid | None = None
+    shares: dict[str, float] | None = None
 
     @cached_property
     def mesh(self) -> trimesh.Trimesh:
-        """All candidate strata together (the boundary is a subset of them)."""
+        """The solid's watertight boundary; all candidate strata together without a solid."""
+        if self.solid is not None:
+            return self.solid.mesh
         from swept.output.export import concatenate_patches
 
         return concatenate_patches(self.patches)
+
+    @cached_property
+    def on_boundary(self) -> dict[str, str] | None:
+        """stratum id -> "all" | "part" | "none" (internal)."""
+        return on_boundary(self.shares) if self.shares is not None else None
+
+    @property
+    def volume(self) -> float | None:
+        return self.solid.volume if self.solid is not None else None
 
     @cached_property
     def report(self) -> dict:
@@ -49,7 +67,8 @@ class Result:
             "parameters": {p.name: list(p.bounds) for p in self.sweep.parameters},
             "map": [str(c) for c in self.sweep.point],
             "tolerance": self.tolerance,
-            "strata": stratum_entries(self.strata, self.patches),
+            "strata": stratum_entries(self.strata, self.patches, self.on_boundary),
+            **({"boundary": self.solid.describe()} if self.solid is not None else {}),
             "notes": list(self.notes),
             "timings": dict(self.timings),
         }
@@ -61,7 +80,16 @@ class Result:
         from swept.output import save
 
         target = Path(directory) if directory else Path("swept-out") / self.sweep.name
-        return save(target, self.report, self.strata, self.patches, formats, view)
+        return save(
+            target,
+            self.report,
+            self.strata,
+            self.patches,
+            formats,
+            view,
+            on_boundary=self.on_boundary,
+            solid=self.solid.mesh if self.solid is not None else None,
+        )
 
     def __str__(self) -> str:
         from swept.output.report import format_summary
@@ -82,12 +110,17 @@ def solve(
     resolution: int | None = None,
     budget: float = 3.0,
     progress: Progress | None = None,
+    solid: bool = True,
+    refinement: float = 1.0,
 ) -> Result:
-    """Strata of ``sweep`` in closed form where possible, meshed.
+    """Strata of ``sweep`` in closed form where possible, meshed, and the solid they bound.
 
     ``tolerance`` is the chordal error relative to the diagonal of x(Q)'s bounding box;
     ``resolution`` fixes an N x N grid per stratum instead; ``budget`` bounds the
-    symbolic seconds per face of Q before falling back to numbers.
+    symbolic seconds per face of Q before falling back to numbers. With ``solid``, the
+    strata are trimmed to the watertight boundary, its parameter grids ``refinement``
+    times finer than the strata's (the mesh's volume error falls as its square; the
+    reported volume is extrapolated from two grids).
     """
     timings: dict[str, float] = {}
     start = time.perf_counter()
@@ -103,7 +136,22 @@ def solve(
             progress("mesh", i, len(analysis.strata))
         patches.append(tessellate(stratum, absolute, resolution))
     timings["mesh"] = time.perf_counter() - start
-    return Result(sweep, analysis.strata, tuple(patches), analysis.notes, timings, absolute)
+    patches = tuple(patches)
+    if not solid:
+        return Result(sweep, analysis.strata, patches, analysis.notes, timings, absolute)
+    start = time.perf_counter()
+    if progress:
+        progress("solid", 0, 1)
+    try:
+        body = assemble(sweep, analysis.strata, patches, refinement)
+    except Unbuilt as exc:
+        timings["classify"] = time.perf_counter() - start
+        notes = analysis.notes + (f"{exc}; boundary.stl holds the candidate strata",)
+        return Result(sweep, analysis.strata, patches, notes, timings, absolute)
+    shares = boundary_shares(body, analysis.strata, patches, absolute)
+    timings["classify"] = time.perf_counter() - start
+    notes = analysis.notes + body.notes
+    return Result(sweep, analysis.strata, patches, notes, timings, absolute, body, shares)
 
 
 def bounding_diagonal(sweep: Sweep, samples: int = 20_000) -> float:

@@ -1,0 +1,280 @@
+"""The swept solid: the union of the images of the parameter regions, watertight.
+
+Each region of :mod:`swept.mesh.regions` is a box on which det x_q keeps its sign, so the
+image of the box's boundary grid is a closed surface around the image of the box, oriented
+outward once the triangles are flipped where det < 0. manifold3d unites them: what is
+inside another piece (internal strata) disappears, cavities no piece reaches stay as
+voids. Box faces that coincide in space (a revolution by 2 pi, the seam of a sphere's
+parametrisation) are put in different pieces by halving the box along such an axis, and
+coordinates that agree to rounding are snapped together first, so the union sees them
+as the same surface. Every grid vertex is an exact point x(q) of a stratum; vertices the
+union adds lie on the intersection of two triangulated strata.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, replace
+from functools import cached_property
+
+import manifold3d
+import numpy as np
+import trimesh
+from scipy.sparse import coo_matrix
+from scipy.sparse.csgraph import connected_components
+
+from swept.mesh.regions import (
+    Region,
+    box_surface,
+    counts_for,
+    parameter_spacing,
+    regions,
+)
+from swept.model import Sweep
+
+
+class Unbuilt(Exception):
+    """The solid cannot be built (yet) for this sweep; the message says why."""
+
+
+SNAP = 1e-10  # relative to the bounding-box diagonal
+FLAT = 1e-9  # |det| / (|x_a| |x_b| |x_c|) below this everywhere: a region of no volume
+
+
+@dataclass(frozen=True, eq=False)
+class Solid:
+    """The watertight boundary of x(Q): outer shells and void shells."""
+
+    mesh: trimesh.Trimesh
+    components: int
+    voids: int
+    volume: float | None = None  # extrapolated; the mesh's own when not given
+    area: float | None = None
+    volume_error: float | None = None  # estimate of the mesh volume's tessellation error
+    notes: tuple[str, ...] = ()
+
+    def __post_init__(self):
+        if self.volume is None:
+            object.__setattr__(self, "volume", self.mesh_volume)
+        if self.area is None:
+            object.__setattr__(self, "area", self.mesh_area)
+
+    @cached_property
+    def mesh_volume(self) -> float:
+        return float(self.mesh.volume) if len(self.mesh.faces) else 0.0
+
+    @cached_property
+    def mesh_area(self) -> float:
+        return float(self.mesh.area)
+
+    @property
+    def bbox(self) -> list[list[float]]:
+        if not len(self.mesh.vertices):
+            return [[0.0] * 3, [0.0] * 3]
+        return [list(map(float, self.mesh.bounds[0])), list(map(float, self.mesh.bounds[1]))]
+
+    @property
+    def watertight(self) -> bool:
+        return bool(len(self.mesh.faces) == 0 or self.mesh.is_watertight)
+
+    def describe(self) -> dict:
+        """report.json's ``boundary`` section (DESIGN.md)."""
+        return {
+            "volume": self.volume,
+            "area": self.area,
+            "bbox": self.bbox,
+            "watertight": self.watertight,
+            "components": self.components,
+            "voids": self.voids,
+            "mesh_volume": self.mesh_volume,
+            "mesh_area": self.mesh_area,
+            "mesh_volume_error": self.volume_error,
+            "triangles": len(self.mesh.faces),
+        }
+
+
+def assemble(sweep: Sweep, strata, patches, refinement: float = 1.0) -> Solid:
+    """The solid x(Q), its regions meshed ``refinement`` times finer than the strata.
+
+    The union is built twice, at the strata's spacing h and at 2h; its volume and area
+    err as c h^2 (tessellation of exact surfaces), so (4 V_h - V_2h) / 3 removes that
+    term (Richardson). ``volume``/``area`` are those; ``mesh_volume``/``mesh_area`` are
+    the watertight mesh's own.
+    """
+    cover = regions(sweep, strata)
+    spacing = parameter_spacing(sweep, strata, patches) / refinement
+    notes = [f"fold not cut along {u}; the solid there may be incomplete" for u in cover.uncut]
+    boxes = [
+        part
+        for region in _distinct(sweep, [r for r in cover.regions if not _is_flat(sweep, r)])
+        for part in _halves(sweep, region)
+    ]
+    if not boxes:
+        notes.append("the image has no interior (every region is flat): zero volume")
+        return Solid(trimesh.Trimesh(), 0, 0, notes=tuple(notes))
+    folded = [box for box in boxes if _folds(sweep, box)]
+    if folded:
+        raise Unbuilt(
+            f"{len(folded)} of {len(boxes)} parameter regions fold (det x_q changes sign "
+            "along a curved rank-deficiency set they are not cut along); no solid built"
+        )
+    fine = _without_membranes(_union(sweep, boxes, spacing))
+    coarse = _without_membranes(_union(sweep, boxes, 2 * spacing))
+    return replace(
+        fine,
+        volume=(4 * fine.mesh_volume - coarse.mesh_volume) / 3,
+        area=(4 * fine.mesh_area - coarse.mesh_area) / 3,
+        volume_error=abs(fine.mesh_volume - coarse.mesh_volume) / 3,
+        notes=tuple(notes),
+    )
+
+
+def _union(sweep: Sweep, boxes: list[Region], spacing: np.ndarray) -> trimesh.Trimesh:
+    """The union of the images of the boxes, each meshed at ``spacing`` and oriented out."""
+    pieces = []
+    for box in boxes:
+        q, triangles = box_surface(box, counts_for(box, spacing))
+        if _det_sign(sweep, box) < 0:
+            triangles = triangles[:, ::-1]
+        pieces.append((sweep.evaluate(q), triangles))
+    _snap([x for x, _ in pieces])
+    manifolds = [
+        manifold3d.Manifold(
+            manifold3d.Mesh64(
+                vert_properties=np.array(x, dtype=np.float64),
+                tri_verts=np.array(t, dtype=np.uint64),
+            )
+        )
+        for x, t in pieces
+    ]
+    out = manifold3d.Manifold.batch_boolean(manifolds, manifold3d.OpType.Add).to_mesh64()
+    return trimesh.Trimesh(
+        np.asarray(out.vert_properties)[:, :3], np.asarray(out.tri_verts), process=False
+    )
+
+
+def _without_membranes(mesh: trimesh.Trimesh) -> Solid:
+    """Drop shells of no volume (sheets the union left doubled) and count the rest.
+
+    A shell of positive volume is an outer boundary; of negative volume (oriented inward),
+    the boundary of a void.
+    """
+    if not len(mesh.faces):
+        return Solid(mesh, 0, 0)
+    shell = trimesh.graph.connected_component_labels(mesh.face_adjacency, len(mesh.faces))
+    a, b, c = (mesh.vertices[mesh.faces[:, i]] for i in range(3))
+    signed = np.einsum("ij,ij->i", a, np.cross(b, c)) / 6.0
+    volumes = np.bincount(shell, weights=signed)
+    extent = float(np.linalg.norm(mesh.extents))
+    kept_shells = np.abs(volumes) > 1e-9 * extent**3
+    keep = kept_shells[shell]
+    faces = mesh.faces[keep]
+    used = np.unique(faces)
+    remap = np.zeros(len(mesh.vertices), dtype=np.int64)
+    remap[used] = np.arange(len(used))
+    solid = trimesh.Trimesh(mesh.vertices[used], remap[faces], process=False)
+    outer = int((volumes[kept_shells] > 0).sum())
+    return Solid(solid, outer, int(kept_shells.sum()) - outer)
+
+
+def _probe(sweep: Sweep, region: Region, count: int = 64, seed: int = 0) -> np.ndarray:
+    """Random full parameter vectors inside the region's box."""
+    rng = np.random.default_rng(seed)
+    q = np.tile(np.array(region.base, dtype=float), (count, 1))
+    for axis, lo, hi in zip(region.axes, region.lower, region.upper):
+        q[:, axis] = rng.uniform(lo, hi, count)
+    return q
+
+
+def _is_flat(sweep: Sweep, region: Region) -> bool:
+    """det x_q ~ 0 all over the box (against the largest column cubed): no volume."""
+    jac = sweep.evaluate_jacobian(_probe(sweep, region))[..., list(region.axes)]
+    scale = np.linalg.norm(jac, axis=-2).max(axis=-1) ** 3
+    return bool((np.abs(np.linalg.det(jac)) <= FLAT * np.maximum(scale, 1e-300)).all())
+
+
+def _distinct(sweep: Sweep, regions: list[Region]) -> list[Region]:
+    """Regions less the ones whose image is another's (the same box reached twice, e.g. a
+    sphere's seam at phi = 0 and phi = 2 pi swept alike)."""
+    kept, images = [], []
+    for region in regions:
+        image = np.sort(sweep.evaluate(_box_points(region)), axis=0)
+        scale = max(np.abs(image).max(), 1.0)
+        if any(np.abs(image - other).max() <= 1e-9 * scale for other in images):
+            continue
+        kept.append(region)
+        images.append(image)
+    return kept
+
+
+def _box_points(region: Region, n: int = 5) -> np.ndarray:
+    """A small lattice of the box, in a fixed order of box-relative positions."""
+    t = np.linspace(0, 1, n)
+    grid = np.stack(np.meshgrid(t, t, t, indexing="ij"), -1).reshape(-1, 3)
+    q = np.tile(np.array(region.base, dtype=float), (len(grid), 1))
+    for k, axis in enumerate(region.axes):
+        q[:, axis] = region.lower[k] + grid[:, k] * (region.upper[k] - region.lower[k])
+    return q
+
+
+def _folds(sweep: Sweep, region: Region) -> bool:
+    """det x_q takes both signs inside the box (beyond rounding against its scale)."""
+    jac = sweep.evaluate_jacobian(_probe(sweep, region, 256, seed=2))[..., list(region.axes)]
+    det = np.linalg.det(jac)
+    scale = np.abs(det).max()
+    return bool(scale > 0 and det.min() < -1e-9 * scale and det.max() > 1e-9 * scale)
+
+
+def _det_sign(sweep: Sweep, region: Region) -> float:
+    jac = sweep.evaluate_jacobian(_probe(sweep, region))[..., list(region.axes)]
+    return float(np.sign(np.median(np.linalg.det(jac))))
+
+
+def _halves(sweep: Sweep, region: Region) -> list[Region]:
+    """Split the box in two along every axis whose two end faces map to the same points."""
+    parts = [region]
+    q = _probe(sweep, region, 16, seed=1)
+    for k, axis in enumerate(region.axes):
+        low, high = q.copy(), q.copy()
+        low[:, axis], high[:, axis] = region.lower[k], region.upper[k]
+        a, b = sweep.evaluate(low), sweep.evaluate(high)
+        scale = max(np.abs(a).max(), 1.0)
+        if np.abs(a - b).max() > 1e-9 * scale:
+            continue
+        split = []
+        for part in parts:
+            mid = (part.lower[k] + part.upper[k]) / 2
+            upper, lower = list(part.upper), list(part.lower)
+            upper[k], lower[k] = mid, mid
+            split += [replace(part, upper=tuple(upper)), replace(part, lower=tuple(lower))]
+        parts = split
+    return parts
+
+
+def _snap(points: list[np.ndarray]) -> None:
+    """Make coordinates that agree to rounding identical, across all pieces (in place).
+
+    Points are linked when they share a cell of a grid of step ``SNAP * extent``, or of the
+    same grid shifted by half a step (so near neighbours across a cell wall still meet);
+    each linked group takes the coordinates of its first point. O(n log n), however many
+    points coincide (a collapsed face has thousands at one place).
+    """
+    stacked = np.concatenate(points)
+    n = len(stacked)
+    step = SNAP * (np.linalg.norm(stacked.max(0) - stacked.min(0)) or 1.0)
+    rows, cols = [], []
+    for shift in (0.0, 0.5):
+        cells = np.floor(stacked / step + shift).astype(np.int64)
+        _, group = np.unique(cells, axis=0, return_inverse=True)
+        rows.append(np.arange(n))
+        cols.append(n + group.ravel() + (0 if shift == 0 else n))
+    rows, cols = np.concatenate(rows), np.concatenate(cols)
+    graph = coo_matrix((np.ones(len(rows)), (rows, cols)), shape=(3 * n, 3 * n))
+    _, labels = connected_components(graph, directed=False)
+    labels = labels[:n]
+    first = np.full(labels.max() + 1, n)
+    np.minimum.at(first, labels, np.arange(n))
+    snapped = stacked[first[labels]]
+    start = 0
+    for p in points:
+        p[:] = snapped[start : start + len(p)]
+        start += len(p)

@@ -1,0 +1,182 @@
+"""Ground truths: specs beside this file, each with its closed-form volume, area and bbox.
+
+``from cases import CASES`` (tests/ is on the test path): ``CASES[name].sweep()`` loads the
+spec, and the formulas below read their constants from that same spec, so the two cannot
+drift apart. Each formula states the range it holds on; a spec outside it fails at import.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from math import pi, sin, sqrt, tan
+from pathlib import Path
+
+import numpy as np
+
+from swept import Sweep, load
+
+DIRECTORY = Path(__file__).parent
+
+
+@dataclass(frozen=True)
+class Case:
+    """A spec and what the exact solid must come out as."""
+
+    name: str
+    volume: float
+    area: float
+    bbox: tuple[tuple[float, float, float], tuple[float, float, float]]
+    voids: int = 0
+    components: int = 1
+
+    @property
+    def spec(self) -> Path:
+        return DIRECTORY / f"{self.name}.toml"
+
+    def sweep(self) -> Sweep:
+        return load(self.spec)
+
+    @property
+    def box_volume(self) -> float:
+        lo, hi = np.array(self.bbox)
+        return float(np.prod(hi - lo))
+
+
+def constants(name: str) -> dict[str, float]:
+    return {k: float(v) for k, v in load(DIRECTORY / f"{name}.toml").constants.items()}
+
+
+def require(condition: bool, name: str, why: str) -> None:
+    if not condition:
+        raise ValueError(f"{name}.toml: the closed form needs {why}")
+
+
+def capsule(name: str = "capsule") -> Case:
+    """Ball of radius r translated L: a cylinder plus two half balls."""
+    c = constants(name)
+    r, length = c["r"], c["L"]
+    return Case(
+        name,
+        volume=pi * r**2 * length + 4 / 3 * pi * r**3,
+        area=2 * pi * r * length + 4 * pi * r**2,
+        bbox=((-r, -r, -r), (length + r, r, r)),
+    )
+
+
+def torus() -> Case:
+    """Disk of radius a at distance R revolved 2 pi (Pappus: V = 2 pi R * pi a^2)."""
+    c = constants("torus")
+    big, a = c["R"], c["a"]
+    require(a < big, "torus", "a < R")
+    return Case(
+        "torus",
+        volume=2 * pi**2 * big * a**2,
+        area=4 * pi**2 * big * a,
+        bbox=((-big - a, -big - a, -a), (big + a, big + a, a)),
+    )
+
+
+def ball_torus() -> Case:
+    """Ball of radius r revolved about an axis at distance R: the same torus as a disk's."""
+    c = constants("ball_torus")
+    big, r = c["R"], c["r"]
+    require(r < big, "ball_torus", "r < R")
+    return Case(
+        "ball_torus",
+        volume=2 * pi**2 * big * r**2,
+        area=4 * pi**2 * big * r,
+        bbox=((-big - r, -big - r, -r), (big + r, big + r, r)),
+    )
+
+
+def partial_revolution() -> Case:
+    """Disk revolved by phi: V = pi a^2 R phi (Pappus); area adds the two end disks."""
+    c = constants("partial_revolution")
+    big, a, phi = c["R"], c["a"], c["phi"]
+    require(a < big and 3 * pi / 2 <= phi <= 2 * pi, "partial_revolution", "a < R, phi >= 3pi/2")
+    return Case(
+        "partial_revolution",
+        volume=pi * a**2 * big * phi,
+        area=2 * pi * a * big * phi + 2 * pi * a**2,
+        bbox=((-big - a, -big - a, -a), (big + a, big + a, a)),
+    )
+
+
+def cube_edge() -> Case:
+    """Unit cube turned by phi about an edge. The section is the first square's half below
+    its diagonal, a sector of radius sqrt(2) and angle phi, and the last square's other
+    half: area 1 + phi, perimeter 4 + sqrt(2) phi, while the pieces do not overlap."""
+    phi = constants("cube_edge")["phi"]
+    require(pi / 4 <= phi <= pi / 2, "cube_edge", "pi/4 <= phi <= pi/2 (bbox; V, A to 3pi/2)")
+    return Case(
+        "cube_edge",
+        volume=1 + phi,
+        area=2 * (1 + phi) + 4 + sqrt(2) * phi,
+        bbox=((-sin(phi), 0, 0), (1, sqrt(2), 1)),
+    )
+
+
+def cube_face_axis() -> Case:
+    """Unit cube turned by phi about the axis through two face centres. Per quarter the
+    section is a corner's sector (angle phi, radius 1/sqrt(2)) and two triangles cut where
+    the first and last squares' edges cross (at half the angle): area 1 + phi - tan(phi/2),
+    perimeter 4 + 2 sqrt(2) phi - 4 tan(phi/2)."""
+    phi = constants("cube_face_axis")["phi"]
+    require(pi / 4 <= phi <= pi / 2, "cube_face_axis", "pi/4 <= phi <= pi/2")
+    section = 1 + phi - tan(phi / 2)
+    half = sqrt(2) / 2
+    return Case(
+        "cube_face_axis",
+        volume=section,
+        area=2 * section + 4 + 2 * sqrt(2) * phi - 4 * tan(phi / 2),
+        bbox=((-half, -half, 0), (half, half, 1)),
+    )
+
+
+def helix() -> Case:
+    """Ball of radius r along N turns of a helix (radius a, rise b per radian): a tube of
+    length l = 2 pi N sqrt(a^2 + b^2) plus two half balls, while the tube does not fold
+    (r a / (a^2 + b^2) < 1) and turns do not touch."""
+    c = constants("helix")
+    r, a, b, turns = c["r"], c["a"], c["b"], c["N"]
+    length = 2 * pi * turns * sqrt(a**2 + b**2)
+    require(r * a / (a**2 + b**2) < 1, "helix", "r a / (a^2 + b^2) < 1")
+    require(pi * b * a > r * sqrt(a**2 + b**2) and r < a and turns >= 1, "helix", "apart turns")
+    return Case(
+        "helix",
+        volume=pi * r**2 * length + 4 / 3 * pi * r**3,
+        area=2 * pi * r * length + 4 * pi * r**2,
+        bbox=((-a - r, -a - r, -r), (a + r, a + r, 2 * pi * turns * b + r)),
+    )
+
+
+def hollow_ball() -> Case:
+    """Shell r1 <= rho <= r2 translated d < 2 r1: the outer capsule less the one void, the
+    lens of the two end cavities, volume pi (4 r1 + d)(2 r1 - d)^2 / 12, whose surface is
+    two caps of height r1 - d/2."""
+    c = constants("hollow_ball")
+    r1, r2, d = c["r1"], c["r2"], c["d"]
+    require(0 < r1 < r2 and 0 < d < 2 * r1, "hollow_ball", "0 < r1 < r2 and 0 < d < 2 r1")
+    lens = pi * (4 * r1 + d) * (2 * r1 - d) ** 2 / 12
+    return Case(
+        "hollow_ball",
+        volume=pi * r2**2 * d + 4 / 3 * pi * r2**3 - lens,
+        area=2 * pi * r2 * d + 4 * pi * r2**2 + 4 * pi * r1 * (r1 - d / 2),
+        bbox=((-r2, -r2, -r2), (d + r2, r2, r2)),
+        voids=1,
+    )
+
+
+CASES: dict[str, Case] = {
+    case.name: case
+    for case in (
+        capsule(),
+        torus(),
+        ball_torus(),
+        partial_revolution(),
+        cube_edge(),
+        cube_face_axis(),
+        helix(),
+        hollow_ball(),
+    )
+}
