@@ -111,7 +111,7 @@ def solve(
     budget: float = 3.0,
     progress: Progress | None = None,
     solid: bool = True,
-    refinement: float = 1.0,
+    refinement: float = 1.5,
 ) -> Result:
     """Strata of ``sweep`` in closed form where possible, meshed, and the solid they bound.
 
@@ -143,7 +143,7 @@ def solve(
     if progress:
         progress("solid", 0, 1)
     try:
-        body = assemble(sweep, analysis.strata, patches, refinement)
+        body = assemble(sweep, analysis, patches, absolute, refinement)
     except Unbuilt as exc:
         timings["classify"] = time.perf_counter() - start
         notes = analysis.notes + (f"{exc}; boundary.stl holds the candidate strata",)

@@ -5,10 +5,9 @@ import pytest
 
 import swept
 from cases import CASES
+from swept import examples
 
-# The helix's boundary is a curved envelope (theta = atan(10 sin(phi)/3) + pi/2) that the
-# regions are not yet cut along; its volume is short (reported in the notes), see below.
-EXACT = sorted(set(CASES) - {"helix"})
+EXACT = sorted(CASES)
 
 
 @pytest.fixture(scope="module")
@@ -47,9 +46,14 @@ def test_volume_converges_as_h_squared():
     case = CASES["capsule"]
     result = swept.solve(case.sweep(), solid=False)
     from swept.mesh.solid import assemble
+    from swept.singular import analyze
 
+    analysis = analyze(result.sweep)
     errors = [
-        abs(assemble(result.sweep, result.strata, result.patches, r).mesh_volume - case.volume)
+        abs(
+            assemble(result.sweep, analysis, result.patches, result.tolerance, r).mesh_volume
+            - case.volume
+        )
         for r in (1, 2, 4)
     ]
     orders = np.log2(np.array(errors[:-1]) / np.array(errors[1:]))
@@ -79,8 +83,9 @@ def test_report_has_the_boundary_section(solved):
     assert {s["on_boundary"] for s in report["strata"]} <= {"all", "part", "none"}
 
 
-def test_helix_envelope_limitation_is_reported(solved):
-    result = solved("helix")
+def test_folds_not_cut_along_give_no_solid_and_say_so(solved):
+    """The 3R arm's elbow-over-base fold is only partly inside its box: not yet handled."""
+    result = swept.solve(swept.load(examples.path("arm-3r")))
     assert result.solid is None
     assert any("regions fold" in note for note in result.notes)
 

@@ -3,65 +3,96 @@
 The solid x(Q) is the union of the images of the 3-dimensional faces of Q (Q itself when
 N = 3): through a point of x(Q) the fibre of x is an (N - 3)-manifold that runs to the
 boundary of Q, and recursively to a 3-face. On a 3-face x is a local diffeomorphism away
-from det x_q = 0, so each 3-face is cut along its closed-form rank-deficiency planes
-(interior and mixed strata with one solved parameter at a constant value) into boxes on
-which det keeps one sign; the image of each box's boundary is then a closed, consistently
-oriented surface around the image of the box.
+from det x_q = 0, so each 3-face is cut along its folds (the rank analysis's solutions
+``p = value``) into regions on which det keeps one sign: boxes between constant values,
+and, where ``p = g(a, b)`` is a closed-form function of the face's other two parameters,
+slabs between consecutive graphs (clipped to the bounds of p). The image of each region's
+boundary is then a closed, consistently oriented surface around the image of the region.
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
+from functools import cached_property
 
 import numpy as np
+import sympy as sp
 
 from swept.model import Sweep
-from swept.singular.analysis import faces
-from swept.singular.stratum import Stratum
+from swept.singular.analysis import Fold, faces
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class Region:
-    """A box in three parameters (``axes``, indices into q) with the others at ``base``."""
+    """A box in three parameters (``axes``, indices into q) with the others at ``base``.
+
+    With ``graphs`` the region is a slab along ``axes[slab_axis]``: at each value of the
+    other two it spans from the ``layer``-th to the next of the sorted values
+    lower, upper and clip(g, lower, upper) for each graph g.
+    """
 
     axes: tuple[int, int, int]
     lower: tuple[float, float, float]
     upper: tuple[float, float, float]
     base: tuple[float, ...]  # a full q; entries on ``axes`` are ignored
+    graphs: tuple[sp.Expr, ...] = ()
+    slab_axis: int = 2
+    layer: int = 0
+    symbols: tuple[sp.Symbol, ...] = field(default=(), repr=False)
+
+    @cached_property
+    def _graph_functions(self):
+        others = [self.symbols[self.axes[k]] for k in range(3) if k != self.slab_axis]
+        return [sp.lambdify(others, g, modules="numpy") for g in self.graphs]
+
+    def points(self, unit: np.ndarray) -> np.ndarray:
+        """Full q for points of the unit cube (one row per point) mapped onto the region."""
+        lo, hi = np.array(self.lower), np.array(self.upper)
+        local = lo + unit * (hi - lo)
+        if self.graphs:
+            k = self.slab_axis
+            rest = [local[:, j] for j in range(3) if j != k]
+            walls = [np.full(len(unit), lo[k]), np.full(len(unit), hi[k])]
+            with np.errstate(all="ignore"):
+                for fn in self._graph_functions:
+                    g = np.broadcast_to(np.asarray(fn(*rest), dtype=float), (len(unit),))
+                    walls.append(np.clip(np.nan_to_num(g, nan=hi[k]), lo[k], hi[k]))
+            walls = np.sort(np.stack(walls, -1), -1)
+            bottom, top = walls[:, self.layer], walls[:, self.layer + 1]
+            local[:, k] = bottom + unit[:, k] * (top - bottom)
+        q = np.tile(np.array(self.base, dtype=float), (len(unit), 1))
+        q[:, list(self.axes)] = local
+        return q
 
 
 @dataclass(frozen=True)
 class Cover:
-    """The regions of a sweep, and the folds that could not be cut along (curved ones)."""
+    """The regions of a sweep, and what could not be cut along."""
 
     regions: tuple[Region, ...]
     uncut: tuple[str, ...]
 
 
-def regions(sweep: Sweep, strata: tuple[Stratum, ...]) -> Cover:
-    """Boxes on 3-faces of Q, cut at constant rank-deficiency values."""
+def regions(sweep: Sweep, folds: tuple[Fold, ...], unfolded=()) -> Cover:
+    """Regions on the 3-faces of Q, cut along their folds."""
     symbols = sweep.symbols
     mid = (sweep.lower + sweep.upper) / 2
     out: list[Region] = []
-    uncut: list[str] = []
+    uncut = [f"no closed form for det = 0 on the face {face.fixed or 'Q'}" for face in unfolded]
     for face in faces(sweep.parameters, 3):
         axes = tuple(symbols.index(s) for s in face.free)
+        mine = [f for f in folds if f.face == face]
         cuts: list[set[float]] = [set(), set(), set()]
-        for stratum in strata:
-            if stratum.face != face.free or stratum.kind == "face":
-                continue
-            limits = {k: v for k, v in stratum.fixed.items() if k not in face.free}
-            if limits != face.fixed:
-                continue
-            solved = [s for s in stratum.solved if s in face.free]
-            for s in solved:
-                value = stratum.fixed[s]
-                if value.free_symbols or not stratum.closed_form and len(solved) > 1:
-                    uncut.append(f"{stratum.id}: {s} = {value}")
-                    continue
-                cuts[face.free.index(s)].add(float(value))
-            if stratum.samples is not None:
-                uncut.append(f"{stratum.id}: numeric zero set")
+        graphs: dict[int, list[sp.Expr]] = {}
+        for fold in mine:
+            k = face.free.index(fold.parameter)
+            if not fold.value.free_symbols:
+                cuts[k].add(float(fold.value))
+            elif _enters(sweep, face, fold):
+                graphs.setdefault(k, []).append(fold.value)
+        if len(graphs) > 1:
+            uncut.append(f"folds of {face.fixed or 'Q'} are curved along several parameters")
+            graphs = {}
         base = mid.copy()
         for s, value in face.fixed.items():
             base[symbols.index(s)] = float(value)
@@ -70,28 +101,46 @@ def regions(sweep: Sweep, strata: tuple[Stratum, ...]) -> Cover:
         breaks = [
             sorted({lo[k], hi[k]} | {c for c in cuts[k] if lo[k] < c < hi[k]}) for k in range(3)
         ]
+        ((slab_axis, curves),) = graphs.items() if graphs else ((2, []),)
         for i in range(len(breaks[0]) - 1):
             for j in range(len(breaks[1]) - 1):
                 for k in range(len(breaks[2]) - 1):
-                    out.append(
-                        Region(
-                            axes,
-                            (breaks[0][i], breaks[1][j], breaks[2][k]),
-                            (breaks[0][i + 1], breaks[1][j + 1], breaks[2][k + 1]),
-                            tuple(base),
+                    for layer in range(len(curves) + 1):
+                        out.append(
+                            Region(
+                                axes,
+                                (breaks[0][i], breaks[1][j], breaks[2][k]),
+                                (breaks[0][i + 1], breaks[1][j + 1], breaks[2][k + 1]),
+                                tuple(base),
+                                tuple(curves),
+                                slab_axis,
+                                layer,
+                                symbols,
+                            )
                         )
-                    )
     return Cover(tuple(out), tuple(dict.fromkeys(uncut)))
 
 
-def box_surface(region: Region, counts: tuple[int, int, int]) -> tuple[np.ndarray, np.ndarray]:
-    """(q (n, N), triangles (m, 3)): the boundary of the region's box, outward in q-space.
+def _enters(sweep: Sweep, face, fold: Fold, count: int = 4096) -> bool:
+    """Whether the graph p = g(a, b) takes values strictly inside p's bounds anywhere."""
+    others = [s for s in face.free if s != fold.parameter]
+    bounds = [sweep.parameters[sweep.symbols.index(s)].bounds for s in (*others, fold.parameter)]
+    rng = np.random.default_rng(3)
+    samples = [rng.uniform(lo, hi, count) for lo, hi in bounds[:2]]
+    with np.errstate(all="ignore"):
+        g = np.asarray(sp.lambdify(others, fold.value, modules="numpy")(*samples), dtype=float)
+    lo, hi = bounds[2]
+    return bool(np.any((g > lo) & (g < hi)))
 
-    A structured grid on each of the six faces, sharing the lattice points of the edges,
-    so the surface is closed; (e1 x e2) = +d on the face normal to axis d for the cyclic
-    order (d, e1, e2), flipped on the lower side.
+
+def box_surface(region: Region, counts: tuple[int, int, int]) -> tuple[np.ndarray, np.ndarray]:
+    """(q (n, N), triangles (m, 3)): the boundary of the region, outward in q-space.
+
+    A structured grid on each of the six faces of the unit cube, sharing the lattice
+    points of the edges, so the surface is closed; (e1 x e2) = +d on the face normal to
+    axis d for the cyclic order (d, e1, e2), flipped on the lower side; then mapped onto
+    the region (:meth:`Region.points`), which keeps the orientation.
     """
-    lattice = [np.linspace(lo, hi, n) for lo, hi, n in zip(region.lower, region.upper, counts)]
     na, nb, nc = counts
     index = np.arange(na * nb * nc).reshape(na, nb, nc)
     triangles = []
@@ -106,10 +155,8 @@ def box_surface(region: Region, counts: tuple[int, int, int]) -> tuple[np.ndarra
     triangles = np.concatenate(triangles)
     used, remap = np.unique(triangles, return_inverse=True)
     ia, ib, ic = np.unravel_index(used, (na, nb, nc))
-    q = np.tile(np.array(region.base, dtype=float), (len(used), 1))
-    for axis, values, idx in zip(region.axes, lattice, (ia, ib, ic)):
-        q[:, axis] = values[idx]
-    return q, remap.reshape(-1, 3)
+    unit = np.stack([ia / (na - 1), ib / (nb - 1), ic / (nc - 1)], -1)
+    return region.points(unit), remap.reshape(-1, 3)
 
 
 def counts_for(region: Region, spacing: np.ndarray) -> tuple[int, int, int]:

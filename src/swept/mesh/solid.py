@@ -92,16 +92,19 @@ class Solid:
         }
 
 
-def assemble(sweep: Sweep, strata, patches, refinement: float = 1.0) -> Solid:
+def assemble(
+    sweep: Sweep, analysis, patches, tolerance: float, refinement: float = 1.5
+) -> Solid:
     """The solid x(Q), its regions meshed ``refinement`` times finer than the strata.
 
     The union is built twice, at the strata's spacing h and at 2h; its volume and area
     err as c h^2 (tessellation of exact surfaces), so (4 V_h - V_2h) / 3 removes that
     term (Richardson). ``volume``/``area`` are those; ``mesh_volume``/``mesh_area`` are
-    the watertight mesh's own.
+    the watertight mesh's own. ``tolerance`` (absolute, chordal) is the thickness under
+    which a shell is a sliver of the union, not a void or a component.
     """
-    cover = regions(sweep, strata)
-    spacing = parameter_spacing(sweep, strata, patches) / refinement
+    cover = regions(sweep, analysis.folds, analysis.unfolded)
+    spacing = parameter_spacing(sweep, analysis.strata, patches) / refinement
     notes = [f"fold not cut along {u}; the solid there may be incomplete" for u in cover.uncut]
     boxes = [
         part
@@ -117,8 +120,9 @@ def assemble(sweep: Sweep, strata, patches, refinement: float = 1.0) -> Solid:
             f"{len(folded)} of {len(boxes)} parameter regions fold (det x_q changes sign "
             "along a curved rank-deficiency set they are not cut along); no solid built"
         )
-    fine = _without_membranes(_union(sweep, boxes, spacing))
-    coarse = _without_membranes(_union(sweep, boxes, 2 * spacing))
+    thin = tolerance / refinement
+    fine = _without_membranes(_union(sweep, boxes, spacing), thin)
+    coarse = _without_membranes(_union(sweep, boxes, 2 * spacing), 2 * thin)
     return replace(
         fine,
         volume=(4 * fine.mesh_volume - coarse.mesh_volume) / 3,
@@ -152,8 +156,9 @@ def _union(sweep: Sweep, boxes: list[Region], spacing: np.ndarray) -> trimesh.Tr
     )
 
 
-def _without_membranes(mesh: trimesh.Trimesh) -> Solid:
-    """Drop shells of no volume (sheets the union left doubled) and count the rest.
+def _without_membranes(mesh: trimesh.Trimesh, thin: float) -> Solid:
+    """Drop shells thinner than ``thin`` (sheets the union left doubled, slivers where
+    pieces meet: mean thickness 2 |V| / A) and count the rest.
 
     A shell of positive volume is an outer boundary; of negative volume (oriented inward),
     the boundary of a void.
@@ -164,8 +169,8 @@ def _without_membranes(mesh: trimesh.Trimesh) -> Solid:
     a, b, c = (mesh.vertices[mesh.faces[:, i]] for i in range(3))
     signed = np.einsum("ij,ij->i", a, np.cross(b, c)) / 6.0
     volumes = np.bincount(shell, weights=signed)
-    extent = float(np.linalg.norm(mesh.extents))
-    kept_shells = np.abs(volumes) > 1e-9 * extent**3
+    areas = np.bincount(shell, weights=mesh.area_faces)
+    kept_shells = 2 * np.abs(volumes) > thin * areas
     keep = kept_shells[shell]
     faces = mesh.faces[keep]
     used = np.unique(faces)
@@ -177,12 +182,8 @@ def _without_membranes(mesh: trimesh.Trimesh) -> Solid:
 
 
 def _probe(sweep: Sweep, region: Region, count: int = 64, seed: int = 0) -> np.ndarray:
-    """Random full parameter vectors inside the region's box."""
-    rng = np.random.default_rng(seed)
-    q = np.tile(np.array(region.base, dtype=float), (count, 1))
-    for axis, lo, hi in zip(region.axes, region.lower, region.upper):
-        q[:, axis] = rng.uniform(lo, hi, count)
-    return q
+    """Random full parameter vectors inside the region."""
+    return region.points(np.random.default_rng(seed).uniform(0, 1, (count, 3)))
 
 
 def _is_flat(sweep: Sweep, region: Region) -> bool:
@@ -190,6 +191,19 @@ def _is_flat(sweep: Sweep, region: Region) -> bool:
     jac = sweep.evaluate_jacobian(_probe(sweep, region))[..., list(region.axes)]
     scale = np.linalg.norm(jac, axis=-2).max(axis=-1) ** 3
     return bool((np.abs(np.linalg.det(jac)) <= FLAT * np.maximum(scale, 1e-300)).all())
+
+
+def _folds(sweep: Sweep, region: Region) -> bool:
+    """det x_q takes both signs inside the region (beyond rounding against its scale)."""
+    jac = sweep.evaluate_jacobian(_probe(sweep, region, 256, seed=2))[..., list(region.axes)]
+    det = np.linalg.det(jac)
+    scale = np.abs(det).max()
+    return bool(scale > 0 and det.min() < -1e-9 * scale and det.max() > 1e-9 * scale)
+
+
+def _det_sign(sweep: Sweep, region: Region) -> float:
+    jac = sweep.evaluate_jacobian(_probe(sweep, region))[..., list(region.axes)]
+    return float(np.sign(np.median(np.linalg.det(jac))))
 
 
 def _distinct(sweep: Sweep, regions: list[Region]) -> list[Region]:
@@ -207,26 +221,9 @@ def _distinct(sweep: Sweep, regions: list[Region]) -> list[Region]:
 
 
 def _box_points(region: Region, n: int = 5) -> np.ndarray:
-    """A small lattice of the box, in a fixed order of box-relative positions."""
+    """A small lattice of the region, in a fixed order of region-relative positions."""
     t = np.linspace(0, 1, n)
-    grid = np.stack(np.meshgrid(t, t, t, indexing="ij"), -1).reshape(-1, 3)
-    q = np.tile(np.array(region.base, dtype=float), (len(grid), 1))
-    for k, axis in enumerate(region.axes):
-        q[:, axis] = region.lower[k] + grid[:, k] * (region.upper[k] - region.lower[k])
-    return q
-
-
-def _folds(sweep: Sweep, region: Region) -> bool:
-    """det x_q takes both signs inside the box (beyond rounding against its scale)."""
-    jac = sweep.evaluate_jacobian(_probe(sweep, region, 256, seed=2))[..., list(region.axes)]
-    det = np.linalg.det(jac)
-    scale = np.abs(det).max()
-    return bool(scale > 0 and det.min() < -1e-9 * scale and det.max() > 1e-9 * scale)
-
-
-def _det_sign(sweep: Sweep, region: Region) -> float:
-    jac = sweep.evaluate_jacobian(_probe(sweep, region))[..., list(region.axes)]
-    return float(np.sign(np.median(np.linalg.det(jac))))
+    return region.points(np.stack(np.meshgrid(t, t, t, indexing="ij"), -1).reshape(-1, 3))
 
 
 def _halves(sweep: Sweep, region: Region) -> list[Region]:
@@ -234,6 +231,8 @@ def _halves(sweep: Sweep, region: Region) -> list[Region]:
     parts = [region]
     q = _probe(sweep, region, 16, seed=1)
     for k, axis in enumerate(region.axes):
+        if region.graphs and k == region.slab_axis:
+            continue  # the slab's walls are graphs, not the box's faces
         low, high = q.copy(), q.copy()
         low[:, axis], high[:, axis] = region.lower[k], region.upper[k]
         a, b = sweep.evaluate(low), sweep.evaluate(high)

@@ -53,9 +53,22 @@ class Candidate:
 
 
 @dataclass(frozen=True)
+class Fold:
+    """det x_q = 0 on a 3-face of Q: ``parameter = value`` (constant, or a closed-form
+    function of the face's other two parameters), kept even where its image is only a
+    curve: the map still folds there, and the solid is built from the two sides."""
+
+    face: Face
+    parameter: sp.Symbol
+    value: sp.Expr
+
+
+@dataclass(frozen=True)
 class Analysis:
     strata: tuple[Stratum, ...]
     notes: tuple[str, ...]
+    folds: tuple[Fold, ...] = ()
+    unfolded: tuple[Face, ...] = ()  # 3-faces whose det zero set has no closed form
 
 
 def faces(params: tuple[Parameter, ...], dimension: int) -> list[Face]:
@@ -115,6 +128,8 @@ class _Analyzer:
     def run(self, progress=None) -> Analysis:
         candidates: list[Candidate] = []
         numeric: list[Stratum] = []
+        folds: list[Fold] = []
+        unfolded: list[Face] = []
         n = len(self.sweep.parameters)
         all_faces = [f for d in range(2, n + 1) for f in faces(self.sweep.parameters, d)]
         for index, face in enumerate(all_faces):
@@ -132,6 +147,10 @@ class _Analyzer:
                     branches = self.solve_face(face)
             except OutOfTime as exc:
                 branches, self.unresolved = [], [({}, None, str(exc))]
+            if len(face.free) == 3:
+                folds += [Fold(face, *next(iter(a.items()))) for a, _ in branches if len(a) == 1]
+                if self.unresolved:
+                    unfolded.append(face)
             for assignment, factor, reason in self.unresolved:
                 if len(face.free) == 3 and not assignment:
                     numeric.append(self.numeric_stratum(face, kind, factor))
@@ -158,7 +177,9 @@ class _Analyzer:
                         )
                     )
         strata = self.build(candidates) + numeric
-        return Analysis(tuple(_renumber(strata)), tuple(self.notes))
+        return Analysis(
+            tuple(_renumber(strata)), tuple(self.notes), tuple(folds), tuple(unfolded)
+        )
 
     def solve_face(self, face: Face) -> list[tuple[Assignment, tuple[sp.Symbol, ...]]]:
         values = self.form.values(face.fixed)
