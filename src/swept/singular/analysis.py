@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import itertools
 from dataclasses import dataclass, replace
+from functools import cached_property
 
 import numpy as np
 import sympy as sp
@@ -105,9 +106,16 @@ class _Analyzer:
             self.minors[columns] = self._factor_minor(columns)
         return self.minors[columns]
 
+    @cached_property
+    def _jacobian(self) -> dict[sp.Symbol, list[sp.Expr]]:
+        """Columns of x_q in the generators, differentiated there (no trig expansion of
+        determinants)."""
+        point = [self.form.to_poly(c) for c in self.sweep.point]
+        return {q: [self.form.derivative(c, q) for c in point] for q in self.sweep.symbols}
+
     def _factor_minor(self, columns: tuple[sp.Symbol, ...]) -> Minor:
-        block = self.sweep.jacobian[:, [self.sweep.symbols.index(c) for c in columns]]
-        numerator, _ = sp.fraction(sp.together(self.form.to_poly(block.det(method="berkowitz"))))
+        block = sp.Matrix([self._jacobian[q] for q in columns]).T
+        numerator, _ = sp.fraction(sp.together(sp.expand(block.det(method="berkowitz"))))
         numerator = sp.expand(numerator)
         if numerator == 0:
             return None

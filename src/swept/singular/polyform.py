@@ -104,6 +104,20 @@ class PolyForm:
                 out[a.c], out[a.s], out[a.theta] = sp.cos(angle), sp.sin(angle), angle
         return out
 
+    def derivative(self, poly_expr: sp.Expr, q: sp.Symbol) -> sp.Expr:
+        """d/dq of an expression in the generators (chain rule: c' = -k s, s' = k c)."""
+        a = self.angle_of.get(q)
+        if a is None:
+            return sp.diff(poly_expr, q)
+        return sp.expand(
+            a.factor
+            * (
+                -a.s * sp.diff(poly_expr, a.c)
+                + a.c * sp.diff(poly_expr, a.s)
+                + sp.diff(poly_expr, a.theta)
+            )
+        )
+
     def parameters_in(self, expr: sp.Expr) -> set[sp.Symbol]:
         return {self.parameter_of[g] for g in expr.free_symbols if g in self.parameter_of}
 

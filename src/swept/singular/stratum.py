@@ -46,9 +46,13 @@ class Stratum:
         return tuple(sp.expand(c) for c in self.sweep.point.xreplace(self.fixed))
 
     @cached_property
-    def _parameters(self):
-        exprs = [self.fixed.get(q, q) for q in self.sweep.symbols]
-        return sp.lambdify(self.free, exprs, modules="numpy")
+    def _curved(self):
+        """Lambdified values of the fixed parameters that depend on the free ones."""
+        curved = {q: v for q, v in self.fixed.items() if v.free_symbols}
+        if not curved:
+            return None
+        index = [self.sweep.symbols.index(q) for q in curved]
+        return index, sp.lambdify(self.free, list(curved.values()), modules="numpy")
 
     def evaluate(self, uv: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Points, full parameters and validity at an (..., 2) array of free values.
@@ -58,9 +62,18 @@ class Stratum:
         """
         uv = np.asarray(uv, dtype=float)
         shape = uv.shape[:-1]
+        symbols = self.sweep.symbols
+        q = np.empty(shape + (len(symbols),))
+        for symbol, value in self.fixed.items():
+            if not value.free_symbols:
+                q[..., symbols.index(symbol)] = float(value)
+        for k, symbol in enumerate(self.free):
+            q[..., symbols.index(symbol)] = uv[..., k]
         with np.errstate(all="ignore"):
-            columns = self._parameters(*np.moveaxis(uv, -1, 0))
-            q = np.stack([np.broadcast_to(np.asarray(c, dtype=float), shape) for c in columns], -1)
+            if self._curved is not None:
+                index, fn = self._curved
+                for i, column in zip(index, fn(*np.moveaxis(uv, -1, 0))):
+                    q[..., i] = np.broadcast_to(np.asarray(column, dtype=float), shape)
             points = self.sweep.evaluate(q)
         lower, upper = self.sweep.lower, self.sweep.upper
         slack = 1e-9 * np.maximum(upper - lower, 1.0)
