@@ -89,3 +89,42 @@ def test_bad_input_exit_2_one_line(tmp_path, args, problem):
     assert len(done.stderr.strip().splitlines()) == 1
     assert "Traceback" not in done.stderr
     assert not (tmp_path / "swept-out").exists()
+
+
+def test_contains_points(tmp_path, capsys):
+    assert main(["contains", "capsule", "0.4", "0", "0"]) == 0
+    assert capsys.readouterr().out.split()[-1] == "inside"
+    points = tmp_path / "p.txt"
+    points.write_text("# x y z\n0 0 0\n1.1 0 0\n0.4 0 0.3\n")
+    assert main(["contains", "capsule", "--points", str(points)]) == 0
+    assert [line.split()[-1] for line in capsys.readouterr().out.splitlines()] == [
+        "inside",
+        "outside",
+        "outside",
+    ]
+
+
+def test_contains_bad_arguments(tmp_path):
+    done = run(["contains", "capsule", "1", "2"], tmp_path)
+    assert done.returncode == 2 and "expected 3 coordinates" in done.stderr
+
+
+def test_motion_writes_its_report(tmp_path):
+    out = tmp_path / "m"
+    assert main(["motion", "sde-disk-helix-type1", "--out", str(out)]) == 0
+    report = json.loads((out / "report.json").read_text())
+    text = json.dumps(report)
+    assert "twist" in text and "pitch" in text
+    assert (out / "motion.png").stat().st_size > 1000
+
+
+def test_run_writes_the_solid(tmp_path):
+    out = tmp_path / "c"
+    assert main(["run", "capsule", "--out", str(out), "--no-view"]) == 0
+    report = json.loads((out / "report.json").read_text())
+    assert report["boundary"]["watertight"] is True
+    assert abs(report["boundary"]["volume"] / 0.134041 - 1) < 1e-3
+    import trimesh
+
+    mesh = trimesh.load(out / "boundary.stl")
+    assert mesh.is_watertight

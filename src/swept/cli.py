@@ -174,6 +174,45 @@ def motion(
     out.print(f"wrote {', '.join(p.name for p in paths)} to {target}", highlight=False)
 
 
+@app.command()
+def contains(
+    spec: Annotated[str, typer.Argument(help="Spec file (TOML) or built-in example name.")],
+    coordinates: Annotated[list[float] | None, typer.Argument(help="X Y Z of one point.")] = None,
+    points: Annotated[
+        Path | None, typer.Option("--points", help="File of points: x y z per line.")
+    ] = None,
+    tolerance: Annotated[
+        float | None, typer.Option("--tolerance", help="Absolute; default 1e-6 of the diagonal.")
+    ] = None,
+) -> None:
+    """Whether points lie in the swept solid: one line per point, inside or outside."""
+    import numpy as np
+
+    from swept.mesh.contains import contains as membership
+
+    if (coordinates is None) == (points is None):
+        raise BadArguments("give the three coordinates X Y Z, or --points FILE")
+    if coordinates is not None:
+        if len(coordinates) != 3:
+            raise BadArguments(f"expected 3 coordinates X Y Z, got {len(coordinates)}")
+        xyz = np.array([coordinates], dtype=float)
+    else:
+        if not points.is_file():
+            raise BadArguments(f"--points: {points}: no such file")
+        try:
+            xyz = np.loadtxt(points, delimiter=None, ndmin=2, comments="#")
+        except ValueError as exc:
+            raise BadArguments(f"--points: {points}: {exc}") from None
+        if xyz.shape[1] != 3:
+            raise BadArguments(f"--points: {points}: expected 3 columns, got {xyz.shape[1]}")
+    inside = membership(load_spec(spec), xyz, tolerance)
+    for point, flag in zip(xyz, inside):
+        out.print(
+            f"{point[0]:.9g} {point[1]:.9g} {point[2]:.9g} {'inside' if flag else 'outside'}",
+            highlight=False,
+        )
+
+
 @app.command("examples")
 def list_examples() -> None:
     """List the built-in examples (`swept run NAME` runs one)."""

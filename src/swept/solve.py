@@ -52,6 +52,12 @@ class Result:
         """stratum id -> "all" | "part" | "none" (internal)."""
         return on_boundary(self.shares) if self.shares is not None else None
 
+    def contains(self, points, tolerance: float | None = None) -> np.ndarray:
+        """Which (M, 3) points lie in x(Q): solves x(q) = y over Q (swept.mesh.contains)."""
+        from swept.mesh.contains import contains
+
+        return contains(self.sweep, np.asarray(points, dtype=float).reshape(-1, 3), tolerance)
+
     @property
     def volume(self) -> float | None:
         return self.solid.volume if self.solid is not None else None
