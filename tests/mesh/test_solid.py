@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 import swept
-from cases import CASES
+from cases import CASES, DIRECTORY
 from swept import examples
 
 EXACT = sorted(CASES)
@@ -84,8 +84,8 @@ def test_report_has_the_boundary_section(solved):
 
 
 def test_folds_not_cut_along_give_no_solid_and_say_so(solved):
-    """The 3R arm's elbow-over-base fold is only partly inside its box: not yet handled."""
-    result = swept.solve(swept.load(examples.path("arm-3r")))
+    """The RRPRR robot's 4-faces fold along curves of several parameters: not yet handled."""
+    result = swept.solve(swept.load(examples.path("paper-robot-rrprr")))
     assert result.solid is None
     assert any("regions fold" in note for note in result.notes)
 
@@ -107,3 +107,42 @@ point = ["a + b + c", "0", "0"]
     result = swept.solve(sweep)
     assert result.solid.volume == 0
     assert any("no interior" in note for note in result.notes)
+
+
+def planar_two_link_area_moment(a1, a2, q1, q2, power, n=4000):
+    """Integral of |rho|^power over the planar workspace of a two-link arm with joint
+    limits, by exact inverse kinematics on a fine raster (both elbow branches; a point
+    counts once however many configurations reach it)."""
+    reach = a1 + a2
+    axis = np.linspace(-reach, reach, n)
+    x, y = np.meshgrid(axis, axis, indexing="ij")
+    c2 = (x**2 + y**2 - a1**2 - a2**2) / (2 * a1 * a2)
+    ok = np.abs(c2) <= 1
+    inside = np.zeros_like(ok)
+    for sign in (1, -1):
+        t2 = sign * np.arccos(np.clip(c2, -1, 1))
+        t1 = np.arctan2(y, x) - np.arctan2(a2 * np.sin(t2), a1 + a2 * np.cos(t2))
+        t1 = (t1 - q1[0]) % (2 * np.pi) + q1[0]
+        inside |= ok & (t2 >= q2[0]) & (t2 <= q2[1]) & (t1 <= q1[1])
+    cell = (axis[1] - axis[0]) ** 2
+    return float((np.abs(x) ** power)[inside].sum() * cell)
+
+
+def test_scara_union_is_not_the_double_counted_integral():
+    """Its elbow range crosses q2 = 0: the branches overlap; the solid counts them once."""
+    result = swept.solve(swept.load(DIRECTORY / "scara.toml"))
+    q1, q2 = (-np.pi / 3, np.pi / 2), (-np.pi / 2, 2 * np.pi / 3)
+    exact = planar_two_link_area_moment(1, 0.75, q1, q2, 0) * 0.5
+    assert result.solid.volume == pytest.approx(exact, rel=2e-3)
+    # integrating |det x_q| = a1 a2 |sin q2| over Q counts the overlap of the branches twice
+    naive = (q1[1] - q1[0]) * 0.5 * 1 * 0.75 * (1 + (1 - np.cos(q2[1])))
+    assert naive > 1.05 * exact
+
+
+def test_arm_3r_with_joint_limits():
+    """Pappus over the planar workspace: V = pi * integral of |rho| over it (q1 spans pi)."""
+    result = swept.solve(swept.load(examples.path("arm-3r")))
+    # the planar arm: a shoulder at height 0.5, links 1 and 0.8; q2 in +-60, q3 in +-120 deg
+    limits = (-np.pi / 3, np.pi / 3), (-2 * np.pi / 3, 2 * np.pi / 3)
+    moment = planar_two_link_area_moment(1, 0.8, *limits, 1)
+    assert result.solid.volume == pytest.approx(np.pi * moment, rel=2e-3)

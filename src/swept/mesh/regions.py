@@ -47,10 +47,18 @@ class Region:
 
     def points(self, unit: np.ndarray) -> np.ndarray:
         """Full q for points of the unit cube (one row per point) mapped onto the region."""
+        return self._map(unit)[0]
+
+    def thickness(self, unit: np.ndarray) -> np.ndarray:
+        """The slab's extent along its axis at each point (the box's where it has none)."""
+        return self._map(unit)[1]
+
+    def _map(self, unit: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         lo, hi = np.array(self.lower), np.array(self.upper)
         local = lo + unit * (hi - lo)
+        k = self.slab_axis
+        thickness = np.full(len(unit), hi[k] - lo[k])
         if self.graphs:
-            k = self.slab_axis
             rest = [local[:, j] for j in range(3) if j != k]
             walls = [np.full(len(unit), lo[k]), np.full(len(unit), hi[k])]
             with np.errstate(all="ignore"):
@@ -60,9 +68,10 @@ class Region:
             walls = np.sort(np.stack(walls, -1), -1)
             bottom, top = walls[:, self.layer], walls[:, self.layer + 1]
             local[:, k] = bottom + unit[:, k] * (top - bottom)
+            thickness = top - bottom
         q = np.tile(np.array(self.base, dtype=float), (len(unit), 1))
         q[:, list(self.axes)] = local
-        return q
+        return q, thickness
 
 
 @dataclass(frozen=True)

@@ -182,8 +182,12 @@ def _without_membranes(mesh: trimesh.Trimesh, thin: float) -> Solid:
 
 
 def _probe(sweep: Sweep, region: Region, count: int = 64, seed: int = 0) -> np.ndarray:
-    """Random full parameter vectors inside the region."""
-    return region.points(np.random.default_rng(seed).uniform(0, 1, (count, 3)))
+    """Random full parameter vectors inside the region, where it has thickness (a slab
+    clipped to its box's face has none there)."""
+    unit = np.random.default_rng(seed).uniform(0, 1, (count, 3))
+    span = max(region.upper[region.slab_axis] - region.lower[region.slab_axis], 1e-300)
+    solid = region.thickness(unit) > 1e-9 * span
+    return region.points(unit[solid] if solid.any() else unit)
 
 
 def _is_flat(sweep: Sweep, region: Region) -> bool:
