@@ -84,10 +84,10 @@ def test_report_has_the_boundary_section(solved):
 
 
 def test_folds_not_cut_along_give_no_solid_and_say_so(solved):
-    """The RRPRR robot's 4-faces fold along curves of several parameters: not yet handled."""
+    """The RRPRR robot: 146 cut regions, too many for the union yet; the note says so."""
     result = swept.solve(swept.load(examples.path("paper-robot-rrprr")))
     assert result.solid is None
-    assert any("regions fold" in note for note in result.notes)
+    assert any("no solid built" in note for note in result.notes)
 
 
 def test_degenerate_sweep_has_zero_volume():

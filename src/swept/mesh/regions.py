@@ -17,6 +17,7 @@ from functools import cached_property
 
 import numpy as np
 import sympy as sp
+from scipy.optimize import brentq
 
 from swept.model import Sweep
 from swept.singular.analysis import Fold, faces
@@ -99,6 +100,8 @@ def regions(sweep: Sweep, folds: tuple[Fold, ...], unfolded=()) -> Cover:
                 cuts[k].add(float(fold.value))
             elif _enters(sweep, face, fold):
                 graphs.setdefault(k, []).append(fold.value)
+                for symbol, value in _poles(sweep, fold):
+                    cuts[face.free.index(symbol)].add(value)
         if len(graphs) > 1:
             uncut.append(f"folds of {face.fixed or 'Q'} are curved along several parameters")
             graphs = {}
@@ -140,6 +143,23 @@ def _enters(sweep: Sweep, face, fold: Fold, count: int = 4096) -> bool:
         g = np.asarray(sp.lambdify(others, fold.value, modules="numpy")(*samples), dtype=float)
     lo, hi = bounds[2]
     return bool(np.any((g > lo) & (g < hi)))
+
+
+def _poles(sweep: Sweep, fold: Fold) -> list[tuple[sp.Symbol, float]]:
+    """Where a rational graph p = N/D goes through infinity (D = 0, in one parameter):
+    "below the graph" changes sides there, so the face is cut there too."""
+    denominator = sp.denom(sp.together(fold.value))
+    if len(denominator.free_symbols) != 1:
+        return []
+    (symbol,) = denominator.free_symbols
+    lo, hi = sweep.parameters[sweep.symbols.index(symbol)].bounds
+    t = np.linspace(lo, hi, 4001)
+    values = np.broadcast_to(
+        np.asarray(sp.lambdify(symbol, denominator, modules="numpy")(t), dtype=float), t.shape
+    )
+    crossings = np.flatnonzero(np.sign(values[:-1]) * np.sign(values[1:]) < 0)
+    fn = sp.lambdify(symbol, denominator, modules="math")
+    return [(symbol, brentq(fn, t[i], t[i + 1], xtol=1e-14)) for i in crossings]
 
 
 def box_surface(region: Region, counts: tuple[int, int, int]) -> tuple[np.ndarray, np.ndarray]:

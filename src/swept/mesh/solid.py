@@ -36,6 +36,7 @@ class Unbuilt(Exception):
     """The solid cannot be built (yet) for this sweep; the message says why."""
 
 
+MAX_TRIANGLES = 1_500_000
 SNAP = 1e-10  # relative to the bounding-box diagonal
 FLAT = 1e-9  # |det| / (|x_a| |x_b| |x_c|) below this everywhere: a region of no volume
 
@@ -93,7 +94,12 @@ class Solid:
 
 
 def assemble(
-    sweep: Sweep, analysis, patches, tolerance: float, refinement: float = 1.5
+    sweep: Sweep,
+    analysis,
+    patches,
+    tolerance: float,
+    refinement: float = 1.5,
+    max_triangles: int = MAX_TRIANGLES,
 ) -> Solid:
     """The solid x(Q), its regions meshed ``refinement`` times finer than the strata.
 
@@ -101,7 +107,9 @@ def assemble(
     err as c h^2 (tessellation of exact surfaces), so (4 V_h - V_2h) / 3 removes that
     term (Richardson). ``volume``/``area`` are those; ``mesh_volume``/``mesh_area`` are
     the watertight mesh's own. ``tolerance`` (absolute, chordal) is the thickness under
-    which a shell is a sliver of the union, not a void or a component.
+    which a shell is a sliver of the union, not a void or a component. A union of more
+    than ``max_triangles`` input triangles is not attempted (its time grows faster than
+    its size): :class:`Unbuilt` says so.
     """
     cover = regions(sweep, analysis.folds, analysis.unfolded)
     spacing = parameter_spacing(sweep, analysis.strata, patches) / refinement
@@ -120,6 +128,12 @@ def assemble(
             f"{len(folded)} of {len(boxes)} parameter regions fold (det x_q changes sign "
             "along a curved rank-deficiency set they are not cut along); no solid built"
         )
+    triangles = sum(_triangles(counts_for(box, spacing)) for box in boxes)
+    if triangles > max_triangles:
+        raise Unbuilt(
+            f"the union would take {len(boxes)} pieces of {triangles} triangles in all, "
+            f"over the limit of {max_triangles}; no solid built"
+        )
     thin = tolerance / refinement
     fine = _without_membranes(_union(sweep, boxes, spacing), thin)
     coarse = _without_membranes(_union(sweep, boxes, 2 * spacing), 2 * thin)
@@ -130,6 +144,12 @@ def assemble(
         volume_error=abs(fine.mesh_volume - coarse.mesh_volume) / 3,
         notes=tuple(notes),
     )
+
+
+def _triangles(counts: tuple[int, int, int]) -> int:
+    """Triangles of a region's boundary grid with these point counts."""
+    a, b, c = (n - 1 for n in counts)
+    return 4 * (a * b + b * c + a * c)
 
 
 def _union(sweep: Sweep, boxes: list[Region], spacing: np.ndarray) -> trimesh.Trimesh:
