@@ -150,10 +150,10 @@ def axis_symmetry(sweep: Sweep) -> AxisSymmetry | None:
         return None
     last = sweep.motions[-1]
     if isinstance(last, Rotation):
-        angle, axis, origin = sp.sympify(last.angle), unit(last.axis), sp.Matrix(last.origin)
+        angle, axis, origin = last.angle, unit(last.axis), sp.Matrix(last.origin)
     elif isinstance(last, DHJoint) and not sp.Matrix([last.d, last.a, last.alpha]).free_symbols:
         # Rot_z(theta) (Rot_x(alpha) p + a e1) + d e3: a turn about the z axis
-        angle, axis, origin = sp.sympify(last.theta), sp.Matrix([0, 0, 1]), sp.zeros(3, 1)
+        angle, axis, origin = last.theta, sp.Matrix([0, 0, 1]), sp.zeros(3, 1)
     else:
         return None
     symbols = [s for s in sweep.symbols if s in angle.free_symbols]

@@ -261,7 +261,7 @@ def _time_motion(sweep: Sweep, motions: Sequence, label: str) -> TimeMotion:
     a, xi = _compose(motions)
     parameters = _motion_parameters(sweep, (a, xi))
     driven = {p.symbol: p.lower + (p.upper - p.lower) * T for p in parameters}
-    entity = set().union(*(sp.sympify(c).free_symbols for c in sweep.entity.point))
+    entity = set().union(*(c.free_symbols for c in sweep.entity.point))
     shared = sorted(str(p.name) for p in parameters if p.symbol in entity)
     if shared:
         raise SpecError(
