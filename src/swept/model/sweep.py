@@ -32,13 +32,17 @@ class Sweep:
     def symbols(self) -> tuple[sp.Symbol, ...]:
         return tuple(p.symbol for p in self.parameters)
 
-    @property
+    @cached_property
     def lower(self) -> np.ndarray:
-        return np.array([p.bounds[0] for p in self.parameters])
+        lower = np.array([p.bounds[0] for p in self.parameters])
+        lower.flags.writeable = False
+        return lower
 
-    @property
+    @cached_property
     def upper(self) -> np.ndarray:
-        return np.array([p.bounds[1] for p in self.parameters])
+        upper = np.array([p.bounds[1] for p in self.parameters])
+        upper.flags.writeable = False
+        return upper
 
     @cached_property
     def point(self) -> sp.Matrix:

@@ -336,18 +336,23 @@ def _matched(a: Section, b: Section) -> list[tuple[int, int]]:
     return list(zip(rows.tolist(), cols.tolist(), strict=True))
 
 
-def _pieces(field: SweepField, times: np.ndarray) -> list[tuple[int, int]]:
+def _pieces(field: SweepField, times: np.ndarray, nudge: float) -> list[tuple[int, int]]:
     """Ranges [j, k] of time samples short enough that their piece does not wrap onto itself:
-    the object turns at most TURN from sigma_tj, its body twist at most TWIST."""
-    motion = field.motion
-    a, _ = motion.frame(times)
-    omega = field.Omega(times)
-    twist = np.concatenate(
-        [np.stack([omega[:, 2, 1], omega[:, 0, 2], omega[:, 1, 0]], -1), field.b(times)], 1
-    )
-    twist /= np.maximum(np.linalg.norm(twist, axis=1, keepdims=True), 1e-300)
+    the object turns at most TURN from sigma_tj, its body twist (Omega, b) at most TWIST.
+    Where the twist reverses within a step (a motion going back), no band crosses it: the
+    ranges part there, and sigma_tk(M), sigma_tk+1(M) cover that step to O(dt^2)."""
+    a, _ = field.motion.frame(times)
+    twist = _twist(field, times)
+    resting = np.linalg.norm(twist, axis=1) == 0
+    twist[resting] = _twist(field, np.where(times + nudge <= 1, times + nudge, times - nudge))[
+        resting
+    ]
     ranges, start = [], 0
     for k in range(1, len(times)):
+        if twist[k - 1] @ twist[k] < 0:
+            ranges.append((start, k - 1))
+            start = k
+            continue
         turn = np.arccos(np.clip((np.trace(a[start].T @ a[k]) - 1) / 2, -1, 1))
         bend = np.arccos(np.clip(twist[start] @ twist[k], -1, 1))
         if k > start + 1 and (turn > TURN or bend > TWIST):
@@ -355,6 +360,17 @@ def _pieces(field: SweepField, times: np.ndarray) -> list[tuple[int, int]]:
             start = k - 1
     ranges.append((start, len(times) - 1))
     return ranges
+
+
+def _twist(field: SweepField, times: np.ndarray) -> np.ndarray:
+    """Unit body twists (omega, b) at the times (zero where the object is at rest)."""
+    omega = field.Omega(times)
+    twist = np.concatenate(
+        [np.stack([omega[:, 2, 1], omega[:, 0, 2], omega[:, 1, 0]], -1), field.b(times)], 1
+    )
+    length = np.linalg.norm(twist, axis=1, keepdims=True)
+    scale = RESTING * max(length.max(), 1e-300)
+    return np.where(length > scale, twist / np.maximum(length, 1e-300), 0.0)
 
 
 def _piece(
@@ -467,8 +483,10 @@ def _build(boundary: Boundary, field: SweepField, steps: int) -> Solid:
     """The union of sigma_0(M), sigma_1(M) and the pieces, with its shells counted."""
     motion = field.motion
     times = np.linspace(0.0, 1.0, steps + 1)
-    sections = [section(field, boundary, t, 1e-2 / steps) for t in times]
-    pieces = [_piece(boundary, sections, motion, j, k) for j, k in _pieces(field, times)]
+    nudge = 1e-2 / steps
+    sections = [section(field, boundary, t, nudge) for t in times]
+    ranges = _pieces(field, times, nudge)
+    pieces = [_piece(boundary, sections, motion, j, k) for j, k in ranges]
     for t in (0.0, 1.0):
         a, xi = motion.frame(t)
         pieces.append(_manifold(xi + boundary.vertices @ a.T, boundary.faces, f"sigma_{t:g}(M)"))

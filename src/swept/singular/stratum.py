@@ -46,6 +46,17 @@ class Stratum:
         return tuple(sp.expand(c) for c in self.sweep.point.xreplace(self.fixed))
 
     @cached_property
+    def _layout(self) -> tuple[list[int], np.ndarray, list[int]]:
+        """Where the constant fixed values (as floats) and the free values go in q."""
+        symbols = self.sweep.symbols
+        constant = {q: float(v) for q, v in self.fixed.items() if not v.free_symbols}
+        return (
+            [symbols.index(q) for q in constant],
+            np.array(list(constant.values())),
+            [symbols.index(q) for q in self.free],
+        )
+
+    @cached_property
     def _curved(self):
         """Lambdified values of the fixed parameters that depend on the free ones."""
         curved = {q: v for q, v in self.fixed.items() if v.free_symbols}
@@ -62,13 +73,10 @@ class Stratum:
         """
         uv = np.asarray(uv, dtype=float)
         shape = uv.shape[:-1]
-        symbols = self.sweep.symbols
-        q = np.empty(shape + (len(symbols),))
-        for symbol, value in self.fixed.items():
-            if not value.free_symbols:
-                q[..., symbols.index(symbol)] = float(value)
-        for k, symbol in enumerate(self.free):
-            q[..., symbols.index(symbol)] = uv[..., k]
+        constant_index, constant_values, free_index = self._layout
+        q = np.empty(shape + (len(self.sweep.symbols),))
+        q[..., constant_index] = constant_values
+        q[..., free_index] = uv
         with np.errstate(all="ignore"):
             if self._curved is not None:
                 index, fn = self._curved
