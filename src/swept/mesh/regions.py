@@ -12,8 +12,8 @@ boundary is then a closed, consistently oriented surface around the image of the
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass, field
-from functools import cached_property
 
 import numpy as np
 import sympy as sp
@@ -39,12 +39,7 @@ class Region:
     graphs: tuple[sp.Expr, ...] = ()
     slab_axis: int = 2
     layer: int = 0
-    symbols: tuple[sp.Symbol, ...] = field(default=(), repr=False)
-
-    @cached_property
-    def _graph_functions(self):
-        others = [self.symbols[self.axes[k]] for k in range(3) if k != self.slab_axis]
-        return [sp.lambdify(others, g, modules="numpy") for g in self.graphs]
+    functions: tuple[Callable, ...] = field(default=(), repr=False)  # the graphs, lambdified
 
     def points(self, unit: np.ndarray) -> np.ndarray:
         """Full q for points of the unit cube (one row per point) mapped onto the region."""
@@ -63,7 +58,7 @@ class Region:
             rest = [local[:, j] for j in range(3) if j != k]
             walls = [np.full(len(unit), lo[k]), np.full(len(unit), hi[k])]
             with np.errstate(all="ignore"):
-                for fn in self._graph_functions:
+                for fn in self.functions:
                     g = np.broadcast_to(np.asarray(fn(*rest), dtype=float), (len(unit),))
                     walls.append(np.clip(np.nan_to_num(g, nan=hi[k]), lo[k], hi[k]))
             walls = np.sort(np.stack(walls, -1), -1)
@@ -114,6 +109,8 @@ def regions(sweep: Sweep, folds: tuple[Fold, ...], unfolded=()) -> Cover:
             sorted({lo[k], hi[k]} | {c for c in cuts[k] if lo[k] < c < hi[k]}) for k in range(3)
         ]
         ((slab_axis, curves),) = graphs.items() if graphs else ((2, []),)
+        others = [face.free[k] for k in range(3) if k != slab_axis]
+        functions = tuple(sp.lambdify(others, g, modules="numpy") for g in curves)
         for i in range(len(breaks[0]) - 1):
             for j in range(len(breaks[1]) - 1):
                 for k in range(len(breaks[2]) - 1):
@@ -127,7 +124,7 @@ def regions(sweep: Sweep, folds: tuple[Fold, ...], unfolded=()) -> Cover:
                                 tuple(curves),
                                 slab_axis,
                                 layer,
-                                symbols,
+                                functions,
                             )
                         )
     return Cover(tuple(out), tuple(dict.fromkeys(uncut)))

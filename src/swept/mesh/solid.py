@@ -122,12 +122,6 @@ def assemble(
     if not boxes:
         notes.append("the image has no interior (every region is flat): zero volume")
         return Solid(trimesh.Trimesh(), 0, 0, notes=tuple(notes))
-    folded = [box for box in boxes if _folds(sweep, box)]
-    if folded:
-        raise Unbuilt(
-            f"{len(folded)} of {len(boxes)} parameter regions fold (det x_q changes sign "
-            "along a curved rank-deficiency set they are not cut along); no solid built"
-        )
     triangles = sum(_triangles(counts_for(box, spacing)) for box in boxes)
     if triangles > max_triangles:
         raise Unbuilt(
@@ -135,6 +129,12 @@ def assemble(
             f"over the limit of {max_triangles}; no solid built"
         )
     thin = tolerance / refinement
+    folded = [box for box in boxes if _folds(sweep, box)]
+    if folded:
+        raise Unbuilt(
+            f"{len(folded)} of {len(boxes)} parameter regions fold (det x_q changes sign "
+            "along a curved rank-deficiency set they are not cut along); no solid built"
+        )
     fine = _without_membranes(_union(sweep, boxes, spacing), thin)
     coarse = _without_membranes(_union(sweep, boxes, 2 * spacing), 2 * thin)
     return replace(
