@@ -27,3 +27,24 @@ def test_budget_exhausted_falls_back_to_numbers():
     assert "numeric" in str(result)
     patch = next(p for s, p in zip(result.strata, result.patches) if not s.closed_form)
     assert len(patch.faces) > 100
+
+
+def test_numeric_branch_of_a_larger_face_keeps_only_rank_drops():
+    """On a 4-face, the zero set of one minor is filtered to where the whole face's
+    Jacobian drops rank, so what is kept is singular and what is dropped is not."""
+    import sympy as sp
+
+    from swept.singular.analysis import RANK_DROP, Face, _Analyzer
+
+    sweep = swept.load(examples.path("paper-robot-rrprr"))
+    q1, q2, d, q4, q5 = sweep.symbols
+    face = Face({q4: -17 * sp.pi / 18}, (q1, q2, d, q5))
+    analyzer = _Analyzer(sweep, 3.0)
+    stratum = analyzer.numeric_stratum(face, "mixed", None, {q5: sp.pi / 2}, (q1, q2, d))
+    params, triangles = stratum.samples
+    assert len(triangles) > 50
+    used = np.unique(triangles)
+    jac = sweep.evaluate_jacobian(params[used])[..., [0, 1, 2, 4]]
+    s = np.linalg.svd(jac, compute_uv=False)
+    assert (s[:, 2] <= RANK_DROP * s[:, 0]).all()
+    assert not stratum.closed_form and "numeric" in stratum.condition

@@ -31,6 +31,7 @@ Minor = tuple[sp.Expr, ...] | None  # factors; () for a nonzero constant, None f
 Assignment = dict[sp.Symbol, sp.Expr]
 
 ZERO_TOL = 1e-9
+RANK_DROP = 0.02  # sigma_3 / sigma_1 below this at a numeric zero set's vertex: singular
 
 
 @dataclass(frozen=True)
@@ -96,7 +97,8 @@ class _Analyzer:
         self.bounds = {p.symbol: (p.lower, p.upper) for p in sweep.parameters}
         self.minors: dict[tuple[sp.Symbol, ...], Minor] = {}
         self.notes: list[str] = []
-        self.unresolved: list[tuple[Assignment, sp.Expr | None, str]] = []
+        # (solved so far, parameters left free, the factor no closed form came for, why)
+        self.unresolved: list[tuple[Assignment, tuple, sp.Expr | None, str]] = []
         self.rng = np.random.default_rng(1)
 
     # -- the minors, once for the whole map --------------------------------------------
@@ -154,21 +156,21 @@ class _Analyzer:
                 with time_limit(self.budget):
                     branches = self.solve_face(face)
             except OutOfTime as exc:
-                branches, self.unresolved = [], [({}, None, str(exc))]
+                branches, self.unresolved = [], [({}, face.free, None, str(exc))]
             if len(face.free) == 3:
                 folds += [Fold(face, *next(iter(a.items()))) for a, _ in branches if len(a) == 1]
                 if self.unresolved:
                     unfolded.append(face)
-            for assignment, factor, reason in self.unresolved:
-                if len(face.free) == 3 and not assignment:
-                    numeric.append(self.numeric_stratum(face, kind, factor))
-                    self.notes.append(f"{_face_text(face)}: numeric zero set ({reason})")
+            for assignment, free, factor, reason in self.unresolved:
+                solved = ", ".join(f"{k} = {v}" for k, v in assignment.items())
+                where = f"{_face_text(face)}{': ' + solved if solved else ''}"
+                if len(free) == 3 and (factor is not None or not assignment):
+                    stratum = self.numeric_stratum(face, kind, factor, assignment, free)
+                    if len(stratum.samples[1]):
+                        numeric.append(stratum)
+                        self.notes.append(f"{where}: numeric zero set ({reason})")
                 else:
-                    solved = ", ".join(f"{k} = {v}" for k, v in assignment.items())
-                    self.notes.append(
-                        f"{_face_text(face)}{': ' + solved if solved else ''}: "
-                        f"unresolved ({reason}); not meshed"
-                    )
+                    self.notes.append(f"{where}: unresolved ({reason}); not meshed")
             for assignment, free in branches:
                 condition = _condition_text(face, assignment)
                 fixed = {**face.fixed, **assignment}
@@ -185,9 +187,7 @@ class _Analyzer:
                         )
                     )
         strata = self.build(candidates) + numeric
-        return Analysis(
-            tuple(_renumber(strata)), tuple(self.notes), tuple(folds), tuple(unfolded)
-        )
+        return Analysis(tuple(_renumber(strata)), tuple(self.notes), tuple(folds), tuple(unfolded))
 
     def solve_face(self, face: Face) -> list[tuple[Assignment, tuple[sp.Symbol, ...]]]:
         values = self.form.values(face.fixed)
@@ -224,7 +224,7 @@ class _Analyzer:
         ]
         if not solvable:
             self.unresolved.append(
-                (assignment, live_systems[0][0], "conditions left on a curved solution")
+                (assignment, free, live_systems[0][0], "conditions left on a curved solution")
             )
             return []
         pick = min(solvable, key=self.difficulty)
@@ -234,9 +234,11 @@ class _Analyzer:
             try:
                 roots = solve_factor(factor, list(free), self.form, self.bounds)
             except Unresolved as exc:
-                self.unresolved.append((assignment, factor, str(exc)))
+                self.unresolved.append((assignment, free, factor, str(exc)))
                 continue
             for root in roots:
+                if root.value.free_symbols and not self.reachable(root, free):
+                    continue  # a curved solution that never enters the parameter's bounds
                 sub = {q: v.xreplace({root.parameter: root.value}) for q, v in assignment.items()}
                 sub[root.parameter] = root.value
                 out += self.split(rest, sub, tuple(q for q in free if q != root.parameter))
@@ -290,6 +292,16 @@ class _Analyzer:
             return "zero"
         return "open" if any(q in expr.free_symbols for q in free) else "nonzero"
 
+    def reachable(self, root, free) -> bool:
+        """Whether ``root.parameter = root.value(free)`` lies inside its bounds anywhere."""
+        others = [q for q in free if q != root.parameter]
+        samples = self.samples(others, 4096)
+        with np.errstate(all="ignore"):
+            value = sp.lambdify(others, root.value, modules="numpy")(*samples.T)
+        value = np.broadcast_to(np.asarray(value, dtype=float), (len(samples),))
+        lo, hi = (float(b) for b in self.bounds[root.parameter])
+        return bool(np.any((value >= lo) & (value <= hi)))
+
     def samples(self, free, count: int) -> np.ndarray:
         lo = np.array([float(self.bounds[q][0]) for q in free])
         hi = np.array([float(self.bounds[q][1]) for q in free])
@@ -302,28 +314,57 @@ class _Analyzer:
         box = tuple(p for p in self.sweep.parameters if p.symbol in free)
         return [({**fixed, **face.fixed}, face.free) for face in faces(box, 2)]
 
-    def numeric_stratum(self, face: Face, kind: Kind, factor: sp.Expr | None) -> Stratum:
-        """The zero set of ``factor`` (or of the whole determinant) over a 3-D face."""
+    def numeric_stratum(
+        self,
+        face: Face,
+        kind: Kind,
+        factor: sp.Expr | None,
+        assignment: Assignment,
+        free: tuple[sp.Symbol, ...],
+    ) -> Stratum:
+        """The zero set of ``factor`` (or of the whole determinant) over three free
+        parameters, on the branch ``assignment`` of the face.
+
+        On a branch with other minors left (a face of four or more parameters), the
+        triangles are kept only where the Jacobian in the face's parameters is seen to
+        drop rank (sigma_3 / sigma_1 < ``RANK_DROP``): the factor's zero set is larger.
+        """
+        symbols = self.sweep.symbols
         function = None
         if factor is not None:
-            expr = self.form.to_expr(factor)
-            symbols = self.sweep.symbols
-            lam = sp.lambdify(symbols, expr, modules="numpy")
+            lam = sp.lambdify(symbols, self.form.to_expr(factor), modules="numpy")
             function = lambda q: np.broadcast_to(lam(*np.moveaxis(q, -1, 0)), q.shape[:-1])  # noqa: E731
-        samples = determinant_zero_set(self.sweep, face.fixed, face.free, function)
+        constants = {**face.fixed, **{q: v for q, v in assignment.items() if not v.free_symbols}}
+        curved = {
+            symbols.index(q): sp.lambdify(free, v, modules="numpy")
+            for q, v in assignment.items()
+            if v.free_symbols
+        }
+        params, triangles = determinant_zero_set(
+            self.sweep, constants, free, function, curved=curved
+        )
+        if len(face.free) > 3 and len(triangles):
+            columns = [symbols.index(q) for q in face.free]
+            s = np.linalg.svd(self.sweep.evaluate_jacobian(params)[..., columns], compute_uv=False)
+            singular = s[:, 2] <= RANK_DROP * s[:, 0]
+            triangles = triangles[singular[triangles].all(1)]
+        fixed = dict(
+            sorted({**face.fixed, **assignment}.items(), key=lambda kv: symbols.index(kv[0]))
+        )
         return Stratum(
             id="",
             kind=kind,
-            fixed=dict(face.fixed),
-            free=face.free,
-            domain=tuple(tuple(float(b) for b in self.bounds[q]) for q in face.free),
-            condition=f"{_limits_text(face.fixed)}; det x_q = 0 in ({_names(face.free)})"
-            + (f", factor {factor} = 0" if factor is not None else "")
+            fixed=fixed,
+            free=free,
+            domain=tuple(tuple(float(b) for b in self.bounds[q]) for q in free),
+            condition=_condition_text(face, assignment)
+            + (f"; {factor} = 0" if factor is not None else "; det x_q = 0")
             + " (numeric)",
             face=face.free,
             sweep=self.sweep,
             closed_form=False,
-            samples=samples,
+            solved=tuple(assignment),
+            samples=(params, triangles),
         )
 
     # -- from candidates to strata ----------------------------------------------------

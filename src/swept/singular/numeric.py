@@ -24,11 +24,15 @@ def determinant_zero_set(
     free: tuple[sp.Symbol, ...],
     function: Callable[[np.ndarray], np.ndarray] | None = None,
     resolution: int = RESOLUTION,
+    curved: dict[int, Callable] | None = None,
 ) -> tuple[np.ndarray, np.ndarray]:
     """(parameters (n, N), triangles (m, 3)) of {f = 0} on the face ``fixed``.
 
     ``f`` maps an (..., N) array of parameters to values; by default det x_q in ``free``.
+    ``curved`` gives the other parameters that are functions of the free ones (index ->
+    function of the free values), on a branch solved in closed form.
     """
+    curved = curved or {}
     symbols = sweep.symbols
     columns = [symbols.index(q) for q in free]
     axes = [np.linspace(*sweep.parameters[i].bounds, resolution) for i in columns]
@@ -37,6 +41,7 @@ def determinant_zero_set(
     for symbol, value in fixed.items():
         q[..., symbols.index(symbol)] = float(value)
     q[..., columns] = grid
+    _fill(q, curved, columns)
     if function is None:
         det = np.linalg.det(sweep.evaluate_jacobian(q)[..., columns])
     else:
@@ -44,9 +49,26 @@ def determinant_zero_set(
     if not (np.nanmin(det) < 0 < np.nanmax(det)):
         return np.empty((0, len(symbols))), np.empty((0, 3), dtype=int)
     spacing = tuple(float(a[1] - a[0]) for a in axes)
-    verts, tris, _, _ = marching_cubes(det, level=0.0, spacing=spacing)
+    finite = np.isfinite(det)
+    verts, tris, _, _ = marching_cubes(
+        np.where(finite, det, 0.0), level=0.0, spacing=spacing, mask=finite
+    )
     params = np.empty((len(verts), len(symbols)))
     for symbol, value in fixed.items():
         params[:, symbols.index(symbol)] = float(value)
     params[:, columns] = verts + np.array([a[0] for a in axes])
+    _fill(params, curved, columns)
+    slack = 1e-9 * (sweep.upper - sweep.lower)
+    keep = np.isfinite(params).all(1)
+    with np.errstate(invalid="ignore"):
+        keep &= ((params >= sweep.lower - slack) & (params <= sweep.upper + slack)).all(1)
+    tris = tris[keep[tris].all(1)]
     return params, tris.astype(int)
+
+
+def _fill(q: np.ndarray, curved: dict[int, Callable], columns: list[int]) -> None:
+    """Set the curved parameters of ``q`` (in place) from its free columns."""
+    with np.errstate(all="ignore"):
+        for index, fn in curved.items():
+            value = fn(*(q[..., c] for c in columns))
+            q[..., index] = np.broadcast_to(np.asarray(value, dtype=float), q.shape[:-1])
