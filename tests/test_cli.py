@@ -128,3 +128,22 @@ def test_run_writes_the_solid(tmp_path):
 
     mesh = trimesh.load(out / "boundary.stl")
     assert mesh.is_watertight
+
+
+def test_envelope_method_gives_the_same_solid(tmp_path):
+    jacobian, envelope = tmp_path / "j", tmp_path / "e"
+    assert main(["run", "capsule", "--out", str(jacobian), "--no-view"]) == 0
+    assert (
+        main(["run", "capsule", "--out", str(envelope), "--no-view", "--method", "envelope"]) == 0
+    )
+    volumes = [
+        json.loads((d / "report.json").read_text())["boundary"]["volume"]
+        for d in (jacobian, envelope)
+    ]
+    assert abs(volumes[0] / volumes[1] - 1) < 1e-3
+    assert abs(volumes[1] / 0.134041 - 1) < 1e-3
+
+
+def test_bad_method(tmp_path):
+    done = run(["run", "capsule", "--method", "guess"], tmp_path)
+    assert done.returncode == 2 and "--method" in done.stderr

@@ -71,11 +71,14 @@ def run_sweep(
     tolerance: float,
     budget: float,
     view: bool,
+    method: str = "jacobian",
 ) -> None:
     from swept.solve import solve
 
     if resolution is not None and resolution < 2:
         raise BadArguments(f"--resolution: must be at least 2, got {resolution}")
+    if method not in ("jacobian", "envelope"):
+        raise BadArguments(f"--method: 'jacobian' or 'envelope', not {method!r}")
     if not 0 < tolerance < 1:
         raise BadArguments(f"--tolerance: must be between 0 and 1, got {tolerance}")
     names = parse_formats(formats)
@@ -95,7 +98,12 @@ def run_sweep(
             bar.update(tasks[stage], completed=index + 1)
 
         result = solve(
-            sweep, tolerance=tolerance, resolution=resolution, budget=budget, progress=progress
+            sweep,
+            tolerance=tolerance,
+            resolution=resolution,
+            budget=budget,
+            progress=progress,
+            method=method,
         )
         target = out_dir or Path("swept-out") / sweep.name
         bar.add_task("writing output", total=None)
@@ -128,9 +136,12 @@ def run(
     tolerance: ToleranceOption = 1e-3,
     budget: BudgetOption = 3.0,
     no_view: Annotated[bool, typer.Option("--no-view", help="Skip view.html/view.png.")] = False,
+    method: Annotated[
+        str, typer.Option("--method", help="Solid from 'jacobian' regions or the 'envelope'.")
+    ] = "jacobian",
 ) -> None:
     """Compute the strata of a sweep and write report, meshes and views."""
-    run_sweep(spec, out_dir, formats, resolution, tolerance, budget, not no_view)
+    run_sweep(spec, out_dir, formats, resolution, tolerance, budget, not no_view, method)
 
 
 @app.command()

@@ -118,6 +118,7 @@ def solve(
     progress: Progress | None = None,
     solid: bool = True,
     refinement: float = 1.5,
+    method: str = "jacobian",
 ) -> Result:
     """Strata of ``sweep`` in closed form where possible, meshed, and the solid they bound.
 
@@ -126,8 +127,12 @@ def solve(
     symbolic seconds per face of Q before falling back to numbers. With ``solid``, the
     strata are trimmed to the watertight boundary, its parameter grids ``refinement``
     times finer than the strata's (the mesh's volume error falls as its square; the
-    reported volume is extrapolated from two grids).
+    reported volume is extrapolated from two grids). ``method="envelope"`` builds the
+    solid from the grazing curves of the entity's boundary instead (swept.sde.envelope;
+    one-parameter motions of a solid entity).
     """
+    if method not in ("jacobian", "envelope"):
+        raise ValueError(f"method must be 'jacobian' or 'envelope', not {method!r}")
     timings: dict[str, float] = {}
     start = time.perf_counter()
     analysis = analyze(
@@ -149,7 +154,10 @@ def solve(
     if progress:
         progress("solid", 0, 1)
     try:
-        body = assemble(sweep, analysis, patches, absolute, refinement)
+        if method == "envelope":
+            body = _envelope(sweep, tolerance)
+        else:
+            body = assemble(sweep, analysis, patches, absolute, refinement)
     except Unbuilt as exc:
         timings["classify"] = time.perf_counter() - start
         notes = analysis.notes + (f"{exc}; boundary.stl holds the candidate strata",)
@@ -158,6 +166,17 @@ def solve(
     timings["classify"] = time.perf_counter() - start
     notes = analysis.notes + body.notes
     return Result(sweep, analysis.strata, patches, notes, timings, absolute, body, shares)
+
+
+def _envelope(sweep: Sweep, tolerance: float) -> Solid:
+    """The envelope path's solid, its failures as :class:`Unbuilt`."""
+    from swept.errors import SweptError
+    from swept.sde.envelope import EnvelopeError, sweep_envelope
+
+    try:
+        return sweep_envelope(sweep, tolerance=tolerance)
+    except (EnvelopeError, SweptError, ValueError) as exc:
+        raise Unbuilt(f"envelope method: {exc}") from None
 
 
 def bounding_diagonal(sweep: Sweep, samples: int = 20_000) -> float:

@@ -4,7 +4,6 @@ from __future__ import annotations
 
 from math import pi
 
-import manifold3d
 import numpy as np
 import pytest
 import sympy as sp
@@ -79,25 +78,36 @@ def test_callable_surface_matches_expressions():
     assert abs(a.volume - CASES["capsule"].volume) <= 1e-4 * a.volume
 
 
-def test_non_autonomous_motion_against_a_union_of_copies():
-    """Rot_z(t^2) Rot_x(2t), xi = (t, sin t, t^3) on a mesh ball, against 801 t-sections."""
+def test_non_autonomous_motion_is_the_tube_of_the_centre():
+    """Rot_z(t^2) Rot_x(2t), xi = (t, sin t, t^3) on a ball: its grazing circle moves over the
+    ball, and S(M) is the tube of radius r about the centre's path, pi r^2 L + 4/3 pi r^3
+    (Steiner, as r kappa < 1). Achieved: 1.7e-4."""
     motion = symbolic_motion(sp.rot_ccw_axis3(T**2) * sp.rot_ccw_axis1(2 * T), [T, sp.sin(T), T**3])
-    ball = trimesh.creation.icosphere(3, radius=0.3)
-    ball.apply_translation([0.2, 0.1, 0.0])
+    centre, r = np.array([0.2, 0.1, 0.0]), 0.15
+    theta, phi = sp.symbols("theta phi", real=True)
+    sphere = (sp.sin(theta) * sp.cos(phi), sp.sin(theta) * sp.sin(phi), sp.cos(theta))
+    ball = ParametricSurface(
+        tuple(c + r * e for c, e in zip(centre, sphere, strict=True)),
+        ((0.0, pi), (0.0, 2 * pi)),
+        (theta, phi),
+    )
+    times = np.linspace(0.0, 1.0, 4001)
+    a, xi = motion.frame(times)
+    path = xi + a @ centre
+    d1 = np.gradient(path, times, axis=0)
+    d2 = np.gradient(d1, times, axis=0)
+    speed = np.linalg.norm(d1, axis=1)
+    assert r * (np.linalg.norm(np.cross(d1, d2), axis=1) / speed**3).max() < 0.5
+    length = np.sum((speed[1:] + speed[:-1]) / 2 * np.diff(times))
+    exact = pi * r**2 * length + 4 / 3 * pi * r**3
     solid = envelope_solid(ball, motion)
-    a, xi = motion.frame(np.linspace(0, 1, 801))
-    copies = [
-        manifold3d.Manifold(
-            manifold3d.Mesh64(
-                vert_properties=np.ascontiguousarray(x + ball.vertices @ r.T),
-                tri_verts=ball.faces.astype(np.uint64),
-            )
-        )
-        for r, x in zip(a, xi, strict=True)
-    ]
-    brute = manifold3d.Manifold.batch_boolean(copies, manifold3d.OpType.Add).volume()
     assert solid.watertight and solid.components == 1
-    assert abs(solid.volume - brute) <= 1e-3 * brute
+    assert abs(solid.volume - exact) <= 5e-4 * exact
+    boundary = mesh_surfaces([ball], 32)
+    field = sweep_field(motion)
+    start, end = (section(field, boundary, t, 0.0) for t in (0.0, 1.0))
+    planes = [np.linalg.svd(cut.points - centre)[2][-1] for cut in (start, end)]
+    assert abs(planes[0] @ planes[1]) < 0.99  # the grazing great circle has turned on M
 
 
 def test_back_and_forth_and_start_at_rest():
