@@ -8,7 +8,7 @@ point of x(Q) called outside. Measured here on 2 * 10^4 points per sweep, and of
 import numpy as np
 import pytest
 
-from cases import CASES, constants
+from cases import CASES, DIRECTORY, constants
 from swept.mesh.contains import RELATIVE_TOLERANCE, axis_symmetry, contains, membership
 from swept.spec import load
 
@@ -64,21 +64,6 @@ dh = [
 [[motions]]
 type = "translation"
 offset = ["w", "w", 0]
-"""
-
-SEGMENT = """
-name = "segment"
-description = "a segment moved along itself twice: an image with no interior"
-[parameters]
-a = [0, 1]
-b = [0, 1]
-c = [0, 1]
-[entity]
-type = "parametric"
-point = ["a", "0", "0"]
-[[motions]]
-type = "translation"
-offset = ["b + c", 0, 0]
 """
 
 SWEEPS = {
@@ -185,7 +170,7 @@ def test_turning_to_the_azimuth_moves_along_the_sweep(spec):
 
 
 def test_a_solid_with_no_interior():
-    sweep = load(SEGMENT)
+    sweep = load(DIRECTORY / "segment.toml")
     points = np.array([[0, 0, 0], [1.5, 0, 0], [3, 0, 0], [1.5, 1e-3, 0], [3.01, 0, 0]])
     assert contains(sweep, points).tolist() == [True, True, True, False, False]
 

@@ -92,18 +92,7 @@ def test_folds_not_cut_along_give_no_solid_and_say_so(solved):
 
 def test_degenerate_sweep_has_zero_volume():
     """All motion along one line: the image of a segment swept along itself has no interior."""
-    sweep = swept.load(
-        """
-name = "line"
-[parameters]
-a = [0, 1]
-b = [0, 1]
-c = [0, 1]
-[entity]
-type = "parametric"
-point = ["a + b + c", "0", "0"]
-"""
-    )
+    sweep = swept.load(DIRECTORY / "segment.toml")
     result = swept.solve(sweep)
     assert result.solid.volume == 0
     assert any("no interior" in note for note in result.notes)
