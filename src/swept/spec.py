@@ -273,7 +273,7 @@ class _Builder:
         """R must be orthogonal with det +1; checked numerically at sample parameters."""
         rotation = sp.Matrix(motion.rotation)
         symbols = sorted(rotation.free_symbols, key=str)
-        fn = sp.lambdify(symbols, rotation, modules="numpy")
+        fn = sp.lambdify(symbols, rotation, modules="numpy", docstring_limit=0)
         bounds = {p.symbol: p.bounds for p in self.parameters_}
         rng = np.random.default_rng(0)
         for _ in range(8):

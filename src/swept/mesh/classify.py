@@ -42,9 +42,7 @@ def boundary_shares(
     near = distance <= tolerance
     hits = np.bincount(owner, weights=near, minlength=len(strata))
     counts = np.bincount(owner, minlength=len(strata))
-    return {
-        s.id: float(hits[i] / counts[i]) if counts[i] else 0.0 for i, s in enumerate(strata)
-    }
+    return {s.id: float(hits[i] / counts[i]) if counts[i] else 0.0 for i, s in enumerate(strata)}
 
 
 def on_boundary(shares: dict[str, float]) -> dict[str, str]:

@@ -110,7 +110,9 @@ def regions(sweep: Sweep, folds: tuple[Fold, ...], unfolded=()) -> Cover:
         ]
         ((slab_axis, curves),) = graphs.items() if graphs else ((2, []),)
         others = [face.free[k] for k in range(3) if k != slab_axis]
-        functions = tuple(sp.lambdify(others, g, modules="numpy") for g in curves)
+        functions = tuple(
+            sp.lambdify(others, g, modules="numpy", docstring_limit=0) for g in curves
+        )
         for i in range(len(breaks[0]) - 1):
             for j in range(len(breaks[1]) - 1):
                 for k in range(len(breaks[2]) - 1):
@@ -137,7 +139,10 @@ def _enters(sweep: Sweep, face, fold: Fold, count: int = 4096) -> bool:
     rng = np.random.default_rng(3)
     samples = [rng.uniform(lo, hi, count) for lo, hi in bounds[:2]]
     with np.errstate(all="ignore"):
-        g = np.asarray(sp.lambdify(others, fold.value, modules="numpy")(*samples), dtype=float)
+        g = np.asarray(
+            sp.lambdify(others, fold.value, modules="numpy", docstring_limit=0)(*samples),
+            dtype=float,
+        )
     lo, hi = bounds[2]
     return bool(np.any((g > lo) & (g < hi)))
 
@@ -152,7 +157,10 @@ def _poles(sweep: Sweep, fold: Fold) -> list[tuple[sp.Symbol, float]]:
     lo, hi = sweep.parameters[sweep.symbols.index(symbol)].bounds
     t = np.linspace(lo, hi, 4001)
     values = np.broadcast_to(
-        np.asarray(sp.lambdify(symbol, denominator, modules="numpy")(t), dtype=float), t.shape
+        np.asarray(
+            sp.lambdify(symbol, denominator, modules="numpy", docstring_limit=0)(t), dtype=float
+        ),
+        t.shape,
     )
     crossings = np.flatnonzero(np.sign(values[:-1]) * np.sign(values[1:]) < 0)
     fn = sp.lambdify(symbol, denominator, modules="math")

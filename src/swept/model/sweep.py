@@ -93,7 +93,7 @@ class Sweep:
 
 def vectorise(exprs: list[sp.Expr], symbols: tuple[sp.Symbol, ...]):
     """Lambdify ``exprs`` once; the result maps an (..., N) array to (..., len(exprs))."""
-    fn = sp.lambdify(symbols, exprs, modules="numpy")
+    fn = sp.lambdify(symbols, exprs, modules="numpy", docstring_limit=0)
 
     def evaluate(q: np.ndarray) -> np.ndarray:
         q = np.asarray(q, dtype=float)

@@ -279,7 +279,7 @@ class _Analyzer:
         # on a curved solution: test whether the factor vanishes all along it
         expr = self.form.to_expr(g).xreplace(curved)
         scale = sum(sp.Abs(t) for t in sp.Add.make_args(expr))
-        fn = sp.lambdify(free, [expr, scale], modules="numpy")
+        fn = sp.lambdify(free, [expr, scale], modules="numpy", docstring_limit=0)
         samples = self.samples(free, 24)
         with np.errstate(all="ignore"):
             value, size = (
@@ -297,7 +297,7 @@ class _Analyzer:
         others = [q for q in free if q != root.parameter]
         samples = self.samples(others, 4096)
         with np.errstate(all="ignore"):
-            value = sp.lambdify(others, root.value, modules="numpy")(*samples.T)
+            value = sp.lambdify(others, root.value, modules="numpy", docstring_limit=0)(*samples.T)
         value = np.broadcast_to(np.asarray(value, dtype=float), (len(samples),))
         lo, hi = (float(b) for b in self.bounds[root.parameter])
         return bool(np.any((value >= lo) & (value <= hi)))
@@ -332,11 +332,13 @@ class _Analyzer:
         symbols = self.sweep.symbols
         function = None
         if factor is not None:
-            lam = sp.lambdify(symbols, self.form.to_expr(factor), modules="numpy")
+            lam = sp.lambdify(
+                symbols, self.form.to_expr(factor), modules="numpy", docstring_limit=0
+            )
             function = lambda q: np.broadcast_to(lam(*np.moveaxis(q, -1, 0)), q.shape[:-1])  # noqa: E731
         constants = {**face.fixed, **{q: v for q, v in assignment.items() if not v.free_symbols}}
         curved = {
-            symbols.index(q): sp.lambdify(free, v, modules="numpy")
+            symbols.index(q): sp.lambdify(free, v, modules="numpy", docstring_limit=0)
             for q, v in assignment.items()
             if v.free_symbols
         }

@@ -147,7 +147,7 @@ def _periodic(thetas: list[sp.Expr], factor: sp.Expr, bound) -> list[sp.Expr]:
 def _numeric_roots(factor: sp.Expr, q: sp.Symbol, form: PolyForm, bound) -> list[sp.Expr]:
     """Roots of a transcendental factor in one parameter, by bracketing on a fine grid."""
     expr = factor.xreplace(form.values({q: q}))
-    fn = sp.lambdify(q, expr, modules="numpy")
+    fn = sp.lambdify(q, expr, modules="numpy", docstring_limit=0)
     lo, hi = (float(v) for v in bound)
     grid = np.linspace(lo, hi, 4001)
     values = np.broadcast_to(np.asarray(fn(grid), dtype=float), grid.shape)

@@ -63,7 +63,9 @@ class Stratum:
         if not curved:
             return None
         index = [self.sweep.symbols.index(q) for q in curved]
-        return index, sp.lambdify(self.free, list(curved.values()), modules="numpy")
+        return index, sp.lambdify(
+            self.free, list(curved.values()), modules="numpy", docstring_limit=0
+        )
 
     def evaluate(self, uv: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Points, full parameters and validity at an (..., 2) array of free values.
