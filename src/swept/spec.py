@@ -19,6 +19,7 @@ from pydantic import BaseModel, ConfigDict, Field, ValidationError
 
 from swept.errors import SpecError
 from swept.expr import BUILTIN_NAMES, FUNCTIONS, parse_expression
+from swept.lambdified import lambdify
 from swept.model import (
     DHJoint,
     MatrixMotion,
@@ -273,7 +274,7 @@ class _Builder:
         """R must be orthogonal with det +1; checked numerically at sample parameters."""
         rotation = sp.Matrix(motion.rotation)
         symbols = sorted(rotation.free_symbols, key=str)
-        fn = sp.lambdify(symbols, rotation, modules="numpy", docstring_limit=0)
+        fn = lambdify(symbols, rotation)
         bounds = {p.symbol: p.bounds for p in self.parameters_}
         rng = np.random.default_rng(0)
         for _ in range(8):

@@ -62,6 +62,7 @@ import sympy as sp
 from scipy.optimize import least_squares
 from scipy.spatial import cKDTree
 
+from swept.lambdified import lambdify
 from swept.model.motions import DHJoint, Rotation, unit
 from swept.model.sweep import Sweep
 
@@ -396,9 +397,7 @@ class Evaluator:
     @classmethod
     def of(cls, sweep: Sweep) -> Evaluator:
         exprs = list(sweep.point) + list(sweep.jacobian)
-        return cls(
-            sp.lambdify(sweep.symbols, exprs, modules="numpy", cse=True), len(exprs) // 3 - 1
-        )
+        return cls(lambdify(sweep.symbols, exprs, modules="numpy", cse=True), len(exprs) // 3 - 1)
 
     def __call__(self, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         columns = self.function(*q.T)

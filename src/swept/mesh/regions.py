@@ -19,6 +19,7 @@ import numpy as np
 import sympy as sp
 from scipy.optimize import brentq
 
+from swept.lambdified import lambdify
 from swept.model import Sweep
 from swept.singular.analysis import Fold, faces
 
@@ -110,9 +111,7 @@ def regions(sweep: Sweep, folds: tuple[Fold, ...], unfolded=()) -> Cover:
         ]
         ((slab_axis, curves),) = graphs.items() if graphs else ((2, []),)
         others = [face.free[k] for k in range(3) if k != slab_axis]
-        functions = tuple(
-            sp.lambdify(others, g, modules="numpy", docstring_limit=0) for g in curves
-        )
+        functions = tuple(lambdify(others, g) for g in curves)
         for i in range(len(breaks[0]) - 1):
             for j in range(len(breaks[1]) - 1):
                 for k in range(len(breaks[2]) - 1):
@@ -140,7 +139,7 @@ def _enters(sweep: Sweep, face, fold: Fold, count: int = 4096) -> bool:
     samples = [rng.uniform(lo, hi, count) for lo, hi in bounds[:2]]
     with np.errstate(all="ignore"):
         g = np.asarray(
-            sp.lambdify(others, fold.value, modules="numpy", docstring_limit=0)(*samples),
+            lambdify(others, fold.value)(*samples),
             dtype=float,
         )
     lo, hi = bounds[2]
@@ -157,13 +156,11 @@ def _poles(sweep: Sweep, fold: Fold) -> list[tuple[sp.Symbol, float]]:
     lo, hi = sweep.parameters[sweep.symbols.index(symbol)].bounds
     t = np.linspace(lo, hi, 4001)
     values = np.broadcast_to(
-        np.asarray(
-            sp.lambdify(symbol, denominator, modules="numpy", docstring_limit=0)(t), dtype=float
-        ),
+        np.asarray(lambdify(symbol, denominator)(t), dtype=float),
         t.shape,
     )
     crossings = np.flatnonzero(np.sign(values[:-1]) * np.sign(values[1:]) < 0)
-    fn = sp.lambdify(symbol, denominator, modules="math")
+    fn = lambdify(symbol, denominator, modules="math")
     return [(symbol, brentq(fn, t[i], t[i + 1], xtol=1e-14)) for i in crossings]
 
 

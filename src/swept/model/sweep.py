@@ -8,6 +8,7 @@ from functools import cached_property
 import numpy as np
 import sympy as sp
 
+from swept.lambdified import lambdify
 from swept.model.entity import ParametricEntity
 from swept.model.motions import Motion
 from swept.model.parameter import Parameter
@@ -93,7 +94,7 @@ class Sweep:
 
 def vectorise(exprs: list[sp.Expr], symbols: tuple[sp.Symbol, ...]):
     """Lambdify ``exprs`` once; the result maps an (..., N) array to (..., len(exprs))."""
-    fn = sp.lambdify(symbols, exprs, modules="numpy", docstring_limit=0)
+    fn = lambdify(symbols, exprs)
 
     def evaluate(q: np.ndarray) -> np.ndarray:
         q = np.asarray(q, dtype=float)

@@ -20,6 +20,7 @@ from functools import cached_property
 import numpy as np
 import sympy as sp
 
+from swept.lambdified import lambdify
 from swept.model import Parameter, Sweep
 from swept.singular.budget import OutOfTime, time_limit
 from swept.singular.numeric import determinant_zero_set
@@ -279,7 +280,7 @@ class _Analyzer:
         # on a curved solution: test whether the factor vanishes all along it
         expr = self.form.to_expr(g).xreplace(curved)
         scale = sum(sp.Abs(t) for t in sp.Add.make_args(expr))
-        fn = sp.lambdify(free, [expr, scale], modules="numpy", docstring_limit=0)
+        fn = lambdify(free, [expr, scale])
         samples = self.samples(free, 24)
         with np.errstate(all="ignore"):
             value, size = (
@@ -297,7 +298,7 @@ class _Analyzer:
         others = [q for q in free if q != root.parameter]
         samples = self.samples(others, 4096)
         with np.errstate(all="ignore"):
-            value = sp.lambdify(others, root.value, modules="numpy", docstring_limit=0)(*samples.T)
+            value = lambdify(others, root.value)(*samples.T)
         value = np.broadcast_to(np.asarray(value, dtype=float), (len(samples),))
         lo, hi = (float(b) for b in self.bounds[root.parameter])
         return bool(np.any((value >= lo) & (value <= hi)))
@@ -332,15 +333,11 @@ class _Analyzer:
         symbols = self.sweep.symbols
         function = None
         if factor is not None:
-            lam = sp.lambdify(
-                symbols, self.form.to_expr(factor), modules="numpy", docstring_limit=0
-            )
+            lam = lambdify(symbols, self.form.to_expr(factor))
             function = lambda q: np.broadcast_to(lam(*np.moveaxis(q, -1, 0)), q.shape[:-1])  # noqa: E731
         constants = {**face.fixed, **{q: v for q, v in assignment.items() if not v.free_symbols}}
         curved = {
-            symbols.index(q): sp.lambdify(free, v, modules="numpy", docstring_limit=0)
-            for q, v in assignment.items()
-            if v.free_symbols
+            symbols.index(q): lambdify(free, v) for q, v in assignment.items() if v.free_symbols
         }
         params, triangles = determinant_zero_set(
             self.sweep, constants, free, function, curved=curved

@@ -14,6 +14,7 @@ import numpy as np
 import sympy as sp
 from scipy.optimize import brentq
 
+from swept.lambdified import lambdify
 from swept.singular.polyform import PolyForm
 
 SNAP = 1e-10  # a root this close to a bound (relative to the range) is the bound
@@ -147,7 +148,7 @@ def _periodic(thetas: list[sp.Expr], factor: sp.Expr, bound) -> list[sp.Expr]:
 def _numeric_roots(factor: sp.Expr, q: sp.Symbol, form: PolyForm, bound) -> list[sp.Expr]:
     """Roots of a transcendental factor in one parameter, by bracketing on a fine grid."""
     expr = factor.xreplace(form.values({q: q}))
-    fn = sp.lambdify(q, expr, modules="numpy", docstring_limit=0)
+    fn = lambdify(q, expr)
     lo, hi = (float(v) for v in bound)
     grid = np.linspace(lo, hi, 4001)
     values = np.broadcast_to(np.asarray(fn(grid), dtype=float), grid.shape)

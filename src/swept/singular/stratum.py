@@ -9,6 +9,7 @@ from typing import Literal
 import numpy as np
 import sympy as sp
 
+from swept.lambdified import lambdify
 from swept.model.sweep import Sweep
 
 Kind = Literal["face", "interior", "mixed"]
@@ -63,9 +64,7 @@ class Stratum:
         if not curved:
             return None
         index = [self.sweep.symbols.index(q) for q in curved]
-        return index, sp.lambdify(
-            self.free, list(curved.values()), modules="numpy", docstring_limit=0
-        )
+        return index, lambdify(self.free, list(curved.values()))
 
     def evaluate(self, uv: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Points, full parameters and validity at an (..., 2) array of free values.
