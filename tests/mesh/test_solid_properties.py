@@ -68,3 +68,36 @@ def test_volume_does_not_depend_on_the_axis_direction(axis):
     )
     result = swept.solve(swept.load(text))
     assert result.solid.volume == pytest.approx(2 / 2 * (1.5**2 - 1) * 0.5, rel=1e-3)
+
+
+TRANSLATED_CUBE = """
+name = "translated-cube"
+[parameters]
+u1 = [0, 1]
+u2 = [0, 1]
+u3 = [0, 1]
+s = [0, {length}]
+[entity]
+type = "parametric"
+point = ["u1", "u2", "u3"]
+[[motions]]
+type = "translation"
+offset = ["{dx}*s", "{dy}*s", "{dz}*s"]
+"""
+
+
+@settings(max_examples=5, deadline=None)
+@given(
+    direction=st.tuples(st.floats(-1, 1), st.floats(-1, 1), st.floats(-1, 1)).filter(
+        lambda d: np.linalg.norm(d) > 0.3
+    ),
+    length=st.floats(0.2, 2.0),
+)
+def test_translated_cube_is_the_prism_of_its_shadow(direction, length):
+    """A unit cube moved a length L along a unit d: V = 1 + L (|dx| + |dy| + |dz|)."""
+    d = np.array(direction) / np.linalg.norm(direction)
+    text = TRANSLATED_CUBE.format(length=length, dx=d[0], dy=d[1], dz=d[2])
+    result = swept.solve(swept.load(text))
+    exact = 1 + length * np.abs(d).sum()
+    assert result.solid.volume == pytest.approx(exact, rel=1e-3)
+    assert result.solid.watertight and result.solid.components == 1
