@@ -210,3 +210,12 @@ def test_bad_file_names_the_file(tmp_path):
         swept.load(path)
     with pytest.raises(SpecError, match="missing.toml: cannot read"):
         swept.load(tmp_path / "missing.toml")
+
+
+def test_objects_print_and_show_in_jupyter(solve_example):
+    result = solve_example("torus")
+    sweep = result.sweep
+    assert "torus" in str(sweep) and "r in [0, 1]" in str(sweep)
+    assert "<table>" in sweep._repr_html_()
+    assert "strata" in str(result) and "<table>" in result._repr_html_()
+    assert "S1 [face]" in str(result.strata[0])

@@ -21,15 +21,5 @@ class Parameter:
     def bounds(self) -> tuple[float, float]:
         return float(self.lower), float(self.upper)
 
-    @property
-    def midpoint(self) -> sp.Expr:
-        """a_i of MATH.md A.3."""
-        return (self.upper + self.lower) / 2
-
-    @property
-    def half_width(self) -> sp.Expr:
-        """b_i of MATH.md A.3."""
-        return (self.upper - self.lower) / 2
-
     def __str__(self) -> str:
         return f"{self.name} in [{self.lower}, {self.upper}]"

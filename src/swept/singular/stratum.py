@@ -97,11 +97,6 @@ class Stratum:
         u, v = np.meshgrid(np.linspace(u0, u1, nu), np.linspace(v0, v1, nv), indexing="ij")
         return np.stack([u, v], -1)
 
-    @property
-    def exact_values(self) -> bool:
-        """Whether every fixed value is an exact (not floating-point) expression."""
-        return all(not v.atoms(sp.Float) for v in self.fixed.values())
-
     def describe(self) -> dict:
         """The stratum's entry of report.json (without the mesh-derived fields)."""
         return {
