@@ -129,14 +129,16 @@ def assemble(
             f"over the limit of {max_triangles}; no solid built"
         )
     thin = tolerance / refinement
-    folded = [box for box in boxes if _folds(sweep, box)]
+    dets = [_dets(sweep, box) for box in boxes]
+    folded = [d for d in dets if _folds(d)]
     if folded:
         raise Unbuilt(
             f"{len(folded)} of {len(boxes)} parameter regions fold (det x_q changes sign "
             "along a curved rank-deficiency set they are not cut along); no solid built"
         )
-    fine = _without_membranes(_union(sweep, boxes, spacing), thin)
-    coarse = _without_membranes(_union(sweep, boxes, 2 * spacing), 2 * thin)
+    inward = [np.median(d) < 0 for d in dets]
+    fine = _without_membranes(_union(sweep, boxes, inward, spacing), thin)
+    coarse = _without_membranes(_union(sweep, boxes, inward, 2 * spacing), 2 * thin)
     return replace(
         fine,
         volume=(4 * fine.mesh_volume - coarse.mesh_volume) / 3,
@@ -152,12 +154,15 @@ def _triangles(counts: tuple[int, int, int]) -> int:
     return 4 * (a * b + b * c + a * c)
 
 
-def _union(sweep: Sweep, boxes: list[Region], spacing: np.ndarray) -> trimesh.Trimesh:
-    """The union of the images of the boxes, each meshed at ``spacing`` and oriented out."""
+def _union(
+    sweep: Sweep, boxes: list[Region], inward: list[bool], spacing: np.ndarray
+) -> trimesh.Trimesh:
+    """The union of the images of the boxes, each meshed at ``spacing`` and oriented out
+    (flipped where ``inward``: det x_q < 0 there)."""
     pieces = []
-    for box in boxes:
+    for box, flip in zip(boxes, inward):
         q, triangles = box_surface(box, counts_for(box, spacing))
-        if _det_sign(sweep, box) < 0:
+        if flip:
             triangles = triangles[:, ::-1]
         pieces.append((sweep.evaluate(q), triangles))
     _snap([x for x, _ in pieces])
@@ -210,6 +215,12 @@ def _probe(sweep: Sweep, region: Region, count: int = 64, seed: int = 0) -> np.n
     return region.points(unit[solid] if solid.any() else unit)
 
 
+def _dets(sweep: Sweep, region: Region, count: int = 256, seed: int = 2) -> np.ndarray:
+    """det x_q in the region's three parameters at random points inside it."""
+    jac = sweep.evaluate_jacobian(_probe(sweep, region, count, seed))
+    return np.linalg.det(jac[..., list(region.axes)])
+
+
 def _is_flat(sweep: Sweep, region: Region) -> bool:
     """det x_q ~ 0 all over the box (against the largest column cubed): no volume."""
     jac = sweep.evaluate_jacobian(_probe(sweep, region))[..., list(region.axes)]
@@ -217,17 +228,10 @@ def _is_flat(sweep: Sweep, region: Region) -> bool:
     return bool((np.abs(np.linalg.det(jac)) <= FLAT * np.maximum(scale, 1e-300)).all())
 
 
-def _folds(sweep: Sweep, region: Region) -> bool:
+def _folds(dets: np.ndarray) -> bool:
     """det x_q takes both signs inside the region (beyond rounding against its scale)."""
-    jac = sweep.evaluate_jacobian(_probe(sweep, region, 256, seed=2))[..., list(region.axes)]
-    det = np.linalg.det(jac)
-    scale = np.abs(det).max()
-    return bool(scale > 0 and det.min() < -1e-9 * scale and det.max() > 1e-9 * scale)
-
-
-def _det_sign(sweep: Sweep, region: Region) -> float:
-    jac = sweep.evaluate_jacobian(_probe(sweep, region))[..., list(region.axes)]
-    return float(np.sign(np.median(np.linalg.det(jac))))
+    scale = np.abs(dets).max()
+    return bool(scale > 0 and dets.min() < -1e-9 * scale and dets.max() > 1e-9 * scale)
 
 
 def _distinct(sweep: Sweep, regions: list[Region]) -> list[Region]:
