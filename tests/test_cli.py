@@ -1,6 +1,7 @@
 """The command line: outputs written, errors one line with exit status 2, nothing half-written."""
 
 import json
+import math
 import subprocess
 import sys
 
@@ -147,3 +148,36 @@ def test_envelope_method_gives_the_same_solid(tmp_path):
 def test_bad_method(tmp_path):
     done = run(["run", "capsule", "--method", "guess"], tmp_path)
     assert done.returncode == 2 and "--method" in done.stderr
+
+
+EMPTY_K = """
+name = "empty"
+[parameters]
+s = [0, 1]
+[entity]
+type = "implicit"
+variables = { x = [-1, 1], y = [-1, 1], z = [-1, 1] }
+constraints = ["x**2 + y**2 + z**2 <= 1", "z >= 2"]
+[[motions]]
+type = "translation"
+offset = ["s", 0, 0]
+"""
+
+
+def test_an_empty_implicit_entity_is_exit_2_one_line(tmp_path):
+    (tmp_path / "K.toml").write_text(EMPTY_K)
+    done = run(["run", "K.toml"], tmp_path)
+    assert done.returncode == 2
+    assert done.stderr.startswith("swept: error: K.toml: entity.constraints[")
+    assert "leave the domain empty" in done.stderr
+    assert len(done.stderr.strip().splitlines()) == 1
+    assert not (tmp_path / "swept-out").exists()
+
+
+def test_run_an_implicit_example(tmp_path):
+    done = run(["run", "implicit-capsule", "--out", "out", "--no-view"], tmp_path)
+    assert done.returncode == 0, done.stderr
+    report = json.loads((tmp_path / "out" / "report.json").read_text())
+    assert report["domain"]["entity"] == "implicit"
+    assert report["boundary"]["volume"] == pytest.approx(3 * math.pi + 4 * math.pi / 3, rel=1e-4)
+    assert any(s.get("equations") == ["x**2 + y**2 + z**2 = 1", "x = 0"] for s in report["strata"])

@@ -6,7 +6,7 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 from swept.errors import SpecError
-from swept.expr import parse_expression
+from swept.expr import parse_expression, parse_inequality
 
 u = sp.Symbol("u", real=True)
 NAMES = {"u": u, "R": sp.Integer(3)}
@@ -55,7 +55,7 @@ def test_numbers_are_exact():
         ("u +", "cannot parse"),
         ("", "empty expression"),
         ("sin", "without arguments"),
-        ("u < 1", "compare is not allowed"),
+        ("u < 1", "a comparison is not an expression"),
     ],
 )
 def test_rejects_code_and_nonsense(text, problem):
@@ -75,3 +75,37 @@ def test_rejects_non_strings():
 @given(st.floats(allow_nan=False, allow_infinity=False, min_value=-1e12, max_value=1e12))
 def test_float_literals_round_trip(x):
     assert float(parse(repr(x))) == pytest.approx(x, rel=1e-15, abs=1e-300)
+
+
+@pytest.mark.parametrize(
+    "text, expected",
+    [
+        ("u**2 <= 1", (u**2, None, 1)),
+        ("u >= R", (u, 3, None)),
+        ("1 >= u", (u, None, 1)),
+        ("0 <= u + 1 <= R", (u + 1, 0, 3)),
+        ("R >= u >= -1", (u, -1, 3)),
+        ("u < 1", (u, None, 1)),
+        ("u**2 == 2", (u**2, 2, 2)),
+        ("u <= u**2", (u - u**2, None, 0)),
+    ],
+)
+def test_inequalities(text, expected):
+    assert parse_inequality(text, NAMES, "spec.toml: key") == expected
+
+
+@pytest.mark.parametrize(
+    "text, problem",
+    [
+        ("u + 1", "is not an inequality"),
+        ("u != 1", "only <=, >="),
+        ("u <= 1 >= 0", "lower <= f <= upper"),
+        ("u <= u**2 <= 1", "must be constant"),
+        ("1 <= 2", "does not depend on any variable"),
+        ("u <= __import__('os')", "unknown function"),
+        ("u <= q", "unknown name 'q'"),
+    ],
+)
+def test_bad_inequalities(text, problem):
+    with pytest.raises(SpecError, match=f"spec.toml: key: .*{problem}"):
+        parse_inequality(text, NAMES, "spec.toml: key")

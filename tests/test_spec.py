@@ -219,3 +219,94 @@ def test_objects_print_and_show_in_jupyter(solve_example):
     assert "<table>" in sweep._repr_html_()
     assert "strata" in str(result) and "<table>" in result._repr_html_()
     assert "S1 [face]" in str(result.strata[0])
+
+
+IMPLICIT = """
+name = "k"
+[parameters]
+s = [0, 1]
+[entity]
+type = "implicit"
+variables = { x = [-1, 1], y = [-1, 1], z = [-1, 1] }
+constraints = CONSTRAINTS
+[[motions]]
+type = "translation"
+offset = ["s", 0, 0]
+"""
+
+
+def implicit(constraints: str, variables: str = "x = [-1, 1], y = [-1, 1], z = [-1, 1]") -> str:
+    text = IMPLICIT.replace("CONSTRAINTS", constraints)
+    return text.replace("x = [-1, 1], y = [-1, 1], z = [-1, 1]", variables)
+
+
+def test_implicit_entity_every_constraint_form():
+    """'f <= c', 'c <= f <= d', 'f >= c', 'f == c', 'g <= h', [f, lo, hi], any number."""
+    forms = [
+        '["x**2 + y**2 + z**2 <= 1", "z >= 0"]',
+        '["0 <= z <= 1", "x**2 + y**2 + z**2 <= 1"]',
+        '[["x**2 + y**2 + z**2", 0, 1], "z >= 0", "z <= 2", "x**2 <= 1 + y**2 + 4"]',
+        '["x**2 + y**2 <= 1 - z**2", "1 >= z", "-z <= 0"]',
+    ]
+    for constraints in forms:
+        sweep = swept.load(implicit(constraints))
+        assert sweep.domain.implicit
+        q = sweep.domain.original_values(sweep.sample(2000))
+        assert sweep.domain.violation(q).max() < 1e-9
+        assert (q[:, 2] >= -1e-12).all() and (np.linalg.norm(q[:, :3], axis=1) <= 1 + 1e-12).all()
+        # the half ball's box map: the point x(q) is the entity point carried by the motion
+        x = sweep.evaluate(sweep.sample(5))
+        assert np.isfinite(x).all()
+
+
+def test_constraints_on_a_parametric_entity_and_on_motion_parameters():
+    text = spec(
+        """
+        [entity]
+        type = "parametric"
+        point = ["u", "v", "0"]
+        constraints = ["u + v <= 1"]
+        [[motions]]
+        type = "rotation"
+        axis = [0, 0, 1]
+        angle = "w"
+        """,
+        head='constraints = ["w <= 2*pi*(1 - u)"]\n' + HEAD,
+    )
+    sweep = swept.load(text)
+    assert [c.key for c in sweep.domain.constraints] == ["entity.constraints[0]", "constraints[0]"]
+    q = sweep.domain.original_values(sweep.sample(4000))
+    u, v, w = q.T
+    assert (u + v <= 1 + 1e-12).all() and (w <= 2 * np.pi * (1 - u) + 1e-9).all()
+
+
+IMPLICIT_BAD = [
+    (implicit('["x**2 + y**2 + z**2"]'), "entity.constraints[0]: 'x**2 + y**2 + z**2' is not an"),
+    (implicit('["x**2 + q <= 1"]'), "entity.constraints[0]: unknown name 'q'"),
+    (implicit('["x**2 + y**2 + z**2 <= 1", "z >= 2"]'), "leave the domain empty"),
+    (implicit('[["x", 2, 1]]'), "entity.constraints[0]: lower limit 2 is above upper limit 1"),
+    (implicit('["x**2 <= y <= 1"]'), "limits of a chained constraint must be constant"),
+    (implicit('["x != 1"]'), "only <=, >=, <, > and == compare"),
+    (implicit('["1 <= x**2 + y**2 + z**2 <= 2"]'), "outside an interval (a hole)"),
+    (implicit('["x + y <= 1"]', "x = [-1, 1], y = [-1, 1]"), "3 free variables"),
+    (implicit("[]"), "entity.constraints: List should have at least 1 item"),
+    (
+        implicit(
+            '["(x-1)**2 + y**2 + z**2 <= 1", "(x+1)**2 + y**2 + z**2 <= 1"]',
+            "x = [-2, 2], y = [-1, 1], z = [-1, 1]",
+        ),
+        "no interior",
+    ),
+    (implicit('[["x", "y", 1]]'), "entity.constraints[0][1]: must not depend on a parameter"),
+    (implicit("[3]"), "entity.constraints[0]"),
+]
+
+
+@pytest.mark.parametrize("text, problem", IMPLICIT_BAD)
+def test_bad_constraints_are_one_clear_line(text, problem):
+    with pytest.raises(SpecError) as info:
+        swept.load(text)
+    message = str(info.value)
+    assert problem in message, message
+    assert "\n" not in message
+    assert message.startswith("<spec>: ")

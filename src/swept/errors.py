@@ -7,3 +7,12 @@ class SweptError(Exception):
 
 class SpecError(SweptError, ValueError):
     """A spec (file, key, value) is invalid; the message is one line naming all three."""
+
+
+class DomainError(SweptError, ValueError):
+    """Constraints that give no usable domain; ``key`` names the constraint at fault."""
+
+    def __init__(self, key: str, problem: str):
+        super().__init__(f"{key}: {problem}")
+        self.key = key
+        self.problem = problem

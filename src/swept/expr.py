@@ -65,19 +65,79 @@ def parse_expression(text: object, names: Mapping[str, sp.Expr], where: str) -> 
             return number(text)
         except ValueError as exc:
             raise SpecError(f"{where}: {exc}") from None
+    tree = _tree(text, where)
+    if isinstance(tree, ast.Compare):
+        raise SpecError(f"{where}: a comparison is not an expression: {text!r}")
+    return _convert(tree, names, where)
+
+
+Bound = sp.Expr | None
+
+
+def parse_inequality(
+    text: str, names: Mapping[str, sp.Expr], where: str
+) -> tuple[sp.Expr, Bound, Bound]:
+    """``(f, lower, upper)`` for ``lower <= f <= upper``, from ``"f <= c"``, ``"f >= c"``,
+    ``"c1 <= f <= c2"``, ``"f == c"`` or ``"g <= h"`` (then ``f = g - h <= 0``).
+
+    A missing side is ``None``; the limits must be constant; ``<`` reads as ``<=`` (the
+    solid is closed).
+    """
+    if not isinstance(text, str):
+        raise SpecError(f"{where}: expected an inequality string such as 'x**2 + y**2 <= 1'")
+    tree = _tree(text, where)
+    if not isinstance(tree, ast.Compare):
+        raise SpecError(f"{where}: {text!r} is not an inequality (use <=, >= or ==)")
+    sides = [_convert(node, names, where) for node in [tree.left, *tree.comparators]]
+    ops = [_COMPARISONS.get(type(op)) for op in tree.ops]
+    if None in ops:
+        raise SpecError(f"{where}: only <=, >=, <, > and == compare in a constraint")
+    if len(ops) == 2:
+        if ops[0] != ops[1] or ops[0] == "==":
+            raise SpecError(f"{where}: a chained constraint reads lower <= f <= upper")
+        lower, f, upper = sides if ops[0] == "<=" else sides[::-1]
+        for limit in (lower, upper):
+            if limit.free_symbols:
+                raise SpecError(f"{where}: the limits of a chained constraint must be constant")
+        return f, lower, upper
+    if len(ops) != 1:
+        raise SpecError(f"{where}: a constraint has one comparison, or two (lower <= f <= upper)")
+    (left, right), op = sides, ops[0]
+    if not right.free_symbols:
+        f, limit = left, right
+    elif not left.free_symbols:
+        f, limit, op = right, left, _FLIPPED[op]
+    else:
+        f, limit = left - right, sp.Integer(0)
+    if not f.free_symbols:
+        raise SpecError(f"{where}: {text!r} does not depend on any variable")
+    if op == "==":
+        return f, limit, limit
+    return (f, None, limit) if op == "<=" else (f, limit, None)
+
+
+_COMPARISONS = {ast.LtE: "<=", ast.Lt: "<=", ast.GtE: ">=", ast.Gt: ">=", ast.Eq: "=="}
+_FLIPPED = {"<=": ">=", ">=": "<=", "==": "=="}
+
+
+def _tree(text: str, where: str) -> ast.expr:
+    """The AST of ``text`` (never evaluated), its size and syntax checked."""
     if len(text) > MAX_LENGTH:
         raise SpecError(f"{where}: expression longer than {MAX_LENGTH} characters")
     source = text.strip()
     if not source:
         raise SpecError(f"{where}: empty expression")
     try:
-        tree = ast.parse(source, mode="eval")
+        return ast.parse(source, mode="eval").body
     except SyntaxError as exc:
         raise SpecError(f"{where}: cannot parse {text!r} ({exc.msg})") from None
     except (ValueError, RecursionError, MemoryError):
         raise SpecError(f"{where}: cannot parse {text!r}") from None
+
+
+def _convert(tree: ast.expr, names: Mapping[str, sp.Expr], where: str) -> sp.Expr:
     try:
-        return _Converter(names, where).visit(tree.body)
+        return _Converter(names, where).visit(tree)
     except RecursionError:
         raise SpecError(f"{where}: expression nested too deeply") from None
 

@@ -72,6 +72,7 @@ class Result:
             "description": self.sweep.description,
             "parameters": {p.name: list(p.bounds) for p in self.sweep.parameters},
             "map": [str(c) for c in self.sweep.point],
+            **({"domain": self.sweep.domain.describe()} if self.sweep.domain else {}),
             "tolerance": self.tolerance,
             "strata": stratum_entries(self.strata, self.patches, self.on_boundary),
             **({"boundary": self.solid.describe()} if self.solid is not None else {}),

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import math
 import warnings
+from dataclasses import replace
 from pathlib import Path
 from typing import Annotated, Literal
 
@@ -17,11 +18,13 @@ import sympy as sp
 import tomllib
 from pydantic import BaseModel, ConfigDict, Field, ValidationError
 
-from swept.errors import SpecError
-from swept.expr import BUILTIN_NAMES, FUNCTIONS, parse_expression
+from swept.errors import DomainError, SpecError
+from swept.expr import BUILTIN_NAMES, FUNCTIONS, parse_expression, parse_inequality
 from swept.lambdified import lambdify
 from swept.model import (
+    Constraint,
     DHJoint,
+    ImplicitEntity,
     MatrixMotion,
     Parameter,
     ParametricEntity,
@@ -29,6 +32,7 @@ from swept.model import (
     Screw,
     Sweep,
     Translation,
+    decompose,
 )
 
 Scalar = float | int | str
@@ -39,9 +43,20 @@ class _Raw(BaseModel):
     model_config = ConfigDict(extra="forbid", strict=True)
 
 
+ConstraintEntry = str | Annotated[list[Scalar], Field(min_length=3, max_length=3)]
+Bounds = Annotated[list[Scalar], Field(min_length=2, max_length=2)]
+
+
 class RawParametric(_Raw):
     type: Literal["parametric"]
     point: Triple
+    constraints: list[ConstraintEntry] = []
+
+
+class RawImplicit(_Raw):
+    type: Literal["implicit"]
+    variables: dict[str, Bounds]
+    constraints: Annotated[list[ConstraintEntry], Field(min_length=1)]
 
 
 class RawRotation(_Raw):
@@ -91,8 +106,9 @@ class RawSpec(_Raw):
     name: Annotated[str, Field(min_length=1, pattern=r"^[A-Za-z0-9_.\-]+$")]
     description: str = ""
     constants: dict[str, Scalar] = {}
-    parameters: dict[str, Annotated[list[Scalar], Field(min_length=2, max_length=2)]]
-    entity: Annotated[RawParametric, Field(discriminator="type")] | None = None
+    parameters: dict[str, Bounds]
+    constraints: list[ConstraintEntry] = []
+    entity: Annotated[RawParametric | RawImplicit, Field(discriminator="type")] | None = None
     motions: list[RawMotion] = []
     robot: RawRobot | None = None
 
@@ -124,7 +140,7 @@ def load(source: str | Path) -> Sweep:
     return _Builder(raw, label).build()
 
 
-_TAGS = {"parametric", "rotation", "translation", "screw", "matrix"}
+_TAGS = {"parametric", "implicit", "rotation", "translation", "screw", "matrix"}
 _SCALARS = {"float", "int", "str"}
 
 
@@ -190,15 +206,37 @@ class _Builder:
             key = f"constants.{name}"
             self.claim(name, key)
             constants[name] = self.names[name] = self.constant(value, key)
-        parameters = self.parameters_ = self.parameters()
         if (raw.entity is None) == (raw.robot is None):
             raise self.fail("entity", "give exactly one of [entity] or [robot]")
-        if raw.entity is not None:
+        implicit = isinstance(raw.entity, RawImplicit)
+        variables = self.bounded(raw.entity.variables, "entity.variables") if implicit else []
+        if implicit and len(variables) != 3:
+            raise self.fail(
+                "entity.variables",
+                f"an implicit entity has 3 free variables (its point), got {len(variables)}",
+            )
+        parameters = self.parameters_ = variables + self.bounded(raw.parameters, "parameters")
+        if len(parameters) < 3:
+            raise self.fail(
+                "parameters",
+                f"{len(parameters)} free parameter(s); a swept solid needs at least 3 "
+                "(fewer give a curve or a surface)",
+            )
+        if implicit:
+            entity = ImplicitEntity(tuple(p.symbol for p in variables))  # type: ignore[arg-type]
+            motions = [self.motion(m, f"motions[{i}]") for i, m in enumerate(raw.motions)]
+        elif raw.entity is not None:
             entity = ParametricEntity(self.triple(raw.entity.point, "entity.point"))
             motions = [self.motion(m, f"motions[{i}]") for i, m in enumerate(raw.motions)]
         else:
             entity, motions = self.robot(raw.robot)
             motions += [self.motion(m, f"motions[{i}]") for i, m in enumerate(raw.motions)]
+        entries = [(f"constraints[{i}]", c) for i, c in enumerate(raw.constraints)]
+        if raw.entity is not None:
+            entries = [
+                (f"entity.constraints[{i}]", c) for i, c in enumerate(raw.entity.constraints)
+            ] + entries
+        constraints = tuple(self.constraint(entry, key) for key, entry in entries)
         sweep = Sweep(
             name=raw.name,
             parameters=tuple(parameters),
@@ -208,16 +246,23 @@ class _Builder:
             constants=constants,
             source=self.label,
         )
-        used = sweep.point.free_symbols
+        used = sweep.point.free_symbols.union(*(c.f.free_symbols for c in constraints))
         for p in parameters:
             if p.symbol not in used:
                 raise self.fail(f"parameters.{p.name}", "does not appear in the sweep map")
-        return sweep
+        if not constraints:
+            return sweep
+        try:
+            domain = decompose(sweep.parameters, constraints, implicit)
+        except DomainError as exc:
+            raise self.fail(exc.key, exc.problem) from None
+        return replace(sweep, parameters=domain.parameters, domain=domain)
 
-    def parameters(self) -> list[Parameter]:
+    def bounded(self, table: dict[str, list[Scalar]], section: str) -> list[Parameter]:
+        """Parameters (or implicit variables) from ``name = [lower, upper]`` entries."""
         parameters = []
-        for name, (lo_text, hi_text) in self.raw.parameters.items():
-            key = f"parameters.{name}"
+        for name, (lo_text, hi_text) in table.items():
+            key = f"{section}.{name}"
             self.claim(name, key)
             lo, hi = self.constant(lo_text, key), self.constant(hi_text, key)
             if float(lo) > float(hi):
@@ -232,13 +277,24 @@ class _Builder:
             parameter = Parameter(name, lo, hi)
             self.names[name] = parameter.symbol
             parameters.append(parameter)
-        if len(parameters) < 3:
-            raise self.fail(
-                "parameters",
-                f"{len(parameters)} free parameter(s); a swept solid needs at least 3 "
-                "(fewer give a curve or a surface)",
-            )
         return parameters
+
+    def constraint(self, entry: str | list[Scalar], key: str) -> Constraint:
+        """``"f <= c"`` (and the other forms of :func:`parse_inequality`) or ``[f, lo, hi]``."""
+        where = f"{self.label}: {key}"
+        if isinstance(entry, str):
+            f, lower, upper = parse_inequality(entry, self.names, where)
+        else:
+            f = self.expr(entry[0], f"{key}[0]")
+            lower, upper = (self.constant(entry[i], f"{key}[{i}]") for i in (1, 2))
+        if not f.free_symbols:
+            raise self.fail(key, "the constrained expression depends on no variable")
+        for limit in (lower, upper):
+            if limit is not None and not math.isfinite(float(limit)):
+                raise self.fail(key, f"the limit {limit} is not a finite number")
+        if lower is not None and upper is not None and float(lower) > float(upper):
+            raise self.fail(key, f"lower limit {lower} is above upper limit {upper}")
+        return Constraint(f, lower, upper, key)
 
     def motion(self, raw, key: str):
         if isinstance(raw, RawRotation):

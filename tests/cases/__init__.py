@@ -24,7 +24,7 @@ class Case:
 
     name: str
     volume: float
-    area: float
+    area: float | None  # None: no closed form known
     bbox: tuple[tuple[float, float, float], tuple[float, float, float]]
     voids: int = 0
     components: int = 1
@@ -167,6 +167,50 @@ def hollow_ball() -> Case:
     )
 
 
+def implicit_cylinder() -> Case:
+    """Disk of radius a swept along an arc of radius R > a and angle alpha, plus its end
+    positions (Pappus): section 2 a R alpha + pi a^2, times the height h. Its surface:
+    two sections, the outer and inner walls (R +- a) alpha h, two half-cylinder ends."""
+    c = constants("implicit_cylinder")
+    a, h, big, alpha = c["a"], c["h"], c["R"], c["alpha"]
+    require(a < big and alpha == pi / 2, "implicit_cylinder", "a < R and alpha = pi/2 (bbox)")
+    section = 2 * a * big * alpha + pi * a**2
+    return Case(
+        "implicit_cylinder",
+        volume=section * h,
+        area=2 * section + 2 * big * alpha * h + 2 * pi * a * h,
+        bbox=((-a, -big - a, 0), (big + a, a, h)),
+    )
+
+
+def half_ball_screw() -> Case:
+    """Half ball {|u| <= r, z >= 0} screwed by alpha about the x axis at pitch p. A point at
+    polar angle theta about the axis is covered by the v in I = [theta - pi, theta] & [0,
+    alpha]; integrating the disk sections along x first, each theta gives 4 r^3/3 + r^2 p|I|,
+    so V = (2 r^3/3)(alpha + pi) + r^2 p alpha pi / 2 (alpha <= pi). No closed-form area."""
+    c = constants("half_ball_screw")
+    r, alpha, p = c["r"], c["alpha"], c["p"]
+    require(pi / 2 <= alpha <= pi and p >= 0, "half_ball_screw", "pi/2 <= alpha <= pi, p >= 0")
+    return Case(
+        "half_ball_screw",
+        volume=2 * r**3 / 3 * (alpha + pi) + r**2 * p * alpha * pi / 2,
+        area=None,
+        bbox=((-r, -r, -r), (r + p * alpha, r, r)),
+    )
+
+
+def triangle_revolved() -> Case:
+    """Triangle (R, 0, 0), (R + 1, 0, 0), (R, 0, 1) revolved about z (Pappus): V = 2 pi
+    (R + 1/3) / 2; the surface is the revolved legs and hypotenuse."""
+    big = constants("triangle_revolved")["R"]
+    return Case(
+        "triangle_revolved",
+        volume=pi * (big + 1 / 3),
+        area=pi * ((big + 1) ** 2 - big**2) + 2 * pi * big + 2 * pi * (big + 0.5) * sqrt(2),
+        bbox=((-big - 1, -big - 1, 0), (big + 1, big + 1, 1)),
+    )
+
+
 CASES: dict[str, Case] = {
     case.name: case
     for case in (
@@ -178,5 +222,9 @@ CASES: dict[str, Case] = {
         cube_face_axis(),
         helix(),
         hollow_ball(),
+        capsule("implicit_capsule"),
+        implicit_cylinder(),
+        half_ball_screw(),
+        triangle_revolved(),
     )
 }

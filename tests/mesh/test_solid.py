@@ -26,7 +26,8 @@ def solved():
 def test_volume_and_area_within_a_tenth_of_a_percent(solved, name):
     case, solid = CASES[name], solved(name).solid
     assert solid.volume == pytest.approx(case.volume, rel=1e-3)
-    assert solid.area == pytest.approx(case.area, rel=1e-3)
+    if case.area is not None:
+        assert solid.area == pytest.approx(case.area, rel=1e-3)
     # the watertight mesh's own volume is within its stated error estimate (times 2)
     assert abs(solid.mesh_volume - case.volume) <= 2 * solid.volume_error + 1e-12
 

@@ -161,7 +161,7 @@ def axis_symmetry(sweep: Sweep) -> AxisSymmetry | None:
     if len(symbols) != 1 or angle.free_symbols != {symbols[0]} or origin.free_symbols:
         return None
     theta = symbols[0]
-    before = sweep.entity.position
+    before = sp.Matrix(sweep.entity_point)
     for motion in sweep.motions[:-1]:
         rotation, translation = motion.rigid()
         before = rotation * before + translation

@@ -19,3 +19,18 @@ class ParametricEntity:
 
     def __str__(self) -> str:
         return "G = (" + ", ".join(str(c) for c in self.point) + ")"
+
+
+@dataclass(frozen=True)
+class ImplicitEntity:
+    """K = {u : l_i <= f_i(u) <= h_i} (MATH.md A.1): the point is u itself; the
+    inequalities live in the sweep's :class:`~swept.model.domain.Domain`."""
+
+    variables: tuple[sp.Symbol, sp.Symbol, sp.Symbol]
+
+    @property
+    def position(self) -> sp.Matrix:
+        return sp.Matrix(self.variables)
+
+    def __str__(self) -> str:
+        return "K in (" + ", ".join(map(str, self.variables)) + ")"

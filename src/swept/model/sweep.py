@@ -2,14 +2,15 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from functools import cached_property
 
 import numpy as np
 import sympy as sp
 
 from swept.lambdified import lambdify
-from swept.model.entity import ParametricEntity
+from swept.model.domain import Domain
+from swept.model.entity import ImplicitEntity, ParametricEntity
 from swept.model.motions import Motion
 from swept.model.parameter import Parameter
 
@@ -18,16 +19,21 @@ from swept.model.parameter import Parameter
 class Sweep:
     """x(q) = R_m( ... R_1 G(u) + Y_1 ... ) + Y_m on the parameter box Q.
 
-    Immutable; the symbolic map and its lambdified forms are computed once, on demand.
+    With a ``domain`` (constraints, an implicit entity) the user's parameters range over a
+    set that is not a box; then ``parameters`` is the box of
+    :func:`swept.model.cylindrical.decompose` and x is composed with its map phi, so every
+    stage downstream sees a map on a box. Immutable; the symbolic map and its lambdified
+    forms are computed once, on demand.
     """
 
     name: str
     parameters: tuple[Parameter, ...]
-    entity: ParametricEntity
+    entity: ParametricEntity | ImplicitEntity
     motions: tuple[Motion, ...] = ()
     description: str = ""
     constants: dict[str, sp.Expr] = field(default_factory=dict, compare=False)
     source: str = field(default="<python>", compare=False)
+    domain: Domain | None = None
 
     @property
     def symbols(self) -> tuple[sp.Symbol, ...]:
@@ -46,12 +52,29 @@ class Sweep:
         return upper
 
     @cached_property
+    def unconstrained(self) -> Sweep:
+        """The same entity and motions over the box of the user's own parameters (no phi)."""
+        if self.domain is None:
+            return self
+        return replace(self, parameters=self.domain.original, domain=None)
+
+    @cached_property
+    def entity_point(self) -> tuple[sp.Expr, sp.Expr, sp.Expr]:
+        """The entity's point in the box parameters (phi applied): what the motions carry."""
+        x = self.entity.position
+        if self.domain is not None:
+            x = x.xreplace(self.domain.substitution)
+        return tuple(sp.expand(c) for c in x)  # type: ignore[return-value]
+
+    @cached_property
     def point(self) -> sp.Matrix:
-        """x(q) as a 3x1 SymPy matrix, motions composed in order."""
+        """x(q) as a 3x1 SymPy matrix, motions composed in order (then phi, if any)."""
         x = self.entity.position
         for motion in self.motions:
             rotation, translation = motion.rigid()
             x = rotation * x + translation
+        if self.domain is not None:
+            x = x.xreplace(self.domain.substitution)
         return x.applyfunc(sp.expand)
 
     @cached_property
@@ -78,7 +101,12 @@ class Sweep:
 
     def __str__(self) -> str:
         params = ", ".join(str(p) for p in self.parameters)
-        return f"Sweep {self.name!r}: x({', '.join(p.name for p in self.parameters)}), {params}"
+        text = f"Sweep {self.name!r}: x({', '.join(p.name for p in self.parameters)}), {params}"
+        if self.domain is not None:
+            phi = ", ".join(f"{k} = {v}" for k, v in self.domain.substitution.items())
+            constraints = ", ".join(str(c) for c in self.domain.constraints)
+            text += f"; domain {constraints}" + (f" as {phi}" if phi else "")
+        return text
 
     def _repr_html_(self) -> str:
         rows = "".join(
@@ -86,6 +114,8 @@ class Sweep:
             for p in self.parameters
         )
         point = "<br>".join(f"x{i + 1} = {c}" for i, c in enumerate(self.point))
+        if self.domain is not None:
+            point += "<br>" + "<br>".join(f"{c}" for c in self.domain.constraints)
         return (
             f"<b>Sweep {self.name}</b> <i>{self.description}</i><br>{point}"
             f"<table><tr><th>parameter</th><th>lower</th><th>upper</th></tr>{rows}</table>"

@@ -107,12 +107,13 @@ class MotionAnalysis:
 
 def entity_points(sweep: Sweep, per_axis: int = 7) -> np.ndarray:
     """A grid of the entity's points over its parameter box (for pictures)."""
-    params = [p for p in sweep.parameters if p.symbol in sweep.entity.position.free_symbols]
+    symbols = set().union(*(c.free_symbols for c in sweep.entity_point))
+    params = [p for p in sweep.parameters if p.symbol in symbols]
     if not params:
-        return np.array([[float(c) for c in sweep.entity.point]])
+        return np.array([[float(c) for c in sweep.entity_point]])
     axes = [np.linspace(*p.bounds, per_axis) for p in params]
     grid = np.stack(np.meshgrid(*axes, indexing="ij"), -1).reshape(-1, len(params))
-    return vectorise(list(sweep.entity.point), tuple(p.symbol for p in params))(grid)
+    return vectorise(list(sweep.entity_point), tuple(p.symbol for p in params))(grid)
 
 
 def analyze_motion(source: Sweep | TimeMotion, tol: float | None = None) -> MotionAnalysis:

@@ -173,7 +173,7 @@ def _weld(points: np.ndarray) -> np.ndarray:
 def surfaces_of_sweep(sweep: Sweep) -> tuple[ParametricSurface, ...]:
     """dM of a solid entity G(q1, q2, q3): the faces of its parameter box, less those whose
     image has no area (a pole, an axis) and the pairs whose images coincide (glued seams)."""
-    entity = set().union(*(sp.sympify(c).free_symbols for c in sweep.entity.point))
+    entity = set().union(*(sp.sympify(c).free_symbols for c in sweep.entity_point))
     params = [p for p in sweep.parameters if p.symbol in entity]
     if len(params) != 3:
         raise SpecError(f"{sweep.source}: the envelope needs a solid entity (3 parameters)")
@@ -181,7 +181,7 @@ def surfaces_of_sweep(sweep: Sweep) -> tuple[ParametricSurface, ...]:
     for p in params:
         rest = [q for q in params if q is not p]
         for value in (p.lower, p.upper):
-            point = tuple(sp.sympify(c).subs(p.symbol, value) for c in sweep.entity.point)
+            point = tuple(sp.sympify(c).subs(p.symbol, value) for c in sweep.entity_point)
             bounds = (rest[0].bounds, rest[1].bounds)
             faces.append(ParametricSurface(point, bounds, (rest[0].symbol, rest[1].symbol)))
     samples = [_grid(face, 7, 7) for face in faces]

@@ -253,6 +253,13 @@ def callable_motion(
 
 def _motion_parameters(sweep: Sweep, rigid: tuple[sp.Matrix, sp.Matrix]) -> list:
     symbols = rigid[0].free_symbols | rigid[1].free_symbols
+    tied = sweep.domain is not None and symbols & set(sweep.domain.substitution)
+    if tied:
+        names = ", ".join(sorted(map(str, tied)))
+        raise SpecError(
+            f"{sweep.source}: constraints tie the motion parameter(s) {names} to others; "
+            "the sweep differential equation needs a motion of its own parameters"
+        )
     return [p for p in sweep.parameters if p.symbol in symbols]
 
 
@@ -261,7 +268,7 @@ def _time_motion(sweep: Sweep, motions: Sequence, label: str) -> TimeMotion:
     a, xi = _compose(motions)
     parameters = _motion_parameters(sweep, (a, xi))
     driven = {p.symbol: p.lower + (p.upper - p.lower) * T for p in parameters}
-    entity = set().union(*(c.free_symbols for c in sweep.entity.point))
+    entity = set().union(*(c.free_symbols for c in sweep.entity_point))
     shared = sorted(str(p.name) for p in parameters if p.symbol in entity)
     if shared:
         raise SpecError(

@@ -25,6 +25,7 @@ from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
+import sympy as sp
 from scipy.spatial import ConvexHull
 
 from swept.model import Sweep
@@ -118,7 +119,7 @@ def region_of_entity(sweep: Sweep, count: int = 65) -> PlanarRegion | None:
     A two-parameter entity is sampled; it must be planar, and its area (Gauss-Legendre on
     |G_u1 x G_u2|) must match its convex hull's within 1% (convex, covered once).
     """
-    entity = sweep.entity.position
+    entity = sp.Matrix(sweep.entity_point)
     params = [p for p in sweep.parameters if p.symbol in entity.free_symbols]
     if len(params) != 2:
         return None

@@ -23,6 +23,7 @@ import sympy as sp
 from swept.lambdified import lambdify
 from swept.model import Parameter, Sweep
 from swept.singular.budget import OutOfTime, time_limit
+from swept.singular.equations import stratum_equations
 from swept.singular.numeric import determinant_zero_set
 from swept.singular.polyform import PolyForm
 from swept.singular.roots import Unresolved, solve_factor
@@ -118,21 +119,14 @@ class _Analyzer:
 
     def _factor_minor(self, columns: tuple[sp.Symbol, ...]) -> Minor:
         block = sp.Matrix([self._jacobian[q] for q in columns]).T
-        numerator, _ = sp.fraction(sp.together(sp.expand(block.det(method="berkowitz"))))
-        numerator = sp.expand(numerator)
+        numerator = self.form.reduce(block.det(method="berkowitz"))
         if numerator == 0:
             return None
-        gens = self.form.generators
-        if self.form.ideal and numerator.is_polynomial(*gens):
-            numerator = sp.reduced(numerator, self.form.ideal, *gens)[1]
-            if numerator == 0:
-                return None
         try:
             with time_limit(self.budget):
-                _, factors = sp.factor_list(numerator)
+                return self.form.factors(numerator)
         except OutOfTime:
             return (numerator,)
-        return tuple(f for f, _ in factors if f.free_symbols)
 
     # -- faces ------------------------------------------------------------------------
 
@@ -187,8 +181,10 @@ class _Analyzer:
                             tuple(assignment),
                         )
                     )
-        strata = self.build(candidates) + numeric
-        return Analysis(tuple(_renumber(strata)), tuple(self.notes), tuple(folds), tuple(unfolded))
+        strata = _renumber(self.build(candidates) + numeric)
+        if self.sweep.domain is not None:
+            strata = [replace(s, equations=stratum_equations(s, self.budget)) for s in strata]
+        return Analysis(tuple(strata), tuple(self.notes), tuple(folds), tuple(unfolded))
 
     def solve_face(self, face: Face) -> list[tuple[Assignment, tuple[sp.Symbol, ...]]]:
         values = self.form.values(face.fixed)
@@ -253,13 +249,16 @@ class _Analyzer:
     def refactor(self, factors) -> list[sp.Expr]:
         """Factors again after substituting values: a factor may split at a special value.
 
-        Only over ZZ/QQ: factoring with irrational coefficients (cos(pi/18)) is slow in SymPy.
+        Only over ZZ/QQ, with pi taken as one more generator (a pitch of 1/pi): factoring
+        with algebraic coefficients (cos(pi/18)) is slow in SymPy.
         """
         out: list[sp.Expr] = []
         for f in factors:
             f = sp.expand(f)
             parts = [f]
             gens = sorted(f.free_symbols, key=str)
+            if f.has(sp.pi) and not any(a.has(sp.pi) for a in f.atoms(sp.Function)):
+                gens.append(sp.pi)
             if gens and sp.Poly(f, *gens).domain in (sp.ZZ, sp.QQ):
                 parts = [g for g, _ in sp.factor_list(f, *gens)[1] if g.free_symbols]
             out += [g for g in parts if g not in out]
@@ -372,6 +371,7 @@ class _Analyzer:
         strata: list[Stratum] = []
         signatures: list[np.ndarray] = []
         keys: set = set()
+        scale = float(np.ptp(self.sweep.evaluate(self.sweep.sample(2000)), axis=0).max())
         order = {q: i for i, q in enumerate(self.sweep.symbols)}
         for candidate in candidates:
             free = candidate.free
@@ -392,7 +392,7 @@ class _Analyzer:
                 closed_form=all(not v.atoms(sp.Float) for v in fixed.values()),
                 solved=candidate.solved,
             )
-            signature = _signature(stratum)
+            signature = _signature(stratum, scale)
             if signature is None:
                 continue  # empty, or its image is a curve or a point
             twin = next(
@@ -411,11 +411,12 @@ class _Analyzer:
         return strata
 
 
-def _signature(stratum: Stratum, n: int = 33) -> np.ndarray | None:
+def _signature(stratum: Stratum, scale: float, n: int = 33) -> np.ndarray | None:
     """Points on a fixed grid of the domain, or None if the piece is empty or degenerate.
 
     Degenerate: its area (the sum of |x_u x x_v| du dv over the valid grid cells) is
-    negligible against its extent squared, i.e. the image is a curve or a point.
+    negligible against its extent squared, i.e. the image is a curve, or its extent is
+    negligible against the sweep's ``scale``, i.e. it is a point.
     """
     points, _, valid = stratum.evaluate(stratum.grid(n, n))
     if valid.sum() < 4:
@@ -427,7 +428,7 @@ def _signature(stratum: Stratum, n: int = 33) -> np.ndarray | None:
         area = np.linalg.norm(np.cross(du, dv), axis=-1)[cell].sum()
     good = points[valid]
     extent = np.linalg.norm(good.max(0) - good.min(0))
-    if area <= 1e-9 * max(extent**2, 1e-300):
+    if area <= 1e-9 * max(extent**2, 1e-300) or extent <= 1e-9 * scale:
         return None
     return np.where(valid[..., None], points, np.nan)
 

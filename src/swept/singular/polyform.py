@@ -118,6 +118,24 @@ class PolyForm:
             )
         )
 
+    def jacobian(self, exprs: list[sp.Expr]) -> list[list[sp.Expr]]:
+        """d expr / d q for each expression and parameter, in the generators."""
+        polys = [self.to_poly(e) for e in exprs]
+        return [[self.derivative(p, q) for q in self.parameters] for p in polys]
+
+    def reduce(self, poly_expr: sp.Expr) -> sp.Expr:
+        """The numerator of ``poly_expr``, reduced modulo c^2 + s^2 - 1 (0 if it vanishes)."""
+        numerator, _ = sp.fraction(sp.together(sp.expand(poly_expr)))
+        numerator = sp.expand(numerator)
+        if numerator != 0 and self.ideal and numerator.is_polynomial(*self.generators):
+            numerator = sp.reduced(numerator, self.ideal, *self.generators)[1]
+        return numerator
+
+    @staticmethod
+    def factors(reduced: sp.Expr) -> tuple[sp.Expr, ...]:
+        """The non-constant irreducible factors of a reduced numerator."""
+        return tuple(f for f, _ in sp.factor_list(reduced)[1] if f.free_symbols)
+
     def parameters_in(self, expr: sp.Expr) -> set[sp.Symbol]:
         return {self.parameter_of[g] for g in expr.free_symbols if g in self.parameter_of}
 

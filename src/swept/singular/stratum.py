@@ -26,6 +26,8 @@ class Stratum:
     its parameter-space triangles in ``samples`` instead (``closed_form`` false).
     ``solved`` are the parameters whose values come from the rank condition (not limits).
     ``also`` lists other values of ``fixed`` that give the same surface (merged duplicates).
+    ``equations`` writes a stratum of a constrained sweep as a system in the user's
+    parameters (swept.singular.equations).
     """
 
     id: str
@@ -40,6 +42,7 @@ class Stratum:
     solved: tuple[sp.Symbol, ...] = ()
     also: tuple[dict[sp.Symbol, sp.Expr], ...] = ()
     samples: tuple[np.ndarray, np.ndarray] | None = field(default=None, repr=False)
+    equations: tuple[str, ...] = ()
 
     @cached_property
     def point(self) -> tuple[sp.Expr, sp.Expr, sp.Expr]:
@@ -108,6 +111,7 @@ class Stratum:
             "free": [str(s) for s in self.free],
             "closed_form": self.closed_form,
             "also": [{str(k): str(v) for k, v in alt.items()} for alt in self.also],
+            **({"equations": list(self.equations)} if self.equations else {}),
         }
 
     def __str__(self) -> str:

@@ -1,0 +1,507 @@
+"""Cylindrical decomposition: a constrained domain written as the image of a box.
+
+D = {q in a box : l_i <= f_i(q) <= h_i} (MATH.md A.1) is taken one variable at a time, last
+first. Each constraint on the variable w must be linear in w, or quadratic with a constant
+leading coefficient (then it bounds w between two roots); over the rest of D the largest
+lower and the smallest upper bound are chosen (checked on samples: bounds that cross need a
+split, which is refused), and w becomes
+
+    w = m + h sin(phi_w),  phi_w in [-pi/2, pi/2]   both bounds the roots m -+ h of one quadric
+    w = lo + (hi - lo) t_w,  t_w in [0, 1]           otherwise (lo, hi functions of the rest)
+
+with ``lo <= hi`` (or h^2 >= 0) passed on as a constraint on the rest. The sine keeps nested
+square roots polynomial: 1 - sin^2 = cos^2, so a ball becomes (r sin a, r cos a sin b,
+r cos a cos b sin c), a trigonometric polynomial the (c_i, s_i) algebra of swept.singular
+takes as it is. An equation f = v removes its variable (w = a root; the branch inside the
+bounds). Redundancy, dominance and sign conditions are decided on random points of D.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import scipy.optimize
+import sympy as sp
+
+from swept.errors import DomainError
+from swept.lambdified import lambdify
+from swept.model.domain import Constraint, Domain, Limit, Sources
+from swept.model.parameter import Parameter
+
+SAMPLES = 20_000
+TOLERANCE = 1e-9
+
+
+@dataclass(frozen=True)
+class _Half:
+    """g >= 0; ``sources`` hold where g = 0; ``box`` marks a parameter's own bound."""
+
+    g: sp.Expr
+    sources: Sources
+    key: str
+    box: bool = False
+
+
+@dataclass(frozen=True)
+class _Bound:
+    """A bound on the variable being eliminated, and the quadric it is a root of (if any)."""
+
+    value: sp.Expr
+    sources: Sources
+    key: str
+    quadric: int | None = None
+    radicand: sp.Expr | None = None
+    centre: sp.Expr | None = None
+
+
+def decompose(
+    parameters: tuple[Parameter, ...], constraints: tuple[Constraint, ...], implicit: bool = False
+) -> Domain:
+    """The box and the map phi with phi(box) = {q in the box of ``parameters`` : constraints}.
+
+    Raises :class:`DomainError` (naming the constraint) where D is empty, has no interior,
+    or a constraint cannot be solved for any of its variables.
+    """
+    return _Decomposer(parameters, constraints).run(implicit)
+
+
+class _Decomposer:
+    def __init__(self, parameters: tuple[Parameter, ...], constraints: tuple[Constraint, ...]):
+        self.parameters = parameters
+        self.constraints = constraints
+        self.numeric = {p.symbol: p.bounds for p in parameters}
+        self.remaining = [p.symbol for p in parameters]
+        self.halves: list[_Half] = []
+        for p in parameters:
+            s = p.symbol
+            key = f"parameters.{p.name}"
+            self.halves.append(_Half(s - p.lower, frozenset({Limit(s, p.lower)}), key, True))
+            self.halves.append(_Half(p.upper - s, frozenset({Limit(s, p.upper)}), key, True))
+        self.equations: list[Constraint] = []
+        for c in constraints:
+            if c.lower is not None and c.upper is not None and float(c.lower) > float(c.upper):
+                raise DomainError(c.key, f"lower limit {c.lower} is above upper limit {c.upper}")
+            if c.is_equation:
+                self.equations.append(c)
+                continue
+            if c.lower is not None:
+                self.halves.append(_Half(c.f - c.lower, frozenset({Limit(c.f, c.lower)}), c.key))
+            if c.upper is not None:
+                self.halves.append(_Half(c.upper - c.f, frozenset({Limit(c.f, c.upper)}), c.key))
+        self.expression: dict[sp.Symbol, sp.Expr] = {}
+        self.box: dict[sp.Symbol, Parameter] = {}
+        self.limits: dict[sp.Symbol, tuple[Sources, Sources]] = {}
+        self.names = {p.name for p in parameters}
+        self.rng = np.random.default_rng(7)
+        self.quadrics = 0
+        self.angles_: set[sp.Symbol] = set()
+
+    def run(self, implicit: bool) -> Domain:
+        for equation in self.equations:
+            self.solve_equation(equation)
+        while self.remaining:
+            self.drop_redundant()
+            self.eliminate_one()
+        return self.domain(implicit)
+
+    # -- sampling ---------------------------------------------------------------------
+
+    def values(self, exprs: list[sp.Expr], points: np.ndarray) -> np.ndarray:
+        """(len(exprs), n) values at (n, remaining) points; NaN where undefined."""
+        fn = lambdify(self.remaining, exprs)
+        with np.errstate(all="ignore"):
+            columns = fn(*points.T)
+        return np.array([np.broadcast_to(np.asarray(c, dtype=float), len(points)) for c in columns])
+
+    def box_points(self, count: int = SAMPLES) -> np.ndarray:
+        lower = np.array([self.numeric[s][0] for s in self.remaining])
+        upper = np.array([self.numeric[s][1] for s in self.remaining])
+        return self.rng.uniform(lower, upper, size=(count, len(self.remaining)))
+
+    def region(self, halves: list[_Half]) -> np.ndarray:
+        """Random points of the current domain (all ``halves`` hold), at least one."""
+        points = self.box_points()
+        inside = self.satisfied(halves, points)
+        if not inside.any():
+            self.empty(halves)
+        return points[inside]
+
+    def satisfied(self, halves: list[_Half], points: np.ndarray) -> np.ndarray:
+        g = self.values([h.g for h in halves], points)
+        return np.all(np.nan_to_num(g, nan=-np.inf) >= -TOLERANCE, axis=0)
+
+    def empty(self, halves: list[_Half]):
+        """D has no sampled point. The largest margin t with every g >= t (SLSQP from a few
+        starts) tells an empty domain (t < 0) from one without interior (t = 0)."""
+        fn = lambdify(self.remaining, [h.g for h in halves])
+
+        def g(z):
+            with np.errstate(all="ignore"):
+                values = np.array([float(v) for v in fn(*z[:-1])])
+            return np.nan_to_num(values, nan=-1e6)
+
+        bounds = [self.numeric[s] for s in self.remaining] + [(None, None)]
+        margins = [
+            scipy.optimize.minimize(
+                lambda z: -z[-1],
+                np.append(start, g(np.append(start, 0)).min()),
+                bounds=bounds,
+                constraints={"type": "ineq", "fun": lambda z: g(z) - z[-1]},
+                method="SLSQP",
+            )
+            for start in self.box_points(6)
+        ]
+        best = max(margins, key=lambda r: g(r.x).min())
+        values = g(best.x)
+        point = ", ".join(f"{s} = {np.round(v, 6) + 0:.4g}" for s, v in zip(self.remaining, best.x))
+        worst = halves[int(np.argmin(values))]
+        if values.min() < -1e-7:
+            raise DomainError(
+                worst.key,
+                f"the constraints leave the domain empty within the bounds (closest point "
+                f"{point}, where this one is off by {-values.min():.3g})",
+            )
+        raise DomainError(
+            worst.key, f"the domain has no interior: the constraints meet only near {point}"
+        )
+
+    # -- equations ----------------------------------------------------------------------
+
+    def solve_equation(self, equation: Constraint) -> None:
+        g = sp.expand(equation.f - equation.lower)
+        for w in reversed(self.remaining):
+            roots = _roots(g, w)
+            if roots is None:
+                continue
+            root = self.branch(equation, w, roots)
+            sources = frozenset({Limit(equation.f, equation.lower)})
+            self.substitute(w, root)
+            if len(roots) == 2:
+                radicand = sp.expand((roots[1] - roots[0]) ** 2 / 4)
+                self.halves.append(_Half(radicand, sources, equation.key))
+            return
+        raise DomainError(
+            equation.key,
+            "cannot solve this equation for any of its variables (it must be linear, or "
+            "quadratic with a constant leading coefficient, in one of them)",
+        )
+
+    def branch(self, equation: Constraint, w: sp.Symbol, roots: list[sp.Expr]) -> sp.Expr:
+        """The root (of one or two) that satisfies the other constraints somewhere."""
+        if len(roots) == 1:
+            return roots[0]
+        rest = [s for s in self.remaining if s != w]
+        saved, self.remaining = self.remaining, rest
+        points = self.box_points()
+        feasible = []
+        for root in roots:
+            halves = [_Half(h.g.xreplace({w: root}), h.sources, h.key) for h in self.halves]
+            feasible.append(self.satisfied(halves, points).any())
+        self.remaining = saved
+        if all(feasible):
+            raise DomainError(
+                equation.key,
+                f"two branches {w} = {roots[0]} and {w} = {roots[1]} satisfy it; "
+                f"bound {w} to one side",
+            )
+        if not any(feasible):
+            raise DomainError(equation.key, "no point within the bounds satisfies it")
+        return roots[feasible.index(True)]
+
+    def substitute(self, w: sp.Symbol, value: sp.Expr) -> None:
+        self.expression[w] = value
+        self.remaining.remove(w)
+        self.halves = [
+            h
+            if w not in h.g.free_symbols
+            else _Half(sp.expand(h.g.xreplace({w: value})), h.sources, h.key)
+            for h in self.halves
+        ]
+        self.halves = [h for h in self.halves if self.involves(h)]
+
+    def involves(self, half: _Half) -> bool:
+        """Keep a half that still has a variable; a constant one must hold."""
+        if half.g.free_symbols & set(self.remaining):
+            return True
+        if float(half.g) < -TOLERANCE:
+            self.empty([half])
+        return False
+
+    # -- inequalities ---------------------------------------------------------------------
+
+    def drop_redundant(self) -> None:
+        """Remove constraints that hold wherever the others do (box bounds and bounds on a
+        single variable stay: dominance picks among those, preferring a quadric's pair)."""
+        points = self.box_points()
+        kept = list(self.halves)
+        for half in list(kept):
+            if half.box or len(half.g.free_symbols) == 1:
+                continue
+            others = [h for h in kept if h is not half]
+            inside = self.satisfied(others, points)
+            if inside.sum() >= 100 and self.satisfied([half], points[inside]).all():
+                kept.remove(half)
+        self.halves = kept
+
+    def eliminate_one(self) -> None:
+        """Eliminate the last variable that the constraints on it bound by one interval."""
+        candidates = [
+            w
+            for w in reversed(self.remaining)
+            if all(_solvable(h.g, w) for h in self.halves if w in h.g.free_symbols)
+        ]
+        if not candidates:
+            blocking = next(h for h in self.halves if not h.box)
+            w = max(blocking.g.free_symbols & set(self.remaining), key=self.remaining.index)
+            raise DomainError(
+                blocking.key,
+                f"cannot bound a variable by it (it {_why_not(blocking.g, w)}, and so for its "
+                "other variables): each constraint must give one of its variables an interval "
+                "(linear, or quadratic with a constant leading coefficient); write such a "
+                "solid as a parametric entity",
+            )
+        points = self.region(self.halves)
+        failures = []
+        for w in candidates:
+            try:
+                plan = self.plan(w, points)
+            except DomainError as exc:
+                failures.append(exc)
+                continue
+            parameter, value, gaps, limits, rest = plan
+            self.box[w] = parameter
+            self.limits[parameter.symbol] = limits
+            if value is not None:
+                self.expression[w] = value
+            self.remaining.remove(w)
+            self.halves = rest + [g for g in gaps if self.involves(g)]
+            return
+        raise failures[0]
+
+    def plan(self, w: sp.Symbol, points: np.ndarray):
+        """w's box parameter, its expression, the conditions passed on, limits, the rest."""
+        lower, upper, rest = self.bounds(w, points)
+        lo = self.dominant(w, lower, points, "lower")
+        hi = self.dominant(w, upper, points, "upper")
+        limits = (_union(lo), _union(hi))
+        low, high = lo[0], hi[0]
+        quadric = high if high.radicand is not None else low
+        if quadric.radicand is not None:
+            angles = self.angles(low, high, quadric)
+            if angles is not None:
+                parameter = Parameter(self.fresh(f"phi_{w}"), *angles)
+                self.angles_.add(parameter.symbol)
+                value = quadric.centre + sp.sqrt(quadric.radicand) * sp.sin(parameter.symbol)
+                gap = _Half(quadric.radicand, _union(lo + hi), quadric.key)
+                return parameter, value, [gap], limits, rest
+        if not low.value.free_symbols and not high.value.free_symbols:
+            if float(high.value) - float(low.value) <= TOLERANCE:
+                raise DomainError(high.key, f"the domain has no interior: {w} is fixed by it")
+            return Parameter(str(w), low.value, high.value), None, [], limits, rest
+        parameter = Parameter(self.fresh(f"t_{w}"), sp.Integer(0), sp.Integer(1))
+        value = low.value + (high.value - low.value) * parameter.symbol
+        gap = self.rationalised(_Half(high.value - low.value, _union(lo + hi), high.key), points)
+        gaps = [gap] if gap is not None else []
+        gaps += [_Half(b.radicand, b.sources, b.key) for b in (low, high) if b.radicand is not None]
+        return parameter, value, gaps, limits, rest
+
+    def rationalised(self, half: _Half, points: np.ndarray) -> _Half | None:
+        """A sqrt(R) + B >= 0 as A^2 R - B^2 >= 0 where A > 0 >= B on D (then the next
+        variable can be solved for it); None where B >= 0 makes it hold wherever R >= 0."""
+        roots = [a for a in half.g.atoms(sp.Pow) if a.exp == sp.Rational(1, 2)]
+        if len(roots) != 1:
+            return half
+        parts = sp.collect(sp.expand(half.g), roots[0], evaluate=False)
+        if not set(parts) <= {roots[0], sp.S.One}:
+            return half
+        a, b = parts.get(roots[0], sp.S.Zero), parts.get(sp.S.One, sp.S.Zero)
+        a_values, b_values = self.values([a, b], points)
+        if not np.all(a_values > 0):
+            return half
+        if np.all(b_values >= -TOLERANCE):
+            return None
+        if np.all(b_values <= TOLERANCE):
+            return _Half(sp.expand(a**2 * roots[0].base - b**2), half.sources, half.key)
+        return half
+
+    @staticmethod
+    def angles(low: _Bound, high: _Bound, quadric: _Bound) -> tuple[sp.Expr, sp.Expr] | None:
+        """Bounds of phi in w = m + h sin(phi) when both bounds of w are constant there:
+        [-pi/2, pi/2] for the quadric's own pair, asin((bound - m)/h) at another bound."""
+        h = sp.sqrt(quadric.radicand)
+        ends = []
+        for bound, end in ((low, -sp.pi / 2), (high, sp.pi / 2)):
+            if bound.quadric == quadric.quadric:
+                ends.append(end)
+                continue
+            ratio = sp.simplify((bound.value - quadric.centre) / h)
+            if ratio.free_symbols or not -1 <= float(ratio) <= 1:
+                return None
+            ends.append(sp.asin(ratio))
+        return ends[0], ends[1]
+
+    def bounds(self, w: sp.Symbol, points: np.ndarray):
+        """Lower and upper bounds on w from each constraint on it; the other constraints."""
+        lower: list[_Bound] = []
+        upper: list[_Bound] = []
+        rest = []
+        for half in self.halves:
+            if w not in half.g.free_symbols:
+                rest.append(half)
+                continue
+            poly = sp.Poly(half.g, w)
+            if poly.degree() == 1:
+                a, b = poly.all_coeffs()
+                sign = np.sign(self.values([a], points)[0])
+                if not (np.all(sign > 0) or np.all(sign < 0)):
+                    raise DomainError(half.key, f"the coefficient {a} of {w} changes sign")
+                bound = _Bound(sp.expand(-b / a), half.sources, half.key)
+                (lower if sign[0] > 0 else upper).append(bound)
+                continue
+            a, b, c = poly.all_coeffs()
+            self.quadrics += 1
+            m, radicand = -b / (2 * a), sp.expand((b**2 - 4 * a * c) / (4 * a**2))
+            h = sp.sqrt(radicand)
+            for bounds, value in ((lower, m - h), (upper, m + h)):
+                bounds.append(
+                    _Bound(sp.expand(value), half.sources, half.key, self.quadrics, radicand, m)
+                )
+        return lower, upper, rest
+
+    def dominant(self, w, bounds: list[_Bound], points: np.ndarray, side: str) -> list[_Bound]:
+        """The bounds that are the tightest at every point of D (equal ones together)."""
+        values = self.values([b.value for b in bounds], points)
+        values = np.nan_to_num(values, nan=np.inf if side == "lower" else -np.inf)
+        sign = 1 if side == "lower" else -1
+        scale = TOLERANCE * max(1.0, float(np.abs(values[np.isfinite(values)]).max(initial=1)))
+        with np.errstate(invalid="ignore"):
+            gaps = np.nan_to_num(sign * (values[:, None] - values[None]), nan=0.0)
+        tight = [i for i in range(len(bounds)) if np.all(gaps[i] >= -1e3 * scale)]
+        if not tight:
+            keys = sorted({b.key for b in bounds})
+            keys = ", ".join(keys[:-1]) + " and " + keys[-1] if len(keys) > 1 else keys[0]
+            raise DomainError(
+                bounds[0].key,
+                f"the {side} bounds that {keys} put on {w} cross inside the domain; "
+                "split it into pieces where one bound holds",
+            )
+        # a quadric's own pair first (the sine form), then constants
+        tight.sort(key=lambda i: (bounds[i].quadric is None, bool(bounds[i].value.free_symbols)))
+        return [bounds[i] for i in tight]
+
+    def fresh(self, name: str) -> str:
+        while name in self.names:
+            name += "_"
+        self.names.add(name)
+        return name
+
+    # -- the result -----------------------------------------------------------------------
+
+    def domain(self, implicit: bool) -> Domain:
+        """phi composed (later-eliminated variables substituted) and its roots simplified."""
+        final: dict[sp.Symbol, sp.Expr] = {}
+        for w in reversed(list(self.expression)):
+            final[w] = _simplify_roots(self.expression[w].xreplace(final), self.angles_, self)
+        order = [p.symbol for p in self.parameters]
+        substitution = {s: final[s] for s in order if s in final}
+        box = tuple(self.box[s] for s in order if s in self.box)
+        if len(box) < 3:
+            raise DomainError(
+                self.constraints[0].key if self.constraints else "parameters",
+                f"the constraints leave {len(box)} free parameter(s); a swept solid needs 3",
+            )
+        used = set().union(*(a | b for a, b in self.limits.values()))
+        notes = tuple(
+            f"{c.key}: {c} never bounds the domain (redundant, or touching it only at "
+            "isolated points)"
+            for c in self.constraints
+            if not c.is_equation and not {Limit(c.f, c.lower), Limit(c.f, c.upper)} & used
+        )
+        return Domain(
+            self.parameters, self.constraints, box, substitution, self.limits, notes, implicit
+        )
+
+    def sign(self, expr: sp.Expr, symbols: list[sp.Symbol]) -> int:
+        """+1 or -1 where ``expr`` keeps that sign over the box of the new parameters, else 0."""
+        params = [p for p in self.box.values() if p.symbol in symbols]
+        if len(params) != len(symbols):
+            return 0
+        lower = np.array([p.bounds[0] for p in params])
+        upper = np.array([p.bounds[1] for p in params])
+        points = self.rng.uniform(lower, upper, size=(2000, len(params)))
+        with np.errstate(all="ignore"):
+            values = np.broadcast_to(
+                np.asarray(lambdify(symbols, expr)(*points.T), dtype=float), len(points)
+            )
+        if np.all(values >= 0):
+            return 1
+        if np.all(values <= 0):
+            return -1
+        return 0
+
+
+def _roots(g: sp.Expr, w: sp.Symbol) -> list[sp.Expr] | None:
+    """Roots of g in w where g is linear, or quadratic with a constant leading coefficient."""
+    if not _solvable(g, w, equation=True):
+        return None
+    poly = sp.Poly(g, w)
+    if poly.degree() == 1:
+        a, b = poly.all_coeffs()
+        return [sp.expand(-b / a)]
+    a, b, c = poly.all_coeffs()
+    h = sp.sqrt(sp.expand((b**2 - 4 * a * c) / (4 * a**2)))
+    m = -b / (2 * a)
+    return [sp.expand(m - h), sp.expand(m + h)]
+
+
+def _solvable(g: sp.Expr, w: sp.Symbol, equation: bool = False) -> bool:
+    """Linear in w, or a w**2 + b w + c with a constant: negative for ``g >= 0`` (w between
+    two roots), any sign for an equation ``g = 0``."""
+    return _why_not(g, w, equation) is None
+
+
+def _why_not(g: sp.Expr, w: sp.Symbol, equation: bool = False) -> str | None:
+    """Why ``g`` (>= 0, or = 0) cannot be solved for w as an interval; None if it can."""
+    if not g.is_polynomial(w):
+        return f"is not polynomial in {w}"
+    poly = sp.Poly(g, w)
+    if poly.degree() == 1:
+        return None
+    if poly.degree() != 2:
+        return f"has degree {poly.degree()} in {w}"
+    a = poly.all_coeffs()[0]
+    if a.free_symbols:
+        return f"has the non-constant leading coefficient {a} in {w}"
+    if not equation and float(a) > 0:
+        return f"keeps {w} outside an interval (a hole)"
+    return None
+
+
+def _union(bounds: list[_Bound]) -> Sources:
+    return frozenset().union(*(b.sources for b in bounds))
+
+
+def _simplify_roots(expr: sp.Expr, angles: set[sp.Symbol], decomposer: _Decomposer) -> sp.Expr:
+    """sqrt(R) with R's square factors taken out: 1 - sin(phi)^2 is cos(phi)^2 and cos(phi) >= 0
+    on [-pi/2, pi/2]; other squares leave the root with their sign over the box."""
+
+    def simplify(root: sp.Pow) -> sp.Expr:
+        radicand = sp.expand(root.base)
+        for a in angles & radicand.free_symbols:
+            radicand = sp.expand(radicand.subs(sp.sin(a) ** 2, 1 - sp.cos(a) ** 2))
+        coefficient, factors = sp.factor_list(radicand)
+        outside, inside = sp.Integer(1), sp.sympify(coefficient)
+        for factor, power in factors:
+            inside *= factor ** (power % 2)
+            if power // 2:
+                symbols = sorted(factor.free_symbols, key=str)
+                sign = 1 if factor.func == sp.cos and factor.args[0] in angles else 0
+                sign = sign or decomposer.sign(factor, symbols)
+                if sign == 0:
+                    inside *= factor ** (2 * (power // 2))
+                else:
+                    outside *= (sign * factor) ** (power // 2)
+        return outside * sp.sqrt(sp.expand(inside))
+
+    return sp.expand(expr.replace(lambda e: e.is_Pow and e.exp == sp.Rational(1, 2), simplify))
