@@ -150,16 +150,16 @@ def helix() -> Case:
     )
 
 
-def hollow_ball() -> Case:
+def hollow_ball(name: str = "hollow_ball") -> Case:
     """Shell r1 <= rho <= r2 translated d < 2 r1: the outer capsule less the one void, the
     lens of the two end cavities, volume pi (4 r1 + d)(2 r1 - d)^2 / 12, whose surface is
     two caps of height r1 - d/2."""
-    c = constants("hollow_ball")
+    c = constants(name)
     r1, r2, d = c["r1"], c["r2"], c["d"]
-    require(0 < r1 < r2 and 0 < d < 2 * r1, "hollow_ball", "0 < r1 < r2 and 0 < d < 2 r1")
+    require(0 < r1 < r2 and 0 < d < 2 * r1, name, "0 < r1 < r2 and 0 < d < 2 r1")
     lens = pi * (4 * r1 + d) * (2 * r1 - d) ** 2 / 12
     return Case(
-        "hollow_ball",
+        name,
         volume=pi * r2**2 * d + 4 / 3 * pi * r2**3 - lens,
         area=2 * pi * r2 * d + 4 * pi * r2**2 + 4 * pi * r1 * (r1 - d / 2),
         bbox=((-r2, -r2, -r2), (d + r2, r2, r2)),
@@ -180,6 +180,28 @@ def implicit_cylinder() -> Case:
         volume=section * h,
         area=2 * section + 2 * big * alpha * h + 2 * pi * a * h,
         bbox=((-a, -big - a, 0), (big + a, a, h)),
+    )
+
+
+def implicit_pipe() -> Case:
+    """Annulus a1 <= rho <= a2 swept along an arc of radius R > a2 and angle alpha. A point
+    of the first (or last) bore is at distance < a1 from the first centre and, once the
+    chord 2 R sin(alpha/2) exceeds a1 + a2, at more than a2 from the last: on the way it
+    passes through some annulus. So no bore survives and the solid is the swept disk's,
+    as for the solid cylinder: V = h (2 a2 R alpha + pi a2^2), and its surface too."""
+    c = constants("implicit_pipe")
+    a1, a2, h, big, alpha = c["a1"], c["a2"], c["h"], c["R"], c["alpha"]
+    require(
+        a2 < big and 2 * big * sin(alpha / 2) > a1 + a2 and alpha == pi / 2,
+        "implicit_pipe",
+        "a2 < R, chord > a1 + a2, alpha = pi/2 (bbox)",
+    )
+    section = 2 * a2 * big * alpha + pi * a2**2
+    return Case(
+        "implicit_pipe",
+        volume=section * h,
+        area=2 * section + 2 * big * alpha * h + 2 * pi * a2 * h,
+        bbox=((-a2, -big - a2, 0), (big + a2, a2, h)),
     )
 
 
@@ -223,6 +245,8 @@ CASES: dict[str, Case] = {
         helix(),
         hollow_ball(),
         capsule("implicit_capsule"),
+        hollow_ball("implicit_hollow_ball"),
+        implicit_pipe(),
         implicit_cylinder(),
         half_ball_screw(),
         triangle_revolved(),

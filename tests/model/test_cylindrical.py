@@ -86,6 +86,28 @@ def test_a_triangle_and_a_constraint_on_a_motion_parameter():
     assert moving.substitution[x] == s + sp.sin(moving.parameters[0].symbol)
 
 
+@pytest.mark.parametrize("cross", [0, 1])
+def test_a_shell_with_a_hole_takes_radius_and_angles(cross):
+    """lo <= f <= hi, f = m + (u - c)^T M (u - c) positive definite: the shell between two
+    ellipsoids, volume 4 pi / 3 ((hi - m)^(3/2) - (lo - m)^(3/2)) / sqrt(det M)."""
+    f = (x - 1) ** 2 + 2 * y**2 + 3 * z**2 + cross * x * y
+    domain = decompose(box((-5, 5), (-5, 5), (-5, 5)), (Constraint(f, 1, 4),))
+    assert [p.name for p in domain.parameters] == ["rho_xyz", "theta_xyz", "phi_xyz"]
+    hessian = np.array(sp.hessian(f, (x, y, z)), dtype=float)
+    centre = np.linalg.solve(hessian, [2, 0, 0])
+    m = float(f.subs(dict(zip((x, y, z), centre))))
+    exact = (
+        4 * math.pi / 3 * ((4 - m) ** 1.5 - (1 - m) ** 1.5) / math.sqrt(np.linalg.det(hessian / 2))
+    )
+    assert image_volume(domain) == pytest.approx(exact, rel=1e-9)
+    pipe = decompose(box((-2, 2), (-2, 2), (0, 1)), (Constraint(x**2 + y**2, 1, 4),))
+    assert pipe.substitution == {
+        x: pipe.parameters[0].symbol * sp.cos(pipe.parameters[1].symbol),
+        y: pipe.parameters[0].symbol * sp.sin(pipe.parameters[1].symbol),
+    }
+    assert image_volume(pipe) == pytest.approx(3 * math.pi, rel=1e-9)
+
+
 def test_an_equation_removes_its_variable_on_the_branch_inside_the_bounds():
     surface = Constraint(z**2 + (x**2 + 2 * y**2) / 2, 30, 30)
     domain = decompose(box((0, 4.5), (-2, 2), (0, 6), (0, 2)), (surface,))
@@ -118,7 +140,10 @@ def test_redundant_and_touching_constraints_are_noted_not_used():
             ),
             "no interior: the constraints meet only near x = 0",
         ),
-        ((Constraint(x**2 + y**2 + z**2, 1, 4, "c[0]"),), "outside an interval \\(a hole\\)"),
+        (
+            (Constraint(x**2 + y**2 + z**2, 1, 4, "c[0]"), Constraint(z, 0, None, "c[1]")),
+            "outside an interval \\(a hole\\)",
+        ),
         ((Constraint(sp.sqrt(x**2 + y**2 + z**2), None, 1, "c[0]"),), "not polynomial in z"),
         (
             (Constraint(z - x**2, -1, None, "c[0]"), Constraint(z + x**2, 1, None, "c[1]")),

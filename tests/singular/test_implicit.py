@@ -14,6 +14,7 @@ IMPLICIT = [
     "implicit-cylinder-rotated",
     "implicit-half-ball-screw",
     "triangle-revolved",
+    "implicit-hollow-ball",
 ]
 
 
@@ -35,7 +36,9 @@ def test_each_stratum_solves_its_own_equations(solve_example, name):
     result = solve_example(name)
     domain = result.sweep.domain
     names = {p.name: p.symbol for p in domain.original}
-    assert all(s.equations for s in result.strata)
+    # only seams of the box map (a shell's pole axis, its phi = 0 cut) lie on no constraint
+    seams = {"theta_xyz", "phi_xyz"}
+    assert all(s.equations or {str(k) for k in s.fixed} <= seams for s in result.strata)
     for stratum in result.strata:
         _, q, valid = stratum.evaluate(stratum.grid(7, 7))
         original = domain.original_values(q[valid])

@@ -13,7 +13,9 @@ with ``lo <= hi`` (or h^2 >= 0) passed on as a constraint on the rest. The sine 
 square roots polynomial: 1 - sin^2 = cos^2, so a ball becomes (r sin a, r cos a sin b,
 r cos a cos b sin c), a trigonometric polynomial the (c_i, s_i) algebra of swept.singular
 takes as it is. An equation f = v removes its variable (w = a root; the branch inside the
-bounds). Redundancy, dominance and sign conditions are decided on random points of D.
+bounds). A positive definite quadric with a hole, lo <= f <= hi and no other constraint on
+its variables (a hollow ball, a pipe), takes a radius and angles instead. Redundancy,
+dominance and sign conditions are decided on random points of D.
 """
 
 from __future__ import annotations
@@ -98,6 +100,8 @@ class _Decomposer:
         self.angles_: set[sp.Symbol] = set()
 
     def run(self, implicit: bool) -> Domain:
+        for constraint in self.constraints:
+            self.shell(constraint)
         for equation in self.equations:
             self.solve_equation(equation)
         while self.remaining:
@@ -165,6 +169,72 @@ class _Decomposer:
         raise DomainError(
             worst.key, f"the domain has no interior: the constraints meet only near {point}"
         )
+
+    # -- shells ---------------------------------------------------------------------------
+
+    def shell(self, c: Constraint) -> None:
+        """lo <= f <= hi with f a positive definite quadric in 2 or 3 variables that no other
+        constraint touches, whose hole lo > min f the interval form cannot take (a hollow
+        ball, a pipe): u = centre + L^-T rho n(angles), rho in [sqrt(lo - m), sqrt(hi - m)],
+        n the unit circle or sphere (f = m + |L^T (u - centre)|^2)."""
+        variables = sorted(c.f.free_symbols & set(self.remaining), key=self.remaining.index)
+        if (
+            c.is_equation
+            or c.lower is None
+            or c.upper is None
+            or c.f.free_symbols != set(variables)
+        ):
+            return
+        if len(variables) not in (2, 3) or not c.f.is_polynomial(*variables):
+            return
+        u = sp.Matrix(variables)
+        hessian = sp.hessian(c.f, variables)
+        if hessian.free_symbols or sp.Poly(c.f, *variables).total_degree() != 2:
+            return
+        if not np.all(np.linalg.eigvalsh(np.array(hessian, dtype=float)) > 0):
+            return
+        gradient0 = sp.Matrix([sp.diff(c.f, v) for v in variables]).xreplace(dict.fromkeys(u, 0))
+        centre = -hessian.inv() * gradient0
+        least = sp.nsimplify(c.f.xreplace(dict(zip(variables, centre))))
+        if float(c.lower) <= float(least):
+            return  # no hole: the interval form takes it
+        others = [h for h in self.halves if not h.box and h.g.free_symbols & set(variables)]
+        if any(h.key != c.key for h in others):
+            return
+        half_axes = [
+            float(sp.sqrt((c.upper - least) * hessian.inv()[i, i] * 2)) for i in range(len(u))
+        ]
+        for v, centre_v, half in zip(variables, centre, half_axes):
+            lo, hi = self.numeric[v]
+            if float(centre_v) - half < lo - TOLERANCE or float(centre_v) + half > hi + TOLERANCE:
+                return  # the box cuts the shell: left to the interval form (which refuses)
+        tag = "".join(map(str, variables))
+        rho = Parameter(
+            self.fresh(f"rho_{tag}"), sp.sqrt(c.lower - least), sp.sqrt(c.upper - least)
+        )
+        phi = Parameter(self.fresh(f"phi_{tag}"), sp.Integer(0), 2 * sp.pi)
+        if len(variables) == 2:
+            angles = [phi]
+            direction = sp.Matrix([sp.cos(phi.symbol), sp.sin(phi.symbol)])
+        else:
+            theta = Parameter(self.fresh(f"theta_{tag}"), sp.Integer(0), sp.pi)
+            angles = [theta, phi]
+            st, ct = sp.sin(theta.symbol), sp.cos(theta.symbol)
+            direction = sp.Matrix([st * sp.cos(phi.symbol), st * sp.sin(phi.symbol), ct])
+        lower = (hessian / 2).cholesky(hermitian=False)
+        values = centre + lower.T.inv() * (rho.symbol * direction)
+        self.box[variables[0]] = rho
+        self.limits[rho.symbol] = (
+            frozenset({Limit(c.f, c.lower)}),
+            frozenset({Limit(c.f, c.upper)}),
+        )
+        for v, angle in zip(variables[1:], angles):
+            self.box[v] = angle
+            self.limits[angle.symbol] = (frozenset(), frozenset())
+        for v, value in zip(variables, values):
+            self.expression[v] = sp.expand(value)
+            self.remaining.remove(v)
+        self.halves = [h for h in self.halves if not h.g.free_symbols & set(variables)]
 
     # -- equations ----------------------------------------------------------------------
 
