@@ -39,6 +39,7 @@ class Unbuilt(Exception):
 MAX_TRIANGLES = 1_500_000
 SNAP = 1e-10  # relative to the bounding-box diagonal
 FLAT = 1e-9  # |det| / (|x_a| |x_b| |x_c|) below this everywhere: a region of no volume
+COVER = 0.01  # share of sampled points of x(Q) allowed outside the union (its chordal band)
 
 
 @dataclass(frozen=True, eq=False)
@@ -138,6 +139,8 @@ def assemble(
         )
     inward = [np.median(d) < 0 for d in dets]
     fine = _without_membranes(_union(sweep, boxes, inward, spacing), thin)
+    if len(sweep.parameters) >= 5:
+        _check_cover(sweep, fine.mesh)
     coarse = _without_membranes(_union(sweep, boxes, inward, 2 * spacing), 2 * thin)
     return replace(
         fine,
@@ -146,6 +149,46 @@ def assemble(
         volume_error=abs(fine.mesh_volume - coarse.mesh_volume) / 3,
         notes=tuple(notes),
     )
+
+
+def _check_cover(sweep: Sweep, mesh: trimesh.Trimesh, count: int = 400) -> None:
+    """Raise :class:`Unbuilt` where points x(q) of random q lie outside the union.
+
+    With N >= 5 parameters the preimage of a point is a surface or more, and it can meet
+    the box's boundary only on faces of one kind (a ball carried over a triangle of
+    translations: the preimage of a point deep in the slab is a circle on the sphere's
+    face, never on a 3-face), so the images of the 3-faces need not cover x(Q).
+    """
+    points = sweep.evaluate(sweep.sample(count, seed=11))
+    points = points[np.isfinite(points).all(1)]
+    outside = float(np.mean(winding_number(mesh, points) < 0.5)) if len(mesh.faces) else 1.0
+    if outside > COVER:
+        raise Unbuilt(
+            f"{100 * outside:.1f} % of sampled points of x(Q) lie outside the union of the "
+            "3-face images (with 5 or more parameters a point's preimage can miss every "
+            "3-face); no solid built"
+        )
+
+
+def winding_number(mesh: trimesh.Trimesh, points: np.ndarray, chunk: int = 2_000_000) -> np.ndarray:
+    """The generalised winding number of a closed mesh at each point (1 inside, 0 outside):
+    the sum of the faces' signed solid angles over 4 pi (Van Oosterom and Strackee)."""
+    triangles = mesh.triangles
+    total = np.zeros(len(points))
+    step = max(1, chunk // max(len(triangles), 1))
+    for start in range(0, len(points), step):
+        d = triangles[None] - points[start : start + step, None, None, :]
+        a, b, c = d[..., 0, :], d[..., 1, :], d[..., 2, :]
+        la, lb, lc = (np.linalg.norm(v, axis=-1) for v in (a, b, c))
+        numerator = np.einsum("...i,...i", a, np.cross(b, c))
+        denominator = (
+            la * lb * lc
+            + np.einsum("...i,...i", a, b) * lc
+            + np.einsum("...i,...i", b, c) * la
+            + np.einsum("...i,...i", c, a) * lb
+        )
+        total[start : start + step] = np.arctan2(numerator, denominator).sum(-1) / (2 * np.pi)
+    return total
 
 
 def _triangles(counts: tuple[int, int, int]) -> int:

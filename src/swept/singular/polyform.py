@@ -131,10 +131,32 @@ class PolyForm:
             numerator = sp.reduced(numerator, self.ideal, *self.generators)[1]
         return numerator
 
-    @staticmethod
-    def factors(reduced: sp.Expr) -> tuple[sp.Expr, ...]:
-        """The non-constant irreducible factors of a reduced numerator."""
-        return tuple(f for f, _ in sp.factor_list(reduced)[1] if f.free_symbols)
+    def factors(self, reduced: sp.Expr) -> tuple[sp.Expr, ...]:
+        """The non-constant irreducible factors of a reduced numerator, with the factors
+        c = cos(theta) that reduction hides split off (see :meth:`without_cosines`)."""
+        out: list[sp.Expr] = []
+        for f, _ in sp.factor_list(reduced)[1]:
+            if not f.free_symbols:
+                continue
+            for g in self.without_cosines(f):
+                parts = [g] if g in self.generators else [h for h, _ in sp.factor_list(g)[1]]
+                out += [h for h in parts if h.free_symbols and h not in out]
+        return tuple(out)
+
+    def without_cosines(self, f: sp.Expr) -> list[sp.Expr]:
+        """f = A(s) + c B(s) with A divisible by 1 - s^2 = c^2 is c (c A / (1 - s^2) + B) on
+        the circle: reducing c^2 away hides the factor c, which is put back here."""
+        for a in self.angles:
+            if a.c not in f.free_symbols or a.theta in f.free_symbols:
+                continue
+            if sp.Poly(f, a.c).degree() != 1:
+                continue
+            constant, linear = f.xreplace({a.c: 0}), sp.expand(sp.diff(f, a.c))
+            quotient, remainder = sp.div(constant, 1 - a.s**2, a.s)
+            if remainder == 0 and constant != 0:
+                rest = sp.expand(a.c * quotient + linear)
+                return [a.c, *self.without_cosines(rest)]
+        return [f]
 
     def parameters_in(self, expr: sp.Expr) -> set[sp.Symbol]:
         return {self.parameter_of[g] for g in expr.free_symbols if g in self.parameter_of}

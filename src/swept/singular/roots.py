@@ -44,11 +44,20 @@ def solve_factor(
         raise Unresolved("factor has no unknown")
     if len(involved) == 1:
         return constant_roots(factor, involved[0], form, bounds[involved[0]])
-    for q in involved:
-        roots = function_roots(factor, q, form, bounds[q])
-        if roots is not None:
-            return roots
-    raise Unresolved(f"{factor} is not linear in any one parameter")
+    found = [
+        roots for q in involved if (roots := function_roots(factor, q, form, bounds[q])) is not None
+    ]
+    if not found:
+        raise Unresolved(f"{factor} is not linear in any one parameter")
+    # a solution defined for every value of the others first: acos(g) of a varying g
+    # exists only where |g| <= 1, and its slope is infinite at that edge
+    return min(found, key=_partial)
+
+
+def _partial(roots: list[Root]) -> bool:
+    return any(
+        a.args[0].free_symbols for root in roots for a in root.value.atoms(sp.acos, sp.asin)
+    )
 
 
 def constant_roots(
