@@ -205,6 +205,21 @@ def implicit_pipe() -> Case:
     )
 
 
+def implicit_cone() -> Case:
+    """A convex body translated L sweeps V + L A, A its shadow across the motion (here a
+    triangle r h). The surface: the stadium on top, the cone's side split between its two
+    ends, and two planes tangent along its slant s = sqrt(r^2 + h^2)."""
+    c = constants("implicit_cone")
+    r, h, length = c["r"], c["h"], c["L"]
+    slant = sqrt(r**2 + h**2)
+    return Case(
+        "implicit_cone",
+        volume=pi * r**2 * h / 3 + length * r * h,
+        area=2 * r * length + pi * r**2 + pi * r * slant + 2 * length * slant,
+        bbox=((-r, -r, 0), (length + r, r, h)),
+    )
+
+
 def half_ball_screw() -> Case:
     """Half ball {|u| <= r, z >= 0} screwed by alpha about the x axis at pitch p. A point at
     polar angle theta about the axis is covered by the v in I = [theta - pi, theta] & [0,
@@ -247,6 +262,7 @@ CASES: dict[str, Case] = {
         capsule("implicit_capsule"),
         hollow_ball("implicit_hollow_ball"),
         implicit_pipe(),
+        implicit_cone(),
         implicit_cylinder(),
         half_ball_screw(),
         triangle_revolved(),

@@ -108,6 +108,12 @@ def test_a_shell_with_a_hole_takes_radius_and_angles(cross):
     assert image_volume(pipe) == pytest.approx(3 * math.pi, rel=1e-9)
 
 
+def test_a_cone_keeps_one_side_of_its_hole():
+    """x^2 + y^2 <= z^2 with z >= 0 is z >= sqrt(x^2 + y^2): volume pi / 3."""
+    domain = decompose(box((-1, 1), (-1, 1), (0, 1)), (Constraint(x**2 + y**2 - z**2, None, 0),))
+    assert image_volume(domain, 40) == pytest.approx(math.pi / 3, rel=1e-4)
+
+
 def test_an_equation_removes_its_variable_on_the_branch_inside_the_bounds():
     surface = Constraint(z**2 + (x**2 + 2 * y**2) / 2, 30, 30)
     domain = decompose(box((0, 4.5), (-2, 2), (0, 6), (0, 2)), (surface,))

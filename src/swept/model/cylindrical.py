@@ -20,7 +20,7 @@ dominance and sign conditions are decided on random points of D.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 import scipy.optimize
@@ -55,6 +55,22 @@ class _Bound:
     quadric: int | None = None
     radicand: sp.Expr | None = None
     centre: sp.Expr | None = None
+
+
+_FORMS = ("sine", "box", "linear")
+
+
+@dataclass(frozen=True)
+class _Plan:
+    """One way to eliminate ``variable`` (see :meth:`_Decomposer.plan`)."""
+
+    variable: sp.Symbol
+    form: str
+    ends: tuple[sp.Expr, sp.Expr]
+    data: tuple
+    gaps: list[_Half]
+    limits: tuple[Sources, Sources]
+    rest: list[_Half]
 
 
 def decompose(
@@ -332,53 +348,68 @@ class _Decomposer:
                 "solid as a parametric entity",
             )
         points = self.region(self.halves)
-        failures = []
+        plans, failures = [], []
         for w in candidates:
             try:
-                plan = self.plan(w, points)
+                plans.append(self.plan(w, points))
             except DomainError as exc:
                 failures.append(exc)
-                continue
-            parameter, value, gaps, limits, rest = plan
-            self.box[w] = parameter
-            self.limits[parameter.symbol] = limits
-            if value is not None:
-                self.expression[w] = value
-            self.remaining.remove(w)
-            self.halves = rest + [g for g in gaps if self.involves(g)]
-            return
-        raise failures[0]
+        if not plans:
+            raise failures[0]
+        # a sine form first (it keeps the roots of later variables polynomial), then a
+        # tightened box, then the linear form, the last variable first among equals
+        self.apply(min(plans, key=lambda plan: _FORMS.index(plan.form)))
 
-    def plan(self, w: sp.Symbol, points: np.ndarray):
-        """w's box parameter, its expression, the conditions passed on, limits, the rest."""
+    def plan(self, w: sp.Symbol, points: np.ndarray) -> _Plan:
+        """How w would be eliminated: its form, the bounds of its new box parameter, the
+        conditions passed on to the rest, the limits' equations and the other constraints."""
         lower, upper, rest = self.bounds(w, points)
         lo = self.dominant(w, lower, points, "lower")
         hi = self.dominant(w, upper, points, "upper")
         limits = (_union(lo), _union(hi))
         low, high = lo[0], hi[0]
-        quadric = high if high.radicand is not None else low
-        if quadric.radicand is not None:
+        quadric = next((b for b in (high, low) if b.centre is not None), None)
+        if quadric is not None:
             angles = self.angles(low, high, quadric)
             if angles is not None:
-                parameter = Parameter(self.fresh(f"phi_{w}"), *angles)
-                self.angles_.add(parameter.symbol)
-                value = quadric.centre + sp.sqrt(quadric.radicand) * sp.sin(parameter.symbol)
                 gap = _Half(quadric.radicand, _union(lo + hi), quadric.key)
-                return parameter, value, [gap], limits, rest
+                return _Plan(
+                    w, "sine", angles, (quadric.centre, quadric.radicand), [gap], limits, rest
+                )
         if not low.value.free_symbols and not high.value.free_symbols:
             if float(high.value) - float(low.value) <= TOLERANCE:
                 raise DomainError(high.key, f"the domain has no interior: {w} is fixed by it")
-            return Parameter(str(w), low.value, high.value), None, [], limits, rest
-        parameter = Parameter(self.fresh(f"t_{w}"), sp.Integer(0), sp.Integer(1))
-        value = low.value + (high.value - low.value) * parameter.symbol
+            return _Plan(w, "box", (low.value, high.value), (), [], limits, rest)
         gap = self.rationalised(_Half(high.value - low.value, _union(lo + hi), high.key), points)
         gaps = [gap] if gap is not None else []
         gaps += [_Half(b.radicand, b.sources, b.key) for b in (low, high) if b.radicand is not None]
-        return parameter, value, gaps, limits, rest
+        ends = (sp.Integer(0), sp.Integer(1))
+        return _Plan(w, "linear", ends, (low.value, high.value), gaps, limits, rest)
+
+    def apply(self, plan: _Plan) -> None:
+        w = plan.variable
+        if plan.form == "box":
+            parameter = Parameter(str(w), *plan.ends)
+        else:
+            prefix = "phi" if plan.form == "sine" else "t"
+            parameter = Parameter(self.fresh(f"{prefix}_{w}"), *plan.ends)
+            symbol = parameter.symbol
+            if plan.form == "sine":
+                centre, radicand = plan.data
+                self.expression[w] = centre + sp.sqrt(radicand) * sp.sin(symbol)
+                self.angles_.add(symbol)
+            else:
+                low, high = plan.data
+                self.expression[w] = low + (high - low) * symbol
+        self.box[w] = parameter
+        self.limits[parameter.symbol] = plan.limits
+        self.remaining.remove(w)
+        self.halves = plan.rest + [g for g in plan.gaps if self.involves(g)]
 
     def rationalised(self, half: _Half, points: np.ndarray) -> _Half | None:
-        """A sqrt(R) + B >= 0 as A^2 R - B^2 >= 0 where A > 0 >= B on D (then the next
-        variable can be solved for it); None where B >= 0 makes it hold wherever R >= 0."""
+        """A sqrt(R) + B >= 0 squared, so the next variable can be solved for it: as
+        A^2 R - B^2 >= 0 where A > 0 >= B on D, as B^2 - A^2 R >= 0 where A < 0 <= B;
+        None where A, B >= 0 make it hold wherever R >= 0."""
         roots = [a for a in half.g.atoms(sp.Pow) if a.exp == sp.Rational(1, 2)]
         if len(roots) != 1:
             return half
@@ -387,12 +418,13 @@ class _Decomposer:
             return half
         a, b = parts.get(roots[0], sp.S.Zero), parts.get(sp.S.One, sp.S.Zero)
         a_values, b_values = self.values([a, b], points)
-        if not np.all(a_values > 0):
-            return half
-        if np.all(b_values >= -TOLERANCE):
+        square = sp.expand(a**2 * roots[0].base - b**2)
+        if np.all(a_values > 0) and np.all(b_values >= -TOLERANCE):
             return None
-        if np.all(b_values <= TOLERANCE):
-            return _Half(sp.expand(a**2 * roots[0].base - b**2), half.sources, half.key)
+        if np.all(a_values > 0) and np.all(b_values <= TOLERANCE):
+            return _Half(square, half.sources, half.key)
+        if np.all(a_values < 0) and np.all(b_values >= -TOLERANCE):
+            return _Half(-square, half.sources, half.key)
         return half
 
     @staticmethod
@@ -402,7 +434,7 @@ class _Decomposer:
         h = sp.sqrt(quadric.radicand)
         ends = []
         for bound, end in ((low, -sp.pi / 2), (high, sp.pi / 2)):
-            if bound.quadric == quadric.quadric:
+            if bound.quadric is not None and bound.quadric == quadric.quadric:
                 ends.append(end)
                 continue
             ratio = sp.simplify((bound.value - quadric.centre) / h)
@@ -430,14 +462,36 @@ class _Decomposer:
                 (lower if sign[0] > 0 else upper).append(bound)
                 continue
             a, b, c = poly.all_coeffs()
-            self.quadrics += 1
             m, radicand = -b / (2 * a), sp.expand((b**2 - 4 * a * c) / (4 * a**2))
             h = sp.sqrt(radicand)
+            if float(a) > 0:  # w outside (m - h, m + h): one side of it, or refused
+                lower_side = self.side(half, w, m, radicand, points)
+                bound = _Bound(sp.expand(m + h if lower_side else m - h), half.sources, half.key)
+                (lower if lower_side else upper).append(replace(bound, radicand=radicand))
+                continue
+            self.quadrics += 1
             for bounds, value in ((lower, m - h), (upper, m + h)):
                 bounds.append(
                     _Bound(sp.expand(value), half.sources, half.key, self.quadrics, radicand, m)
                 )
         return lower, upper, rest
+
+    def side(self, half: _Half, w: sp.Symbol, m: sp.Expr, radicand: sp.Expr, points) -> bool:
+        """Whether D keeps w above the hole (m - h, m + h) of ``half`` (else below it): a
+        cone x^2 + y^2 <= z^2 with z >= 0 is z >= sqrt(x^2 + y^2). A hole D reaches on both
+        sides, or one that closes (h^2 < 0: no hole there), is refused."""
+        w_values = points[:, self.remaining.index(w)]
+        m_values, r_values = self.values([m, radicand], points)
+        if np.all(r_values >= -TOLERANCE):
+            if np.all(w_values >= m_values - TOLERANCE):
+                return True
+            if np.all(w_values <= m_values + TOLERANCE):
+                return False
+        raise DomainError(
+            half.key,
+            f"it keeps {w} outside an interval (a hole) that the domain reaches on both sides "
+            "or that closes inside it; write such a solid as a parametric entity",
+        )
 
     def dominant(self, w, bounds: list[_Bound], points: np.ndarray, side: str) -> list[_Bound]:
         """The bounds that are the tightest at every point of D (equal ones together)."""
@@ -513,7 +567,7 @@ class _Decomposer:
 
 def _roots(g: sp.Expr, w: sp.Symbol) -> list[sp.Expr] | None:
     """Roots of g in w where g is linear, or quadratic with a constant leading coefficient."""
-    if not _solvable(g, w, equation=True):
+    if not _solvable(g, w):
         return None
     poly = sp.Poly(g, w)
     if poly.degree() == 1:
@@ -525,14 +579,14 @@ def _roots(g: sp.Expr, w: sp.Symbol) -> list[sp.Expr] | None:
     return [sp.expand(m - h), sp.expand(m + h)]
 
 
-def _solvable(g: sp.Expr, w: sp.Symbol, equation: bool = False) -> bool:
-    """Linear in w, or a w**2 + b w + c with a constant: negative for ``g >= 0`` (w between
-    two roots), any sign for an equation ``g = 0``."""
-    return _why_not(g, w, equation) is None
+def _solvable(g: sp.Expr, w: sp.Symbol) -> bool:
+    """Linear in w, or a w**2 + b w + c with a constant (for ``g >= 0`` a negative a puts w
+    between the roots, a positive one outside them: :meth:`_Decomposer.side`)."""
+    return _why_not(g, w) is None
 
 
-def _why_not(g: sp.Expr, w: sp.Symbol, equation: bool = False) -> str | None:
-    """Why ``g`` (>= 0, or = 0) cannot be solved for w as an interval; None if it can."""
+def _why_not(g: sp.Expr, w: sp.Symbol) -> str | None:
+    """Why ``g`` (>= 0, or = 0) cannot be solved for w; None if it can."""
     if not g.is_polynomial(w):
         return f"is not polynomial in {w}"
     poly = sp.Poly(g, w)
@@ -543,8 +597,6 @@ def _why_not(g: sp.Expr, w: sp.Symbol, equation: bool = False) -> str | None:
     a = poly.all_coeffs()[0]
     if a.free_symbols:
         return f"has the non-constant leading coefficient {a} in {w}"
-    if not equation and float(a) > 0:
-        return f"keeps {w} outside an interval (a hole)"
     return None
 
 
@@ -554,7 +606,8 @@ def _union(bounds: list[_Bound]) -> Sources:
 
 def _simplify_roots(expr: sp.Expr, angles: set[sp.Symbol], decomposer: _Decomposer) -> sp.Expr:
     """sqrt(R) with R's square factors taken out: 1 - sin(phi)^2 is cos(phi)^2 and cos(phi) >= 0
-    on [-pi/2, pi/2]; other squares leave the root with their sign over the box."""
+    on [-pi/2, pi/2]; other squares leave the root with their sign over the box, and so
+    does |f| (SymPy writes sqrt(z^2) so)."""
 
     def simplify(root: sp.Pow) -> sp.Expr:
         radicand = sp.expand(root.base)
@@ -574,4 +627,10 @@ def _simplify_roots(expr: sp.Expr, angles: set[sp.Symbol], decomposer: _Decompos
                     outside *= (sign * factor) ** (power // 2)
         return outside * sp.sqrt(sp.expand(inside))
 
-    return sp.expand(expr.replace(lambda e: e.is_Pow and e.exp == sp.Rational(1, 2), simplify))
+    def unsigned(value: sp.Abs) -> sp.Expr:
+        inner = value.args[0]
+        sign = decomposer.sign(inner, sorted(inner.free_symbols, key=str))
+        return sign * inner if sign else value
+
+    rooted = expr.replace(lambda e: e.is_Pow and e.exp == sp.Rational(1, 2), simplify)
+    return sp.expand(rooted.replace(lambda e: isinstance(e, sp.Abs), unsigned))

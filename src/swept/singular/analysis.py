@@ -259,7 +259,7 @@ class _Analyzer:
             gens = sorted(f.free_symbols, key=str)
             if f.has(sp.pi) and not any(a.has(sp.pi) for a in f.atoms(sp.Function)):
                 gens.append(sp.pi)
-            if gens and sp.Poly(f, *gens).domain in (sp.ZZ, sp.QQ):
+            if gens and f.is_polynomial(*gens) and sp.Poly(f, *gens).domain in (sp.ZZ, sp.QQ):
                 parts = [g for g, _ in sp.factor_list(f, *gens)[1] if g.free_symbols]
             out += [g for g in parts if g not in out]
         return out

@@ -149,7 +149,7 @@ class PolyForm:
         for a in self.angles:
             if a.c not in f.free_symbols or a.theta in f.free_symbols:
                 continue
-            if sp.Poly(f, a.c).degree() != 1:
+            if not f.is_polynomial(a.c, a.s) or sp.Poly(f, a.c).degree() != 1:
                 continue
             constant, linear = f.xreplace({a.c: 0}), sp.expand(sp.diff(f, a.c))
             quotient, remainder = sp.div(constant, 1 - a.s**2, a.s)

@@ -55,9 +55,7 @@ def solve_factor(
 
 
 def _partial(roots: list[Root]) -> bool:
-    return any(
-        a.args[0].free_symbols for root in roots for a in root.value.atoms(sp.acos, sp.asin)
-    )
+    return any(a.args[0].free_symbols for root in roots for a in root.value.atoms(sp.acos, sp.asin))
 
 
 def constant_roots(
@@ -66,6 +64,8 @@ def constant_roots(
     """Roots of a factor in one parameter's generators, inside ``bound``."""
     angle = form.angle_of.get(q)
     gens = factor.free_symbols
+    if not factor.is_polynomial(*gens):
+        return [Root(q, v) for v in _numeric_roots(factor, q, form, bound)]
     if angle is None or gens <= {angle.theta}:
         variable = angle.theta if angle else q
         scale = angle.factor if angle else sp.Integer(1)
@@ -84,13 +84,15 @@ def function_roots(
     angle = form.angle_of.get(q)
     if angle is None or not (factor.free_symbols & {angle.c, angle.s}):
         variable = angle.theta if angle else q
+        if not factor.is_polynomial(variable):
+            return None
         poly = sp.Poly(factor, variable)
         if poly.degree() != 1 or (angle and factor.free_symbols & {angle.c, angle.s}):
             return None
         f1, f0 = poly.all_coeffs()
         value = -f0 / f1 / (angle.factor if angle else 1)
         return [Root(q, form.to_expr(value))]
-    if angle.theta in factor.free_symbols:
+    if angle.theta in factor.free_symbols or not factor.is_polynomial(angle.c, angle.s):
         return None
     poly = sp.Poly(factor, angle.c, angle.s)
     if poly.total_degree() != 1:
