@@ -253,7 +253,8 @@ class _Builder:
         if not constraints:
             return sweep
         try:
-            domain = decompose(sweep.parameters, constraints, implicit)
+            keys = {p.name: f"entity.variables.{p.name}" for p in variables}
+            domain = decompose(sweep.parameters, constraints, implicit, keys)
         except DomainError as exc:
             raise self.fail(exc.key, exc.problem) from None
         return replace(sweep, parameters=domain.parameters, domain=domain)

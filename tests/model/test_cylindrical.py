@@ -108,6 +108,25 @@ def test_a_shell_with_a_hole_takes_radius_and_angles(cross):
     assert image_volume(pipe) == pytest.approx(3 * math.pi, rel=1e-9)
 
 
+def test_roots_and_absolute_values_are_written_as_polynomials():
+    ball = decompose(
+        box((-1, 1), (-1, 1), (-1, 1)), (Constraint(sp.sqrt(x**2 + y**2 + z**2), None, 1),)
+    )
+    assert ball.constraints[0].f == x**2 + y**2 + z**2 and ball.constraints[0].upper == 1
+    slab = decompose(box((-0.5, 0.5), (-2, 2), (-2, 2)), (Constraint(sp.Abs(x + y), None, 1),))
+    assert image_volume(slab) == pytest.approx(8, rel=1e-9)
+
+
+def test_a_box_that_cuts_the_solid_is_named():
+    """A ball cut by its variable box: the box becomes a bound where it can (z in [-1/2, 1])
+    and is named where it crosses a constraint's bound in every order."""
+    cut = decompose(box((-1, 1), (-1, 1), (-0.5, 1)), (Constraint(x**2 + y**2 + z**2, None, 1),))
+    exact = math.pi * (1 * (1 + 0.5) - (1 - (-0.5) ** 3) / 3)
+    assert image_volume(cut) == pytest.approx(exact, rel=1e-9)
+    with pytest.raises(DomainError, match="crosses parameters.z inside the domain: widen"):
+        decompose(box(*[("-9/10", "9/10")] * 3), (Constraint(x**2 + y**2 + z**2, None, 1),))
+
+
 def test_a_cone_keeps_one_side_of_its_hole():
     """x^2 + y^2 <= z^2 with z >= 0 is z >= sqrt(x^2 + y^2): volume pi / 3."""
     domain = decompose(box((-1, 1), (-1, 1), (0, 1)), (Constraint(x**2 + y**2 - z**2, None, 0),))
@@ -150,10 +169,11 @@ def test_redundant_and_touching_constraints_are_noted_not_used():
             (Constraint(x**2 + y**2 + z**2, 1, 4, "c[0]"), Constraint(z, 0, None, "c[1]")),
             "outside an interval \\(a hole\\)",
         ),
-        ((Constraint(sp.sqrt(x**2 + y**2 + z**2), None, 1, "c[0]"),), "not polynomial in z"),
+        ((Constraint(sp.sqrt(x**2 + y**2 + z**4), None, 1, "c[0]"),), "degree 4 in z"),
+        ((Constraint(sp.sin(x) + sp.sin(y) + z**3, None, 1, "c[0]"),), "degree 3 in z"),
         (
             (Constraint(z - x**2, -1, None, "c[0]"), Constraint(z + x**2, 1, None, "c[1]")),
-            "the lower bounds that c\\[0\\], c\\[1\\] and parameters.z put on z cross",
+            "the lower bounds that c\\[0\\] and c\\[1\\] put on z cross",
         ),
         ((Constraint(x, 2, 1, "c[0]"),), "lower limit 2 is above upper limit 1"),
         ((Constraint(x - y, 0, 0, "c[0]"),), "leave 2 free parameter"),

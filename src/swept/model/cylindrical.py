@@ -55,6 +55,7 @@ class _Bound:
     quadric: int | None = None
     radicand: sp.Expr | None = None
     centre: sp.Expr | None = None
+    box: bool = False
 
 
 _FORMS = ("sine", "box", "linear")
@@ -74,26 +75,53 @@ class _Plan:
 
 
 def decompose(
-    parameters: tuple[Parameter, ...], constraints: tuple[Constraint, ...], implicit: bool = False
+    parameters: tuple[Parameter, ...],
+    constraints: tuple[Constraint, ...],
+    implicit: bool = False,
+    keys: dict[str, str] | None = None,
 ) -> Domain:
     """The box and the map phi with phi(box) = {q in the box of ``parameters`` : constraints}.
 
     Raises :class:`DomainError` (naming the constraint) where D is empty, has no interior,
-    or a constraint cannot be solved for any of its variables.
+    or a constraint cannot be solved for any of its variables. ``keys`` names the spec key
+    of each parameter's bounds (default ``parameters.<name>``), for those messages.
     """
-    return _Decomposer(parameters, constraints).run(implicit)
+    return _Decomposer(parameters, constraints, keys or {}).run(implicit)
+
+
+def _normalised(c: Constraint) -> Constraint:
+    """|g| <= h as -h <= g <= h, and sqrt(P) in [lo, hi] (lo, hi >= 0) as P in [lo^2, hi^2]
+    (P >= 0 where no lower limit is given): the same set, in the polynomial form the
+    elimination solves."""
+    f, lower, upper = c.f, c.lower, c.upper
+    if isinstance(f, sp.Abs) and upper is not None and (lower is None or float(lower) <= 0):
+        return replace(c, f=f.args[0], lower=-upper, upper=upper)
+    nonnegative = all(v is None or float(v) >= 0 for v in (lower, upper))
+    if f.is_Pow and f.exp == sp.Rational(1, 2) and nonnegative:
+        return replace(
+            c,
+            f=f.base,
+            lower=lower**2 if lower is not None else sp.Integer(0),
+            upper=upper**2 if upper is not None else None,
+        )
+    return c
 
 
 class _Decomposer:
-    def __init__(self, parameters: tuple[Parameter, ...], constraints: tuple[Constraint, ...]):
+    def __init__(
+        self,
+        parameters: tuple[Parameter, ...],
+        constraints: tuple[Constraint, ...],
+        keys: dict[str, str],
+    ):
         self.parameters = parameters
-        self.constraints = constraints
+        self.constraints = constraints = tuple(_normalised(c) for c in constraints)
         self.numeric = {p.symbol: p.bounds for p in parameters}
         self.remaining = [p.symbol for p in parameters]
         self.halves: list[_Half] = []
         for p in parameters:
             s = p.symbol
-            key = f"parameters.{p.name}"
+            key = keys.get(p.name, f"parameters.{p.name}")
             self.halves.append(_Half(s - p.lower, frozenset({Limit(s, p.lower)}), key, True))
             self.halves.append(_Half(p.upper - s, frozenset({Limit(s, p.upper)}), key, True))
         self.equations: list[Constraint] = []
@@ -458,7 +486,7 @@ class _Decomposer:
                 sign = np.sign(self.values([a], points)[0])
                 if not (np.all(sign > 0) or np.all(sign < 0)):
                     raise DomainError(half.key, f"the coefficient {a} of {w} changes sign")
-                bound = _Bound(sp.expand(-b / a), half.sources, half.key)
+                bound = _Bound(sp.expand(-b / a), half.sources, half.key, box=half.box)
                 (lower if sign[0] > 0 else upper).append(bound)
                 continue
             a, b, c = poly.all_coeffs()
@@ -503,10 +531,19 @@ class _Decomposer:
             gaps = np.nan_to_num(sign * (values[:, None] - values[None]), nan=0.0)
         tight = [i for i in range(len(bounds)) if np.all(gaps[i] >= -1e3 * scale)]
         if not tight:
-            keys = sorted({b.key for b in bounds})
-            keys = ", ".join(keys[:-1]) + " and " + keys[-1] if len(keys) > 1 else keys[0]
+            best = np.argmax(sign * values, axis=0)
+            winners = [bounds[i] for i in sorted(set(best.tolist()))]
+            constraint = next((b for b in winners if not b.box), winners[0])
+            box = next((b for b in winners if b.box), None)
+            if box is not None:
+                raise DomainError(
+                    constraint.key,
+                    f"the {side} bound it puts on {w} crosses {box.key} inside the domain: "
+                    f"widen {box.key} to contain the solid, or split the domain into pieces",
+                )
+            keys = " and ".join(sorted({b.key for b in winners}))
             raise DomainError(
-                bounds[0].key,
+                constraint.key,
                 f"the {side} bounds that {keys} put on {w} cross inside the domain; "
                 "split it into pieces where one bound holds",
             )

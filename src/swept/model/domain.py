@@ -100,7 +100,7 @@ class Domain:
         """The ``domain`` entry of report.json."""
         return {
             "entity": "implicit" if self.implicit else "parametric",
-            "parameters": {p.name: [str(p.lower), str(p.upper)] for p in self.original},
+            "parameters": {p.name: list(p.bounds) for p in self.original},
             "constraints": [str(c) for c in self.constraints],
             "substitution": {str(k): str(v) for k, v in self.substitution.items()},
             "notes": list(self.notes),
