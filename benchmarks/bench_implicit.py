@@ -23,6 +23,8 @@ PAIRS = {
     "implicit-cylinder-rotated": None,
     "implicit-half-ball-screw": None,
     "triangle-revolved": None,
+    "implicit-hollow-ball": CASES / "hollow_ball.toml",
+    "implicit-cone-slide": None,
     "implicit_capsule": CASES / "capsule.toml",
 }
 
