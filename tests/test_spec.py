@@ -147,7 +147,7 @@ def test_equal_bounds_make_a_constant_with_a_warning():
 BAD = [
     ("", "the spec is empty"),
     ("name = ", "not valid TOML"),
-    ('name = "x"', "parameters: Field required"),
+    ('name = "x"', "give exactly one of [entity] or [robot]"),
     (spec(ENTITY, head="name = 3\n[parameters]\nu=[0,1]\nv=[0,1]\nw=[0,1]\n"), "name"),
     (spec(ENTITY.replace('"u", "v", "0"', '"u", "v", "z"')), "unknown name 'z'"),
     (spec(ENTITY.replace('"u", "v", "0"', '"__import__(\'os\')", "v", "0"')), "__import__"),

@@ -106,7 +106,7 @@ class RawSpec(_Raw):
     name: Annotated[str, Field(min_length=1, pattern=r"^[A-Za-z0-9_.\-]+$")]
     description: str = ""
     constants: dict[str, Scalar] = {}
-    parameters: dict[str, Bounds]
+    parameters: dict[str, Bounds] = {}
     constraints: list[ConstraintEntry] = []
     entity: Annotated[RawParametric | RawImplicit, Field(discriminator="type")] | None = None
     motions: list[RawMotion] = []

@@ -174,9 +174,14 @@ def implicit_cylinder() -> Case:
     c = constants("implicit_cylinder")
     a, h, big, alpha = c["a"], c["h"], c["R"], c["alpha"]
     require(a < big and alpha == pi / 2, "implicit_cylinder", "a < R and alpha = pi/2 (bbox)")
+    return _turned_disk("implicit_cylinder", a, h, big, alpha)
+
+
+def _turned_disk(name: str, a: float, h: float, big: float, alpha: float) -> Case:
+    """A disk of radius a (height h) turned by alpha = pi/2 about a line at distance R."""
     section = 2 * a * big * alpha + pi * a**2
     return Case(
-        "implicit_cylinder",
+        name,
         volume=section * h,
         area=2 * section + 2 * big * alpha * h + 2 * pi * a * h,
         bbox=((-a, -big - a, 0), (big + a, a, h)),
@@ -196,13 +201,7 @@ def implicit_pipe() -> Case:
         "implicit_pipe",
         "a2 < R, chord > a1 + a2, alpha = pi/2 (bbox)",
     )
-    section = 2 * a2 * big * alpha + pi * a2**2
-    return Case(
-        "implicit_pipe",
-        volume=section * h,
-        area=2 * section + 2 * big * alpha * h + 2 * pi * a2 * h,
-        bbox=((-a2, -big - a2, 0), (big + a2, a2, h)),
-    )
+    return _turned_disk("implicit_pipe", a2, h, big, alpha)
 
 
 def implicit_cone() -> Case:
@@ -218,6 +217,12 @@ def implicit_cone() -> Case:
         area=2 * r * length + pi * r**2 + pi * r * slant + 2 * length * slant,
         bbox=((-r, -r, 0), (length + r, r, h)),
     )
+
+
+def steinmetz() -> Case:
+    """The bicylinder of two radius-r cylinders: V = 16 r^3 / 3, A = 16 r^2 (no motion)."""
+    r = constants("steinmetz")["r"]
+    return Case("steinmetz", volume=16 * r**3 / 3, area=16 * r**2, bbox=((-r,) * 3, (r,) * 3))
 
 
 def half_ball_screw() -> Case:
@@ -263,6 +268,7 @@ CASES: dict[str, Case] = {
         hollow_ball("implicit_hollow_ball"),
         implicit_pipe(),
         implicit_cone(),
+        steinmetz(),
         implicit_cylinder(),
         half_ball_screw(),
         triangle_revolved(),
