@@ -243,7 +243,9 @@ class _Decomposer:
         if float(c.lower) <= float(least):
             return  # no hole: the interval form takes it
         others = [h for h in self.halves if not h.box and h.g.free_symbols & set(variables)]
-        if any(h.key != c.key for h in others):
+        if any(h.key != c.key for h in others) or any(
+            e.f.free_symbols & set(variables) for e in self.equations
+        ):
             return
         half_axes = [
             float(sp.sqrt((c.upper - least) * hessian.inv()[i, i] * 2)) for i in range(len(u))
@@ -579,13 +581,33 @@ class _Decomposer:
             for c in self.constraints
             if not c.is_equation and not {Limit(c.f, c.lower), Limit(c.f, c.upper)} & used
         )
-        return Domain(
+        domain = Domain(
             self.parameters, self.constraints, box, substitution, self.limits, notes, implicit
         )
+        self.check(domain)
+        return domain
+
+    def check(self, domain: Domain) -> None:
+        """phi(box) must lie in D: a bound chosen on samples that fails between them (a
+        crossing the samples missed) is refused here rather than meshed."""
+        lower = [p.bounds[0] for p in domain.parameters]
+        upper = [p.bounds[1] for p in domain.parameters]
+        q = domain.original_values(self.rng.uniform(lower, upper, (SAMPLES, len(lower))))
+        worst = domain.violation(q)
+        scale = max(1.0, float(np.abs(q[np.isfinite(q)]).max(initial=1.0)))
+        if not np.all(worst <= 1e-7 * scale):
+            where = int(np.argmax(np.nan_to_num(worst, nan=np.inf)))
+            point = ", ".join(f"{p.name} = {v:.4g}" for p, v in zip(domain.original, q[where]))
+            raise DomainError(
+                self.constraints[0].key,
+                f"the box decomposition leaves the domain near {point}; the bounds cross "
+                "between the points sampled, so the domain needs splitting into pieces",
+            )
 
     def sign(self, expr: sp.Expr, symbols: list[sp.Symbol]) -> int:
         """+1 or -1 where ``expr`` keeps that sign over the box of the new parameters, else 0."""
-        params = [p for p in self.box.values() if p.symbol in symbols]
+        by_symbol = {p.symbol: p for p in self.box.values()}
+        params = [by_symbol[s] for s in symbols if s in by_symbol]
         if len(params) != len(symbols):
             return 0
         lower = np.array([p.bounds[0] for p in params])
