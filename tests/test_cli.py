@@ -181,3 +181,14 @@ def test_run_an_implicit_example(tmp_path):
     assert report["domain"]["entity"] == "implicit"
     assert report["boundary"]["volume"] == pytest.approx(3 * math.pi + 4 * math.pi / 3, rel=1e-4)
     assert any(s.get("equations") == ["x**2 + y**2 + z**2 = 1", "x = 0"] for s in report["strata"])
+
+
+def test_a_map_beyond_floating_point_is_exit_2_without_warnings(tmp_path):
+    spec = EMPTY_K.replace('"z >= 2"', '"z >= 0"').replace('["s", 0, 0]', '["1e300*s", 0, 0]')
+    (tmp_path / "huge.toml").write_text(spec)
+    done = run(["run", "huge.toml"], tmp_path)
+    assert done.returncode == 2
+    assert (
+        done.stderr.strip()
+        == "swept: error: huge.toml: x(Q) reaches beyond the floating-point range"
+    )

@@ -234,9 +234,15 @@ def list_examples() -> None:
 
 
 def main(argv: list[str] | None = None) -> int:
-    """Entry point: runs the app and maps errors to exit statuses and one-line messages."""
+    """Entry point: runs the app and maps errors to exit statuses and one-line messages.
+
+    NumPy's floating-point warnings (a NaN probed outside a closed form's domain) are not
+    messages for the user: the numbers they flag are filtered where they are used.
+    """
     try:
-        app(args=argv, standalone_mode=False)
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", RuntimeWarning)
+            app(args=argv, standalone_mode=False)
     except (SpecError, BadArguments) as exc:
         return fail(str(exc), 2)
     except typer.Exit as exc:

@@ -155,7 +155,10 @@ class _Converter:
     def visit(self, node: ast.AST) -> sp.Expr:
         if isinstance(node, ast.Constant):
             if isinstance(node.value, (int, float)) and not isinstance(node.value, bool):
-                return number(node.value)
+                try:
+                    return number(node.value)
+                except ValueError as exc:
+                    raise self.fail(str(exc)) from None
             raise self.fail(f"{node.value!r} is not a number")
         if isinstance(node, ast.Name):
             if node.id in self.names:

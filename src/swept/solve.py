@@ -11,6 +11,7 @@ from pathlib import Path
 import numpy as np
 import trimesh
 
+from swept.errors import SpecError
 from swept.mesh.classify import boundary_shares, on_boundary
 from swept.mesh.patch import Patch
 from swept.mesh.solid import Solid, Unbuilt, assemble
@@ -187,6 +188,10 @@ def bounding_diagonal(sweep: Sweep, samples: int = 20_000) -> float:
         .reshape(len(sweep.parameters), -1)
         .T
     )
-    points = sweep.evaluate(np.concatenate([sweep.sample(samples), corners]))
-    points = points[np.isfinite(points).all(1)]
-    return float(np.linalg.norm(points.max(0) - points.min(0))) or 1.0
+    with np.errstate(all="ignore"):
+        points = sweep.evaluate(np.concatenate([sweep.sample(samples), corners]))
+        points = points[np.isfinite(points).all(1)]
+        diagonal = float(np.linalg.norm(points.max(0) - points.min(0)))
+    if not np.isfinite(diagonal):
+        raise SpecError(f"{sweep.source}: x(Q) reaches beyond the floating-point range")
+    return diagonal or 1.0

@@ -7,6 +7,7 @@ errors), expressions by :mod:`swept.expr` (never evaluated). Every problem is on
 
 from __future__ import annotations
 
+import keyword
 import math
 import warnings
 from dataclasses import replace
@@ -186,6 +187,8 @@ class _Builder:
             raise self.fail(key, f"duplicate name {name!r}")
         if name in BUILTIN_NAMES or name in FUNCTIONS:
             raise self.fail(key, f"{name!r} is a built-in name")
+        if keyword.iskeyword(name):
+            raise self.fail(key, f"{name!r} is a reserved word of the expression syntax")
 
     def constant(self, value: Scalar, key: str) -> sp.Expr:
         result = self.expr(value, key)

@@ -225,6 +225,20 @@ def steinmetz() -> Case:
     return Case("steinmetz", volume=16 * r**3 / 3, area=16 * r**2, bbox=((-r,) * 3, (r,) * 3))
 
 
+def paraboloid() -> Case:
+    """x^2 + y^2 <= a z, z <= h: V = pi a h^2 / 2; its side pi a^2/6 ((1 + 4h/a)^(3/2) - 1)
+    plus the top disk pi a h (no motion)."""
+    c = constants("paraboloid")
+    a, h = c["a"], c["h"]
+    rim = sqrt(a * h)
+    return Case(
+        "paraboloid",
+        volume=pi * a * h**2 / 2,
+        area=pi * a**2 / 6 * ((1 + 4 * h / a) ** 1.5 - 1) + pi * a * h,
+        bbox=((-rim, -rim, 0), (rim, rim, h)),
+    )
+
+
 def half_ball_screw() -> Case:
     """Half ball {|u| <= r, z >= 0} screwed by alpha about the x axis at pitch p. A point at
     polar angle theta about the axis is covered by the v in I = [theta - pi, theta] & [0,
@@ -269,6 +283,7 @@ CASES: dict[str, Case] = {
         implicit_pipe(),
         implicit_cone(),
         steinmetz(),
+        paraboloid(),
         implicit_cylinder(),
         half_ball_screw(),
         triangle_revolved(),

@@ -127,6 +127,26 @@ def test_a_box_that_cuts_the_solid_is_named():
         decompose(box(*[("-9/10", "9/10")] * 3), (Constraint(x**2 + y**2 + z**2, None, 1),))
 
 
+@pytest.mark.parametrize("scale", [1e-5, 1e-2, 1.0, 1e3])
+def test_decisions_are_relative_to_the_domain_size(scale):
+    """A ball of radius r in a box of side 2r, and a ball of radius r/100 in the same box:
+    nothing is dropped as redundant or declared empty because the numbers are small."""
+    r = sp.Rational(scale).limit_denominator(10**8) if scale < 1 else sp.Integer(int(scale))
+    ball = Constraint(x**2 + y**2 + z**2, None, r**2)
+    fitted = decompose(box(*[(-r, r)] * 3), (ball,))
+    assert image_volume(fitted) == pytest.approx(4 / 3 * math.pi * float(r) ** 3, rel=1e-9)
+    small = Constraint(x**2 + y**2 + z**2, None, (r / 100) ** 2)
+    loose = decompose(box(*[(-r, r)] * 3), (small,))
+    assert image_volume(loose) == pytest.approx(4 / 3 * math.pi * float(r / 100) ** 3, rel=1e-9)
+
+
+def test_a_paraboloid_takes_the_root_of_its_height():
+    domain = decompose(box((-1, 1), (-1, 1), (0, 1)), (Constraint(x**2 + y**2 - z, None, 0),))
+    tau = domain.parameters[2].symbol
+    assert domain.substitution[z] == tau**2
+    assert image_volume(domain) == pytest.approx(math.pi / 2, rel=1e-9)
+
+
 def test_a_cone_keeps_one_side_of_its_hole():
     """x^2 + y^2 <= z^2 with z >= 0 is z >= sqrt(x^2 + y^2): volume pi / 3."""
     domain = decompose(box((-1, 1), (-1, 1), (0, 1)), (Constraint(x**2 + y**2 - z**2, None, 0),))

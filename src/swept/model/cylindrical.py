@@ -28,7 +28,7 @@ import sympy as sp
 
 from swept.errors import DomainError
 from swept.lambdified import lambdify
-from swept.model.domain import Constraint, Domain, Limit, Sources
+from swept.model.domain import Constraint, Domain, Limit, Sources, violation
 from swept.model.parameter import Parameter
 
 SAMPLES = 20_000
@@ -168,51 +168,97 @@ class _Decomposer:
         return self.rng.uniform(lower, upper, size=(count, len(self.remaining)))
 
     def region(self, halves: list[_Half]) -> np.ndarray:
-        """Random points of the current domain (all ``halves`` hold), at least one."""
+        """Random points of the current domain (all ``halves`` hold), at least one. A domain
+        that fills under 1 % of the sampling box first shrinks the box to its own extent."""
         points = self.box_points()
         inside = self.satisfied(halves, points)
-        if not inside.any():
-            self.empty(halves)
+        if inside.mean() < 0.01:
+            self.tighten(halves)
+            points = self.box_points()
+            inside = self.satisfied(halves, points)
+            if not inside.any():
+                self.empty(halves)
         return points[inside]
 
     def satisfied(self, halves: list[_Half], points: np.ndarray) -> np.ndarray:
         g = self.values([h.g for h in halves], points)
-        return np.all(np.nan_to_num(g, nan=-np.inf) >= -TOLERANCE, axis=0)
+        slack = -TOLERANCE * _magnitude(g, axis=1)[:, None]
+        return np.all(np.nan_to_num(g, nan=-np.inf) >= slack, axis=0)
+
+    def margin(self, halves: list[_Half]):
+        """The point with the largest margin t, every g >= t |g| (|g| its size over the
+        box), by SLSQP from a few starts in the box scaled to the unit cube; the scaled g
+        there, and g as a function of unit coordinates. t < 0: D is empty; t = 0: D has
+        no interior."""
+        fn = lambdify(self.remaining, [h.g for h in halves])
+        size = _magnitude(self.values([h.g for h in halves], self.box_points(2000)), axis=1)
+        lower = np.array([self.numeric[s][0] for s in self.remaining])
+        span = np.array([np.ptp(self.numeric[s]) for s in self.remaining])
+        n = len(self.remaining)
+
+        def g(unit):
+            with np.errstate(all="ignore"):
+                values = np.array([float(v) for v in fn(*(lower + span * unit[:n]))]) / size
+            return np.nan_to_num(values, nan=-1e6, posinf=1e6, neginf=-1e6)
+
+        best = max(
+            (
+                scipy.optimize.minimize(
+                    lambda z: -z[-1],
+                    np.append(start, g(start).min()),
+                    bounds=[(0.0, 1.0)] * n + [(None, None)],
+                    constraints={"type": "ineq", "fun": lambda z: g(z) - z[-1]},
+                    method="SLSQP",
+                    options={"ftol": 1e-12, "maxiter": 200},
+                )
+                for start in self.rng.uniform(0, 1, (6, n))
+            ),
+            key=lambda r: g(r.x).min(),
+        )
+        unit = best.x[:n]
+        return lower + span * unit, g(unit), g, unit
 
     def empty(self, halves: list[_Half]):
-        """D has no sampled point. The largest margin t with every g >= t (SLSQP from a few
-        starts) tells an empty domain (t < 0) from one without interior (t = 0)."""
-        fn = lambdify(self.remaining, [h.g for h in halves])
+        """Raise the error of a domain with no sampled point: empty, or without interior."""
+        x, values, _, _ = self.margin(halves)
+        self.refuse(halves, x, values)
 
-        def g(z):
-            with np.errstate(all="ignore"):
-                values = np.array([float(v) for v in fn(*z[:-1])])
-            return np.nan_to_num(values, nan=-1e6)
-
-        bounds = [self.numeric[s] for s in self.remaining] + [(None, None)]
-        margins = [
-            scipy.optimize.minimize(
-                lambda z: -z[-1],
-                np.append(start, g(np.append(start, 0)).min()),
-                bounds=bounds,
-                constraints={"type": "ineq", "fun": lambda z: g(z) - z[-1]},
-                method="SLSQP",
-            )
-            for start in self.box_points(6)
-        ]
-        best = max(margins, key=lambda r: g(r.x).min())
-        values = g(best.x)
-        point = ", ".join(f"{s} = {np.round(v, 6) + 0:.4g}" for s, v in zip(self.remaining, best.x))
+    def refuse(self, halves: list[_Half], x: np.ndarray, values: np.ndarray):
+        point = ", ".join(f"{s} = {np.round(v, 6) + 0:.4g}" for s, v in zip(self.remaining, x))
         worst = halves[int(np.argmin(values))]
         if values.min() < -1e-7:
             raise DomainError(
                 worst.key,
                 f"the constraints leave the domain empty within the bounds (closest point "
-                f"{point}, where this one is off by {-values.min():.3g})",
+                f"{point}, where this one is off by {-values.min():.3g} of its size)",
             )
         raise DomainError(
             worst.key, f"the domain has no interior: the constraints meet only near {point}"
         )
+
+    def tighten(self, halves: list[_Half]) -> None:
+        """Shrink the sampling box to the domain's extent (each variable's least and greatest
+        value on it, by SLSQP from an interior point), so that sampling sees a small
+        domain in a large box."""
+        x, values, g, unit = self.margin(halves)
+        if values.min() <= 1e-7:
+            self.refuse(halves, x, values)
+        n = len(self.remaining)
+        for i, s in enumerate(list(self.remaining)):
+            lo, hi = self.numeric[s]
+            ends = []
+            for sign in (1, -1):
+                found = scipy.optimize.minimize(
+                    lambda z, i=i, sign=sign: sign * z[i],
+                    unit,
+                    bounds=[(0.0, 1.0)] * n,
+                    constraints={"type": "ineq", "fun": g},
+                    method="SLSQP",
+                    options={"ftol": 1e-12, "maxiter": 200},
+                )
+                ends.append(lo + (hi - lo) * found.x[i])
+            pad = 1e-3 * (ends[1] - ends[0])
+            self.numeric[s] = (max(lo, ends[0] - pad), min(hi, ends[1] + pad))
 
     # -- shells ---------------------------------------------------------------------------
 
@@ -252,7 +298,8 @@ class _Decomposer:
         ]
         for v, centre_v, half in zip(variables, centre, half_axes):
             lo, hi = self.numeric[v]
-            if float(centre_v) - half < lo - TOLERANCE or float(centre_v) + half > hi + TOLERANCE:
+            slack = TOLERANCE * (hi - lo)
+            if float(centre_v) - half < lo - slack or float(centre_v) + half > hi + slack:
                 return  # the box cuts the shell: left to the interval form (which refuses)
         tag = "".join(map(str, variables))
         rho = Parameter(
@@ -340,7 +387,7 @@ class _Decomposer:
         """Keep a half that still has a variable; a constant one must hold."""
         if half.g.free_symbols & set(self.remaining):
             return True
-        if float(half.g) < -TOLERANCE:
+        if half.g.is_negative or float(half.g) < 0:
             self.empty([half])
         return False
 
@@ -407,7 +454,8 @@ class _Decomposer:
                     w, "sine", angles, (quadric.centre, quadric.radicand), [gap], limits, rest
                 )
         if not low.value.free_symbols and not high.value.free_symbols:
-            if float(high.value) - float(low.value) <= TOLERANCE:
+            span = np.ptp(self.numeric[w])
+            if float(high.value) - float(low.value) <= TOLERANCE * span:
                 raise DomainError(high.key, f"the domain has no interior: {w} is fixed by it")
             return _Plan(w, "box", (low.value, high.value), (), [], limits, rest)
         gap = self.rationalised(_Half(high.value - low.value, _union(lo + hi), high.key), points)
@@ -448,12 +496,13 @@ class _Decomposer:
             return half
         a, b = parts.get(roots[0], sp.S.Zero), parts.get(sp.S.One, sp.S.Zero)
         a_values, b_values = self.values([a, b], points)
+        small = TOLERANCE * _magnitude(b_values)
         square = sp.expand(a**2 * roots[0].base - b**2)
-        if np.all(a_values > 0) and np.all(b_values >= -TOLERANCE):
+        if np.all(a_values > 0) and np.all(b_values >= -small):
             return None
-        if np.all(a_values > 0) and np.all(b_values <= TOLERANCE):
+        if np.all(a_values > 0) and np.all(b_values <= small):
             return _Half(square, half.sources, half.key)
-        if np.all(a_values < 0) and np.all(b_values >= -TOLERANCE):
+        if np.all(a_values < 0) and np.all(b_values >= -small):
             return _Half(-square, half.sources, half.key)
         return half
 
@@ -512,10 +561,11 @@ class _Decomposer:
         sides, or one that closes (h^2 < 0: no hole there), is refused."""
         w_values = points[:, self.remaining.index(w)]
         m_values, r_values = self.values([m, radicand], points)
-        if np.all(r_values >= -TOLERANCE):
-            if np.all(w_values >= m_values - TOLERANCE):
+        small = TOLERANCE * _magnitude(np.concatenate([w_values, m_values]))
+        if np.all(r_values >= -TOLERANCE * _magnitude(r_values)):
+            if np.all(w_values >= m_values - small):
                 return True
-            if np.all(w_values <= m_values + TOLERANCE):
+            if np.all(w_values <= m_values + small):
                 return False
         raise DomainError(
             half.key,
@@ -528,7 +578,7 @@ class _Decomposer:
         values = self.values([b.value for b in bounds], points)
         values = np.nan_to_num(values, nan=np.inf if side == "lower" else -np.inf)
         sign = 1 if side == "lower" else -1
-        scale = TOLERANCE * max(1.0, float(np.abs(values[np.isfinite(values)]).max(initial=1)))
+        scale = TOLERANCE * _magnitude(values)
         with np.errstate(invalid="ignore"):
             gaps = np.nan_to_num(sign * (values[:, None] - values[None]), nan=0.0)
         tight = [i for i in range(len(bounds)) if np.all(gaps[i] >= -1e3 * scale)]
@@ -566,6 +616,8 @@ class _Decomposer:
         final: dict[sp.Symbol, sp.Expr] = {}
         for w in reversed(list(self.expression)):
             final[w] = _simplify_roots(self.expression[w].xreplace(final), self.angles_, self)
+        for w in list(self.box):
+            self.unroot(w, final)
         order = [p.symbol for p in self.parameters]
         substitution = {s: final[s] for s in order if s in final}
         box = tuple(self.box[s] for s in order if s in self.box)
@@ -587,19 +639,66 @@ class _Decomposer:
         self.check(domain)
         return domain
 
+    def unroot(self, w: sp.Symbol, final: dict[sp.Symbol, sp.Expr]) -> None:
+        """A box parameter p under a square root that vanishes at its bounds (the paraboloid
+        x = sqrt(z) sin a at z = 0) has an infinite slope there; p = lo + tau^2 (one end)
+        or lo + (hi - lo) sin(tau)^2 (both) takes the root: sqrt(p - lo) = tau."""
+        parameter = self.box[w]
+        p, lo, hi = parameter.symbol, parameter.lower, parameter.upper
+        ends = set()
+        for expr in final.values():
+            for root in expr.atoms(sp.Pow):
+                if root.exp != sp.Rational(1, 2) or p not in root.base.free_symbols:
+                    continue
+                for factor, power in sp.factor_list(root.base)[1]:
+                    if power % 2 and factor.free_symbols == {p} and sp.degree(factor, p) == 1:
+                        ends |= {end for end in (lo, hi) if factor.xreplace({p: end}) == 0}
+        if not ends:
+            return
+        tau = Parameter(self.fresh(f"tau_{parameter.name}"), sp.Integer(0), sp.sqrt(hi - lo))
+        value = lo + tau.symbol**2
+        if ends == {hi}:
+            value = hi - tau.symbol**2
+        elif ends == {lo, hi}:
+            tau = Parameter(tau.name, sp.Integer(0), sp.pi / 2)
+            value = lo + (hi - lo) * sp.sin(tau.symbol) ** 2
+            self.angles_.add(tau.symbol)
+        self.box[w] = tau
+        self.limits[tau.symbol] = (
+            self.limits.pop(p)
+            if p in self.limits
+            else (
+                frozenset({Limit(p, lo)}),
+                frozenset({Limit(p, hi)}),
+            )
+        )
+        if ends == {hi}:
+            self.limits[tau.symbol] = self.limits[tau.symbol][::-1]
+        for v in list(final):
+            final[v] = _simplify_roots(final[v].xreplace({p: value}), self.angles_, self)
+        if w == p:
+            final[w] = value
+
     def check(self, domain: Domain) -> None:
-        """phi(box) must lie in D: a bound chosen on samples that fails between them (a
-        crossing the samples missed) is refused here rather than meshed."""
+        """phi(box) must lie in D (each constraint and bound to 1e-7 of its size): a bound
+        chosen on samples that fails between them (a crossing the samples missed) is
+        refused here rather than meshed."""
         lower = [p.bounds[0] for p in domain.parameters]
         upper = [p.bounds[1] for p in domain.parameters]
         q = domain.original_values(self.rng.uniform(lower, upper, (SAMPLES, len(lower))))
-        worst = domain.violation(q)
-        scale = max(1.0, float(np.abs(q[np.isfinite(q)]).max(initial=1.0)))
-        if not np.all(worst <= 1e-7 * scale):
+        symbols = [p.symbol for p in domain.original]
+        bounds = tuple(Constraint(p.symbol, p.lower, p.upper) for p in domain.original)
+        for c in self.constraints + bounds:
+            with np.errstate(all="ignore"):
+                size = _magnitude(lambdify(symbols, [c.f])(*q.T)[0])
+            worst = violation((c,), symbols, q)
+            limits = [abs(float(v)) for v in (c.lower, c.upper) if v is not None]
+            if np.all(worst <= 1e-7 * max([size, *limits])):
+                continue
             where = int(np.argmax(np.nan_to_num(worst, nan=np.inf)))
             point = ", ".join(f"{p.name} = {v:.4g}" for p, v in zip(domain.original, q[where]))
             raise DomainError(
-                self.constraints[0].key,
+                c.key,
                 f"the box decomposition leaves the domain near {point}; the bounds cross "
                 "between the points sampled, so the domain needs splitting into pieces",
             )
@@ -657,6 +756,13 @@ def _why_not(g: sp.Expr, w: sp.Symbol) -> str | None:
     if a.free_symbols:
         return f"has the non-constant leading coefficient {a} in {w}"
     return None
+
+
+def _magnitude(values: np.ndarray, axis=None) -> np.ndarray | float:
+    """The largest finite |value| (along ``axis``), at least the smallest normal float:
+    tolerances are relative to it, so a spec in micrometres decides as one in metres."""
+    finite = np.where(np.isfinite(values), np.abs(values), 0.0)
+    return np.maximum(finite.max(axis=axis, initial=0.0), np.finfo(float).tiny)
 
 
 def _union(bounds: list[_Bound]) -> Sources:
