@@ -25,6 +25,7 @@ PAIRS = {
     "triangle-revolved": None,
     "implicit-hollow-ball": CASES / "hollow_ball.toml",
     "implicit-cone-slide": None,
+    "implicit-cut-ball": None,
     "implicit_capsule": CASES / "capsule.toml",
 }
 

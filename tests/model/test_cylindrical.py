@@ -147,6 +147,18 @@ def test_a_paraboloid_takes_the_root_of_its_height():
     assert image_volume(domain) == pytest.approx(math.pi / 2, rel=1e-9)
 
 
+def test_an_oblique_plane_cut_is_turned_into_a_bound():
+    """Ball cut by x + y + z <= 1/2: the bounds cross in every order of x, y, z, but in a
+    frame whose last axis is the plane's normal it is a cap z' <= sqrt(3)/6: volume
+    pi (2/3 + d - d^3/3); the limits are written back in x, y, z."""
+    plane = Constraint(x + y + z, None, sp.Rational(1, 2))
+    domain = decompose(box(*[(-1, 1)] * 3), (Constraint(x**2 + y**2 + z**2, None, 1), plane))
+    d = 0.5 / math.sqrt(3)
+    assert image_volume(domain) == pytest.approx(math.pi * (2 / 3 + d - d**3 / 3), rel=1e-9)
+    top = domain.limits[domain.parameters[2].symbol][1]
+    assert {str(limit) for limit in top} == {"x + y + z = 1/2"}
+
+
 def test_a_cone_keeps_one_side_of_its_hole():
     """x^2 + y^2 <= z^2 with z >= 0 is z >= sqrt(x^2 + y^2): volume pi / 3."""
     domain = decompose(box((-1, 1), (-1, 1), (0, 1)), (Constraint(x**2 + y**2 - z**2, None, 0),))

@@ -15,6 +15,8 @@ IMPLICIT = [
     "implicit-half-ball-screw",
     "triangle-revolved",
     "implicit-hollow-ball",
+    "implicit-cone-slide",
+    "implicit-cut-ball",
 ]
 
 

@@ -1,21 +1,25 @@
 """Cylindrical decomposition: a constrained domain written as the image of a box.
 
-D = {q in a box : l_i <= f_i(q) <= h_i} (MATH.md A.1) is taken one variable at a time, last
-first. Each constraint on the variable w must be linear in w, or quadratic with a constant
-leading coefficient (then it bounds w between two roots); over the rest of D the largest
-lower and the smallest upper bound are chosen (checked on samples: bounds that cross need a
-split, which is refused), and w becomes
+D = {q in a box : l_i <= f_i(q) <= h_i} (MATH.md A.1) is taken one variable at a time. Each
+constraint on the variable w must be linear in w, or quadratic with a constant leading
+coefficient (w between two roots, or on the one side of a hole the domain keeps); over the
+rest of D the largest lower and the smallest upper bound are chosen (checked on samples),
+and w becomes, preferring the first form over all variables,
 
-    w = m + h sin(phi_w),  phi_w in [-pi/2, pi/2]   both bounds the roots m -+ h of one quadric
+    w = m + h sin(phi_w),  phi_w in [-pi/2, pi/2]   the bounds the roots m -+ h of one quadric
+    w in [lo, hi]                                    constant bounds (a tightened box)
     w = lo + (hi - lo) t_w,  t_w in [0, 1]           otherwise (lo, hi functions of the rest)
 
 with ``lo <= hi`` (or h^2 >= 0) passed on as a constraint on the rest. The sine keeps nested
 square roots polynomial: 1 - sin^2 = cos^2, so a ball becomes (r sin a, r cos a sin b,
 r cos a cos b sin c), a trigonometric polynomial the (c_i, s_i) algebra of swept.singular
-takes as it is. An equation f = v removes its variable (w = a root; the branch inside the
-bounds). A positive definite quadric with a hole, lo <= f <= hi and no other constraint on
-its variables (a hollow ball, a pipe), takes a radius and angles instead. Redundancy,
-dominance and sign conditions are decided on random points of D.
+takes as it is; a root vanishing at a bound of p takes p = lo + tau^2. An equation f = v
+removes its variable (w = a root; the branch inside the bounds). A positive definite
+quadric with a hole, lo <= f <= hi and no other constraint on its variables (a hollow
+ball, a pipe), takes a radius and angles instead. Where the bounds cross in every order,
+an oblique linear constraint is made an axis by turning the frame (a ball cut by
+x + y + z <= c). Redundancy, dominance and sign conditions are decided on random points of
+D (relative to each constraint's size), and phi(box) is checked to lie in D before use.
 """
 
 from __future__ import annotations
@@ -86,7 +90,108 @@ def decompose(
     or a constraint cannot be solved for any of its variables. ``keys`` names the spec key
     of each parameter's bounds (default ``parameters.<name>``), for those messages.
     """
-    return _Decomposer(parameters, constraints, keys or {}).run(implicit)
+    keys = keys or {}
+    try:
+        return _Decomposer(parameters, constraints, keys).run(implicit)
+    except DomainError as failure:
+        for plane in constraints:
+            frame = _frame(plane, parameters)
+            if frame is not None:
+                try:
+                    return _rotated(parameters, constraints, implicit, keys, *frame)
+                except DomainError:
+                    continue
+        raise failure
+
+
+def _frame(plane: Constraint, parameters: tuple[Parameter, ...]):
+    """An orthonormal frame whose last axis is the normal of an oblique linear constraint:
+    (its variables, R with u = R v). Turned so, the plane bounds one variable only (a ball
+    cut by x + y + z <= 0 becomes a ball cut by z' <= 0)."""
+    symbols = [p.symbol for p in parameters]
+    variables = [s for s in symbols if s in plane.f.free_symbols]
+    if plane.is_equation or len(variables) < 2 or not plane.f.is_polynomial(*variables):
+        return None
+    if sp.Poly(plane.f, *variables).total_degree() != 1:
+        return None
+    normal = sp.Matrix([sp.diff(plane.f, v) for v in variables])
+    if normal.free_symbols:
+        return None
+    axes = [normal / normal.norm()]
+    for i in range(len(variables)):
+        v = sp.eye(len(variables))[:, i]
+        v = (v - sum((a * (a.T * v)[0] for a in axes), sp.zeros(len(variables), 1))).applyfunc(
+            sp.radsimp
+        )
+        if any(v) and len(axes) < len(variables):
+            axes.append((v / sp.sqrt(sp.radsimp((v.T * v)[0]))).applyfunc(sp.radsimp))
+    return variables, sp.Matrix.hstack(*(axes[1:] + axes[:1]))
+
+
+def _rotated(parameters, constraints, implicit, keys, variables, frame) -> Domain:
+    """Decompose in turned variables v = R^T u (their box: the turned box's bounding box;
+    the old box becomes constraints), then write phi and the limits back in u."""
+    names = {p.name for p in parameters}
+    turned = []
+    for v in variables:
+        name = f"{v}_"
+        while name in names:
+            name += "_"
+        turned.append(sp.Symbol(name, real=True))
+    u_of_v = dict(zip(variables, frame * sp.Matrix(turned)))
+    v_of_u = dict(zip(turned, frame.T * sp.Matrix(variables)))
+    by_symbol = {p.symbol: p for p in parameters}
+    box = []
+    for i, v in enumerate(turned):
+        ends = [
+            (frame[j, i] * by_symbol[u].lower, frame[j, i] * by_symbol[u].upper)
+            for j, u in enumerate(variables)
+        ]
+        box.append(
+            Parameter(
+                str(v), sum(min(e, key=float) for e in ends), sum(max(e, key=float) for e in ends)
+            )
+        )
+    new_parameters = []
+    for p in parameters:
+        if p.symbol in variables:
+            new_parameters.append(box[variables.index(p.symbol)])
+        else:
+            new_parameters.append(p)
+    moved = tuple(replace(c, f=sp.expand(c.f.xreplace(u_of_v))) for c in constraints) + tuple(
+        Constraint(
+            sp.expand(u_of_v[u]),
+            by_symbol[u].lower,
+            by_symbol[u].upper,
+            keys.get(str(u), f"parameters.{u}"),
+        )
+        for u in variables
+    )
+    inner = _Decomposer(tuple(new_parameters), moved, keys).run(implicit)
+    substitution = {}
+    for p in parameters:
+        value = u_of_v.get(p.symbol, inner.substitution.get(p.symbol))
+        if value is not None:
+            substitution[p.symbol] = sp.expand(value.xreplace(inner.substitution))
+    limits = {
+        s: tuple(
+            frozenset(Limit(sp.expand(b.f.xreplace(v_of_u)), b.value) for b in side)
+            for side in sides
+        )
+        for s, sides in inner.limits.items()
+    }
+    notes = _unused(tuple(_normalised(c) for c in constraints), limits)
+    return Domain(parameters, constraints, inner.parameters, substitution, limits, notes, implicit)
+
+
+def _unused(constraints: tuple[Constraint, ...], limits) -> tuple[str, ...]:
+    """Notes for the inequalities no limit of the box holds on (redundant or touching)."""
+    used = {(sp.expand(b.f), b.value) for sides in limits.values() for side in sides for b in side}
+    return tuple(
+        f"{c.key}: {c} never bounds the domain (redundant, or touching it only at isolated points)"
+        for c in constraints
+        if not c.is_equation and not {(sp.expand(c.f), c.lower), (sp.expand(c.f), c.upper)} & used
+    )
 
 
 def _normalised(c: Constraint) -> Constraint:
@@ -626,13 +731,7 @@ class _Decomposer:
                 self.constraints[0].key if self.constraints else "parameters",
                 f"the constraints leave {len(box)} free parameter(s); a swept solid needs 3",
             )
-        used = set().union(*(a | b for a, b in self.limits.values()))
-        notes = tuple(
-            f"{c.key}: {c} never bounds the domain (redundant, or touching it only at "
-            "isolated points)"
-            for c in self.constraints
-            if not c.is_equation and not {Limit(c.f, c.lower), Limit(c.f, c.upper)} & used
-        )
+        notes = _unused(self.constraints, self.limits)
         domain = Domain(
             self.parameters, self.constraints, box, substitution, self.limits, notes, implicit
         )
