@@ -17,7 +17,7 @@ takes as it is; a root vanishing at a bound of p takes p = lo + tau^2. An equati
 removes its variable (w = a root; the branch inside the bounds). A positive definite
 quadric with a hole, lo <= f <= hi and no other constraint on its variables (a hollow
 ball, a pipe), takes a radius and angles instead. Where the bounds cross in every order,
-an oblique linear constraint is made an axis by turning the frame (a ball cut by
+an oblique linear constraint is made a variable of its own by a shear (a ball cut by
 x + y + z <= c). Redundancy, dominance and sign conditions are decided on random points of
 D (relative to each constraint's size), and phi(box) is checked to lie in D before use.
 """
@@ -105,31 +105,26 @@ def decompose(
 
 
 def _frame(plane: Constraint, parameters: tuple[Parameter, ...]):
-    """An orthonormal frame whose last axis is the normal of an oblique linear constraint:
-    (its variables, R with u = R v). Turned so, the plane bounds one variable only (a ball
-    cut by x + y + z <= 0 becomes a ball cut by z' <= 0)."""
+    """A shear of the variables of an oblique linear constraint a . u: v = S u with v_k = a . u
+    (k its last variable), the others kept. The plane then bounds v_k alone (a ball cut by
+    x + y + z <= c becomes a sheared ball cut by v_z <= c), quadrics stay quadrics with
+    constant leading coefficients, and S is rational (no radicals in the algebra)."""
     symbols = [p.symbol for p in parameters]
     variables = [s for s in symbols if s in plane.f.free_symbols]
     if plane.is_equation or len(variables) < 2 or not plane.f.is_polynomial(*variables):
         return None
     if sp.Poly(plane.f, *variables).total_degree() != 1:
         return None
-    normal = sp.Matrix([sp.diff(plane.f, v) for v in variables])
-    if normal.free_symbols:
+    normal = [sp.diff(plane.f, v) for v in variables]
+    if any(a.free_symbols for a in normal):
         return None
-    axes = [normal / normal.norm()]
-    for i in range(len(variables)):
-        v = sp.eye(len(variables))[:, i]
-        v = (v - sum((a * (a.T * v)[0] for a in axes), sp.zeros(len(variables), 1))).applyfunc(
-            sp.radsimp
-        )
-        if any(v) and len(axes) < len(variables):
-            axes.append((v / sp.sqrt(sp.radsimp((v.T * v)[0]))).applyfunc(sp.radsimp))
-    return variables, sp.Matrix.hstack(*(axes[1:] + axes[:1]))
+    shear = sp.eye(len(variables))
+    shear[len(variables) - 1, :] = sp.Matrix([normal])
+    return variables, shear
 
 
-def _rotated(parameters, constraints, implicit, keys, variables, frame) -> Domain:
-    """Decompose in turned variables v = R^T u (their box: the turned box's bounding box;
+def _rotated(parameters, constraints, implicit, keys, variables, shear) -> Domain:
+    """Decompose in sheared variables v = S u (their box: the sheared box's bounding box;
     the old box becomes constraints), then write phi and the limits back in u."""
     names = {p.name for p in parameters}
     turned = []
@@ -138,20 +133,18 @@ def _rotated(parameters, constraints, implicit, keys, variables, frame) -> Domai
         while name in names:
             name += "_"
         turned.append(sp.Symbol(name, real=True))
-    u_of_v = dict(zip(variables, frame * sp.Matrix(turned)))
-    v_of_u = dict(zip(turned, frame.T * sp.Matrix(variables)))
+    u_of_v = dict(zip(variables, shear.inv() * sp.Matrix(turned)))
+    v_of_u = dict(zip(turned, shear * sp.Matrix(variables)))
     by_symbol = {p.symbol: p for p in parameters}
     box = []
     for i, v in enumerate(turned):
         ends = [
-            (frame[j, i] * by_symbol[u].lower, frame[j, i] * by_symbol[u].upper)
+            (shear[i, j] * by_symbol[u].lower, shear[i, j] * by_symbol[u].upper)
             for j, u in enumerate(variables)
         ]
-        box.append(
-            Parameter(
-                str(v), sum(min(e, key=float) for e in ends), sum(max(e, key=float) for e in ends)
-            )
-        )
+        low = sum(min(e, key=float) for e in ends)
+        high = sum(max(e, key=float) for e in ends)
+        box.append(Parameter(str(v), low, high))
     new_parameters = []
     for p in parameters:
         if p.symbol in variables:
