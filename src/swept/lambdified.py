@@ -10,6 +10,7 @@ from __future__ import annotations
 
 from collections.abc import Callable, Sequence
 
+import numpy as np
 import sympy as sp
 
 
@@ -18,6 +19,19 @@ def lambdify(
 ) -> Callable:
     """``sp.lambdify`` of ``exprs`` (an expression, a list or a Matrix) with float constants."""
     return sp.lambdify(arguments, _floats(exprs), modules=modules, docstring_limit=0, **options)
+
+
+def vectorise(exprs: list[sp.Expr], symbols: tuple[sp.Symbol, ...]):
+    """Lambdify ``exprs`` once; the result maps an (..., N) array to (..., len(exprs))."""
+    fn = lambdify(symbols, exprs)
+
+    def evaluate(q: np.ndarray) -> np.ndarray:
+        q = np.asarray(q, dtype=float)
+        columns = fn(*np.moveaxis(q, -1, 0))
+        shape = q.shape[:-1]
+        return np.stack([np.broadcast_to(np.asarray(c, dtype=float), shape) for c in columns], -1)
+
+    return evaluate
 
 
 def _floats(exprs):

@@ -31,8 +31,8 @@ import scipy.optimize
 import sympy as sp
 
 from swept.errors import DomainError
-from swept.lambdified import lambdify
-from swept.model.domain import Constraint, Domain, Limit, Sources, violation
+from swept.lambdified import vectorise
+from swept.model.domain import Constraint, Domain, Limit, Sources, outside
 from swept.model.parameter import Parameter
 
 SAMPLES = 20_000
@@ -127,12 +127,7 @@ def _rotated(parameters, constraints, implicit, keys, variables, shear) -> Domai
     """Decompose in sheared variables v = S u (their box: the sheared box's bounding box;
     the old box becomes constraints), then write phi and the limits back in u."""
     names = {p.name for p in parameters}
-    turned = []
-    for v in variables:
-        name = f"{v}_"
-        while name in names:
-            name += "_"
-        turned.append(sp.Symbol(name, real=True))
+    turned = [sp.Symbol(_fresh(f"{v}_", names), real=True) for v in variables]
     u_of_v = dict(zip(variables, shear.inv() * sp.Matrix(turned)))
     v_of_u = dict(zip(turned, shear * sp.Matrix(variables)))
     by_symbol = {p.symbol: p for p in parameters}
@@ -213,6 +208,9 @@ class _Decomposer:
         keys: dict[str, str],
     ):
         self.parameters = parameters
+        for c in constraints:
+            if c.lower is not None and c.upper is not None and float(c.lower) > float(c.upper):
+                raise DomainError(c.key, f"lower limit {c.lower} is above upper limit {c.upper}")
         self.constraints = constraints = tuple(_normalised(c) for c in constraints)
         self.numeric = {p.symbol: p.bounds for p in parameters}
         self.remaining = [p.symbol for p in parameters]
@@ -224,8 +222,6 @@ class _Decomposer:
             self.halves.append(_Half(p.upper - s, frozenset({Limit(s, p.upper)}), key, True))
         self.equations: list[Constraint] = []
         for c in constraints:
-            if c.lower is not None and c.upper is not None and float(c.lower) > float(c.upper):
-                raise DomainError(c.key, f"lower limit {c.lower} is above upper limit {c.upper}")
             if c.is_equation:
                 self.equations.append(c)
                 continue
@@ -255,10 +251,8 @@ class _Decomposer:
 
     def values(self, exprs: list[sp.Expr], points: np.ndarray) -> np.ndarray:
         """(len(exprs), n) values at (n, remaining) points; NaN where undefined."""
-        fn = lambdify(self.remaining, exprs)
         with np.errstate(all="ignore"):
-            columns = fn(*points.T)
-        return np.array([np.broadcast_to(np.asarray(c, dtype=float), len(points)) for c in columns])
+            return vectorise(exprs, tuple(self.remaining))(points).T
 
     def box_points(self, count: int = SAMPLES) -> np.ndarray:
         lower = np.array([self.numeric[s][0] for s in self.remaining])
@@ -279,16 +273,20 @@ class _Decomposer:
         return points[inside]
 
     def satisfied(self, halves: list[_Half], points: np.ndarray) -> np.ndarray:
+        return self.holds(halves, points).all(axis=0)
+
+    def holds(self, halves: list[_Half], points: np.ndarray) -> np.ndarray:
+        """(len(halves), n): each g >= 0 at each point, to 1e-9 of its size there."""
         g = self.values([h.g for h in halves], points)
         slack = -TOLERANCE * _magnitude(g, axis=1)[:, None]
-        return np.all(np.nan_to_num(g, nan=-np.inf) >= slack, axis=0)
+        return np.nan_to_num(g, nan=-np.inf) >= slack
 
     def margin(self, halves: list[_Half]):
         """The point with the largest margin t, every g >= t |g| (|g| its size over the
         box), by SLSQP from a few starts in the box scaled to the unit cube; the scaled g
         there, and g as a function of unit coordinates. t < 0: D is empty; t = 0: D has
         no interior."""
-        fn = lambdify(self.remaining, [h.g for h in halves])
+        fn = vectorise([h.g for h in halves], tuple(self.remaining))
         size = _magnitude(self.values([h.g for h in halves], self.box_points(2000)), axis=1)
         lower = np.array([self.numeric[s][0] for s in self.remaining])
         span = np.array([np.ptp(self.numeric[s]) for s in self.remaining])
@@ -296,7 +294,7 @@ class _Decomposer:
 
         def g(unit):
             with np.errstate(all="ignore"):
-                values = np.array([float(v) for v in fn(*(lower + span * unit[:n]))]) / size
+                values = fn(lower + span * unit[:n]) / size
             return np.nan_to_num(values, nan=-1e6, posinf=1e6, neginf=-1e6)
 
         best = max(
@@ -432,14 +430,14 @@ class _Decomposer:
     def solve_equation(self, equation: Constraint) -> None:
         g = sp.expand(equation.f - equation.lower)
         for w in reversed(self.remaining):
-            roots = _roots(g, w)
-            if roots is None:
+            solved = _roots(g, w)
+            if solved is None:
                 continue
+            roots, radicand = solved
             root = self.branch(equation, w, roots)
-            sources = frozenset({Limit(equation.f, equation.lower)})
             self.substitute(w, root)
-            if len(roots) == 2:
-                radicand = sp.expand((roots[1] - roots[0]) ** 2 / 4)
+            if radicand is not None:
+                sources = frozenset({Limit(equation.f, equation.lower)})
                 self.halves.append(_Half(radicand, sources, equation.key))
             return
         raise DomainError(
@@ -495,15 +493,17 @@ class _Decomposer:
         """Remove constraints that hold wherever the others do (box bounds and bounds on a
         single variable stay: dominance picks among those, preferring a quadric's pair)."""
         points = self.box_points()
-        kept = list(self.halves)
-        for half in list(kept):
+        holds = self.holds(self.halves, points)
+        kept = np.ones(len(self.halves), dtype=bool)
+        for i, half in enumerate(self.halves):
             if half.box or len(half.g.free_symbols) == 1:
                 continue
-            others = [h for h in kept if h is not half]
-            inside = self.satisfied(others, points)
+            others = kept.copy()
+            others[i] = False
+            inside = holds[others].all(axis=0)
             if inside.sum() >= 100 and self.satisfied([half], points[inside]).all():
-                kept.remove(half)
-        self.halves = kept
+                kept[i] = False
+        self.halves = [h for h, keep in zip(self.halves, kept) if keep]
 
     def eliminate_one(self) -> None:
         """Eliminate the last variable that the constraints on it bound by one interval."""
@@ -638,8 +638,8 @@ class _Decomposer:
                 bound = _Bound(sp.expand(-b / a), half.sources, half.key, box=half.box)
                 (lower if sign[0] > 0 else upper).append(bound)
                 continue
-            a, b, c = poly.all_coeffs()
-            m, radicand = -b / (2 * a), sp.expand((b**2 - 4 * a * c) / (4 * a**2))
+            a = poly.all_coeffs()[0]
+            m, radicand = _vertex(*poly.all_coeffs())
             h = sp.sqrt(radicand)
             if float(a) > 0:  # w outside (m - h, m + h): one side of it, or refused
                 lower_side = self.side(half, w, m, radicand, points)
@@ -702,10 +702,7 @@ class _Decomposer:
         return [bounds[i] for i in tight]
 
     def fresh(self, name: str) -> str:
-        while name in self.names:
-            name += "_"
-        self.names.add(name)
-        return name
+        return _fresh(name, self.names)
 
     # -- the result -----------------------------------------------------------------------
 
@@ -778,16 +775,17 @@ class _Decomposer:
         lower = [p.bounds[0] for p in domain.parameters]
         upper = [p.bounds[1] for p in domain.parameters]
         q = domain.original_values(self.rng.uniform(lower, upper, (SAMPLES, len(lower))))
-        symbols = [p.symbol for p in domain.original]
+        symbols = tuple(p.symbol for p in domain.original)
         bounds = tuple(Constraint(p.symbol, p.lower, p.upper) for p in domain.original)
-        for c in self.constraints + bounds:
-            with np.errstate(all="ignore"):
-                size = _magnitude(lambdify(symbols, [c.f])(*q.T)[0])
-            worst = violation((c,), symbols, q)
+        constraints = self.constraints + bounds
+        with np.errstate(all="ignore"):
+            values = vectorise([c.f for c in constraints], symbols)(q)
+        for c, value in zip(constraints, values.T):
+            worst = outside(c, value)
             limits = [abs(float(v)) for v in (c.lower, c.upper) if v is not None]
-            if np.all(worst <= 1e-7 * max([size, *limits])):
+            if np.all(worst <= 1e-7 * max([_magnitude(value), *limits])):
                 continue
-            where = int(np.argmax(np.nan_to_num(worst, nan=np.inf)))
+            where = int(np.argmax(worst))
             point = ", ".join(f"{p.name} = {v:.4g}" for p, v in zip(domain.original, q[where]))
             raise DomainError(
                 c.key,
@@ -805,9 +803,7 @@ class _Decomposer:
         upper = np.array([p.bounds[1] for p in params])
         points = self.rng.uniform(lower, upper, size=(2000, len(params)))
         with np.errstate(all="ignore"):
-            values = np.broadcast_to(
-                np.asarray(lambdify(symbols, expr)(*points.T), dtype=float), len(points)
-            )
+            values = vectorise([expr], tuple(symbols))(points)[:, 0]
         if np.all(values >= 0):
             return 1
         if np.all(values <= 0):
@@ -815,18 +811,23 @@ class _Decomposer:
         return 0
 
 
-def _roots(g: sp.Expr, w: sp.Symbol) -> list[sp.Expr] | None:
-    """Roots of g in w where g is linear, or quadratic with a constant leading coefficient."""
+def _roots(g: sp.Expr, w: sp.Symbol) -> tuple[list[sp.Expr], sp.Expr | None] | None:
+    """Roots of g in w where g is linear, or quadratic with a constant leading coefficient
+    (then also h^2, the square of their half distance)."""
     if not _solvable(g, w):
         return None
     poly = sp.Poly(g, w)
     if poly.degree() == 1:
         a, b = poly.all_coeffs()
-        return [sp.expand(-b / a)]
-    a, b, c = poly.all_coeffs()
-    h = sp.sqrt(sp.expand((b**2 - 4 * a * c) / (4 * a**2)))
-    m = -b / (2 * a)
-    return [sp.expand(m - h), sp.expand(m + h)]
+        return [sp.expand(-b / a)], None
+    m, radicand = _vertex(*poly.all_coeffs())
+    h = sp.sqrt(radicand)
+    return [sp.expand(m - h), sp.expand(m + h)], radicand
+
+
+def _vertex(a: sp.Expr, b: sp.Expr, c: sp.Expr) -> tuple[sp.Expr, sp.Expr]:
+    """a w^2 + b w + c = a ((w - m)^2 - h^2): the centre m and h^2 of its roots m -+ h."""
+    return -b / (2 * a), sp.expand((b**2 - 4 * a * c) / (4 * a**2))
 
 
 def _solvable(g: sp.Expr, w: sp.Symbol) -> bool:
@@ -848,6 +849,14 @@ def _why_not(g: sp.Expr, w: sp.Symbol) -> str | None:
     if a.free_symbols:
         return f"has the non-constant leading coefficient {a} in {w}"
     return None
+
+
+def _fresh(name: str, taken: set[str]) -> str:
+    """``name``, with underscores added until it is not ``taken`` (then it is)."""
+    while name in taken:
+        name += "_"
+    taken.add(name)
+    return name
 
 
 def _magnitude(values: np.ndarray, axis=None) -> np.ndarray | float:

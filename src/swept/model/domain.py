@@ -15,7 +15,7 @@ from functools import cached_property
 import numpy as np
 import sympy as sp
 
-from swept.lambdified import lambdify
+from swept.lambdified import vectorise
 from swept.model.parameter import Parameter
 
 
@@ -82,15 +82,12 @@ class Domain:
     def _phi(self):
         originals = [p.symbol for p in self.original]
         exprs = [self.substitution.get(s, s) for s in originals]
-        return lambdify([p.symbol for p in self.parameters], exprs)
+        return vectorise(exprs, tuple(p.symbol for p in self.parameters))
 
     def original_values(self, p: np.ndarray) -> np.ndarray:
         """phi at an (..., B) array of box parameters: the (..., N) original parameters."""
-        p = np.asarray(p, dtype=float)
         with np.errstate(all="ignore"):
-            columns = self._phi(*np.moveaxis(p, -1, 0))
-        shape = p.shape[:-1]
-        return np.stack([np.broadcast_to(np.asarray(c, dtype=float), shape) for c in columns], -1)
+            return self._phi(p)
 
     def violation(self, q: np.ndarray) -> np.ndarray:
         """The largest amount by which (..., N) original parameters break a constraint."""
@@ -112,17 +109,18 @@ def violation(
 ) -> np.ndarray:
     """max over constraints of how far ``q`` (..., N) lies outside [lower, upper] (0 inside)."""
     q = np.asarray(q, dtype=float)
-    worst = np.zeros(q.shape[:-1])
     if not constraints:
-        return worst
-    fn = lambdify(symbols, [c.f for c in constraints])
+        return np.zeros(q.shape[:-1])
     with np.errstate(all="ignore"):
-        values = fn(*np.moveaxis(q, -1, 0))
-    for c, value in zip(constraints, values):
-        value = np.broadcast_to(np.asarray(value, dtype=float), worst.shape)
-        if c.lower is not None:
-            worst = np.fmax(worst, float(c.lower) - value)
-        if c.upper is not None:
-            worst = np.fmax(worst, value - float(c.upper))
-        worst = np.where(np.isnan(value), np.inf, worst)
-    return worst
+        values = vectorise([c.f for c in constraints], tuple(symbols))(q)
+    return np.max([outside(c, values[..., i]) for i, c in enumerate(constraints)], axis=0)
+
+
+def outside(c: Constraint, value: np.ndarray) -> np.ndarray:
+    """How far values of ``c.f`` lie outside [lower, upper]: 0 inside, inf where undefined."""
+    worst = np.zeros(np.shape(value))
+    if c.lower is not None:
+        worst = np.fmax(worst, float(c.lower) - value)
+    if c.upper is not None:
+        worst = np.fmax(worst, value - float(c.upper))
+    return np.where(np.isnan(value), np.inf, worst)

@@ -8,7 +8,7 @@ from functools import cached_property
 import numpy as np
 import sympy as sp
 
-from swept.lambdified import lambdify
+from swept.lambdified import vectorise
 from swept.model.domain import Domain
 from swept.model.entity import ImplicitEntity, ParametricEntity
 from swept.model.motions import Motion
@@ -120,16 +120,3 @@ class Sweep:
             f"<b>Sweep {self.name}</b> <i>{self.description}</i><br>{point}"
             f"<table><tr><th>parameter</th><th>lower</th><th>upper</th></tr>{rows}</table>"
         )
-
-
-def vectorise(exprs: list[sp.Expr], symbols: tuple[sp.Symbol, ...]):
-    """Lambdify ``exprs`` once; the result maps an (..., N) array to (..., len(exprs))."""
-    fn = lambdify(symbols, exprs)
-
-    def evaluate(q: np.ndarray) -> np.ndarray:
-        q = np.asarray(q, dtype=float)
-        columns = fn(*np.moveaxis(q, -1, 0))
-        shape = q.shape[:-1]
-        return np.stack([np.broadcast_to(np.asarray(c, dtype=float), shape) for c in columns], -1)
-
-    return evaluate

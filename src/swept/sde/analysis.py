@@ -13,8 +13,8 @@ from functools import cached_property
 
 import numpy as np
 
+from swept.lambdified import vectorise
 from swept.model import Sweep
-from swept.model.sweep import vectorise
 from swept.sde.autonomy import Autonomy, autonomy_of
 from swept.sde.field import SweepField, sweep_field
 from swept.sde.motion import TimeMotion, composed_motion, spec_motions

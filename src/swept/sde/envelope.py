@@ -34,9 +34,9 @@ from scipy.sparse.csgraph import connected_components
 from scipy.spatial import cKDTree
 
 from swept.errors import SpecError
+from swept.lambdified import vectorise
 from swept.mesh.solid import Solid
 from swept.model import Sweep
-from swept.model.sweep import vectorise
 from swept.sde.field import SweepField, sweep_field
 from swept.sde.motion import TimeMotion, composed_motion, move, spec_motions
 

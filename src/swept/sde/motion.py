@@ -16,8 +16,8 @@ import numpy as np
 import sympy as sp
 
 from swept.errors import SpecError
+from swept.lambdified import vectorise
 from swept.model import Sweep
-from swept.model.sweep import vectorise
 
 T = sp.Symbol("t", real=True)
 RIGID_TOL = 1e-8

@@ -28,8 +28,8 @@ import numpy as np
 import sympy as sp
 from scipy.spatial import ConvexHull
 
+from swept.lambdified import vectorise
 from swept.model import Sweep
-from swept.model.sweep import vectorise
 from swept.sde.field import SweepField
 from swept.sde.normal_form import ScrewForm
 

@@ -18,7 +18,7 @@ import itertools
 import numpy as np
 import sympy as sp
 
-from swept.lambdified import lambdify
+from swept.lambdified import vectorise
 from swept.model.domain import Limit
 from swept.singular.budget import OutOfTime, time_limit
 from swept.singular.polyform import PolyForm
@@ -84,8 +84,7 @@ def _independent(limits: list[Limit], symbols: tuple[sp.Symbol, ...], q: np.ndar
     chosen: list[Limit] = []
     rows = np.zeros((len(q), 0, len(symbols)))
     for limit in limits:
-        fn = lambdify(symbols, _gradient(limit, symbols))
-        g = np.stack([np.broadcast_to(np.asarray(c, dtype=float), len(q)) for c in fn(*q.T)], -1)
+        g = vectorise(_gradient(limit, symbols), symbols)(q)
         trial = np.concatenate([rows, g[:, None, :]], 1)
         if np.median(np.linalg.matrix_rank(trial, tol=1e-8)) == trial.shape[1]:
             chosen.append(limit)
@@ -120,7 +119,6 @@ def _rank_factors(
 
 def _vanishes(factor: sp.Expr, symbols: tuple[sp.Symbol, ...], q: np.ndarray) -> bool:
     terms = sp.Add.make_args(sp.expand(factor))
-    fn = lambdify(symbols, [factor, sum(sp.Abs(t) for t in terms)])
     with np.errstate(all="ignore"):
-        value, scale = (np.broadcast_to(np.asarray(c, dtype=float), len(q)) for c in fn(*q.T))
+        value, scale = vectorise([factor, sum(sp.Abs(t) for t in terms)], symbols)(q).T
     return bool(np.all(np.abs(value) <= ZERO * np.maximum(scale, 1.0)))
