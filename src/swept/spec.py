@@ -191,7 +191,10 @@ class _Builder:
             raise self.fail(key, f"{name!r} is a reserved word of the expression syntax")
 
     def constant(self, value: Scalar, key: str) -> sp.Expr:
-        result = self.expr(value, key)
+        return self.real(self.expr(value, key), value, key)
+
+    def real(self, result: sp.Expr, value: object, key: str) -> sp.Expr:
+        """``result`` (parsed from ``value``) if it is a finite real constant."""
         if result.free_symbols:
             raise self.fail(key, "must not depend on a parameter")
         try:
@@ -288,16 +291,12 @@ class _Builder:
         where = f"{self.label}: {key}"
         if isinstance(entry, str):
             f, lower, upper = parse_inequality(entry, self.names, where)
+            lower, upper = (v if v is None else self.real(v, entry, key) for v in (lower, upper))
         else:
             f = self.expr(entry[0], f"{key}[0]")
             lower, upper = (self.constant(entry[i], f"{key}[{i}]") for i in (1, 2))
         if not f.free_symbols:
             raise self.fail(key, "the constrained expression depends on no variable")
-        for limit in (lower, upper):
-            if limit is not None and not math.isfinite(float(limit)):
-                raise self.fail(key, f"the limit {limit} is not a finite number")
-        if lower is not None and upper is not None and float(lower) > float(upper):
-            raise self.fail(key, f"lower limit {lower} is above upper limit {upper}")
         return Constraint(f, lower, upper, key)
 
     def motion(self, raw, key: str):
