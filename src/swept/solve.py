@@ -11,7 +11,6 @@ from pathlib import Path
 import numpy as np
 import trimesh
 
-from swept.errors import SpecError
 from swept.mesh.classify import boundary_shares, on_boundary
 from swept.mesh.patch import Patch
 from swept.mesh.solid import Solid, Unbuilt, assemble
@@ -142,7 +141,7 @@ def solve(
     )
     timings["singular"] = time.perf_counter() - start
     start = time.perf_counter()
-    absolute = tolerance * bounding_diagonal(sweep)
+    absolute = tolerance * sweep.diagonal
     patches = []
     for i, stratum in enumerate(analysis.strata):
         if progress:
@@ -179,19 +178,3 @@ def _envelope(sweep: Sweep, tolerance: float) -> Solid:
         return sweep_envelope(sweep, tolerance=tolerance)
     except (EnvelopeError, SweptError, ValueError) as exc:
         raise Unbuilt(f"envelope method: {exc}") from None
-
-
-def bounding_diagonal(sweep: Sweep, samples: int = 20_000) -> float:
-    """Diagonal of the bounding box of x(Q), from random and corner samples of Q."""
-    corners = (
-        np.array(np.meshgrid(*[p.bounds for p in sweep.parameters]))
-        .reshape(len(sweep.parameters), -1)
-        .T
-    )
-    with np.errstate(all="ignore"):
-        points = sweep.evaluate(np.concatenate([sweep.sample(samples), corners]))
-        points = points[np.isfinite(points).all(1)]
-        diagonal = float(np.linalg.norm(points.max(0) - points.min(0)))
-    if not np.isfinite(diagonal):
-        raise SpecError(f"{sweep.source}: x(Q) reaches beyond the floating-point range")
-    return diagonal or 1.0

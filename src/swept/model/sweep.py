@@ -8,6 +8,7 @@ from functools import cached_property
 import numpy as np
 import sympy as sp
 
+from swept.errors import SpecError
 from swept.lambdified import vectorise
 from swept.model.domain import Domain
 from swept.model.entity import ImplicitEntity, ParametricEntity
@@ -93,6 +94,20 @@ class Sweep:
         flat = vectorise(list(self.jacobian), self.symbols)
         n = len(self.symbols)
         return lambda q: flat(q).reshape(*np.shape(q)[:-1], 3, n)
+
+    @cached_property
+    def diagonal(self) -> float:
+        """Diagonal of the bounding box of x(Q), from random and corner samples of Q: the
+        length tolerances are relative to."""
+        corners = np.array(np.meshgrid(*[p.bounds for p in self.parameters]))
+        corners = corners.reshape(len(self.parameters), -1).T
+        with np.errstate(all="ignore"):
+            points = self.evaluate(np.concatenate([self.sample(20_000), corners]))
+            points = points[np.isfinite(points).all(1)]
+            diagonal = float(np.linalg.norm(points.max(0) - points.min(0)))
+        if not np.isfinite(diagonal):
+            raise SpecError(f"{self.source}: x(Q) reaches beyond the floating-point range")
+        return diagonal or 1.0
 
     def sample(self, count: int, seed: int = 0) -> np.ndarray:
         """``count`` uniform random parameter vectors in Q."""

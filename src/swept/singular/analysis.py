@@ -114,8 +114,8 @@ class _Analyzer:
     def _jacobian(self) -> dict[sp.Symbol, list[sp.Expr]]:
         """Columns of x_q in the generators, differentiated there (no trig expansion of
         determinants)."""
-        point = [self.form.to_poly(c) for c in self.sweep.point]
-        return {q: [self.form.derivative(c, q) for c in point] for q in self.sweep.symbols}
+        rows = self.form.jacobian(list(self.sweep.point))
+        return {q: list(column) for q, column in zip(self.sweep.symbols, zip(*rows))}
 
     def _factor_minor(self, columns: tuple[sp.Symbol, ...]) -> Minor:
         block = sp.Matrix([self._jacobian[q] for q in columns]).T
@@ -371,7 +371,6 @@ class _Analyzer:
         strata: list[Stratum] = []
         signatures: list[np.ndarray] = []
         keys: set = set()
-        scale = float(np.ptp(self.sweep.evaluate(self.sweep.sample(2000)), axis=0).max())
         order = {q: i for i, q in enumerate(self.sweep.symbols)}
         for candidate in candidates:
             free = candidate.free
@@ -392,7 +391,7 @@ class _Analyzer:
                 closed_form=all(not v.atoms(sp.Float) for v in fixed.values()),
                 solved=candidate.solved,
             )
-            signature = _signature(stratum, scale)
+            signature = _signature(stratum, self.sweep.diagonal)
             if signature is None:
                 continue  # empty, or its image is a curve or a point
             twin = next(
@@ -411,12 +410,12 @@ class _Analyzer:
         return strata
 
 
-def _signature(stratum: Stratum, scale: float, n: int = 33) -> np.ndarray | None:
+def _signature(stratum: Stratum, diagonal: float, n: int = 33) -> np.ndarray | None:
     """Points on a fixed grid of the domain, or None if the piece is empty or degenerate.
 
     Degenerate: its area (the sum of |x_u x x_v| du dv over the valid grid cells) is
     negligible against its extent squared, i.e. the image is a curve, or its extent is
-    negligible against the sweep's ``scale``, i.e. it is a point.
+    negligible against the ``diagonal`` of x(Q), i.e. it is a point.
     """
     points, _, valid = stratum.evaluate(stratum.grid(n, n))
     if valid.sum() < 4:
@@ -428,7 +427,7 @@ def _signature(stratum: Stratum, scale: float, n: int = 33) -> np.ndarray | None
         area = np.linalg.norm(np.cross(du, dv), axis=-1)[cell].sum()
     good = points[valid]
     extent = np.linalg.norm(good.max(0) - good.min(0))
-    if area <= 1e-9 * max(extent**2, 1e-300) or extent <= 1e-9 * scale:
+    if area <= 1e-9 * max(extent**2, 1e-300) or extent <= 1e-9 * diagonal:
         return None
     return np.where(valid[..., None], points, np.nan)
 
