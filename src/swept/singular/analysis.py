@@ -247,21 +247,10 @@ class _Analyzer:
         return curved, len(factors), sum(sp.count_ops(f) for f in factors)
 
     def refactor(self, factors) -> list[sp.Expr]:
-        """Factors again after substituting values: a factor may split at a special value.
-
-        Only over ZZ/QQ, with pi taken as one more generator (a pitch of 1/pi): factoring
-        with algebraic coefficients (cos(pi/18)) is slow in SymPy.
-        """
+        """Factors again after substituting values: a factor may split at a special value."""
         out: list[sp.Expr] = []
         for f in factors:
-            f = sp.expand(f)
-            parts = [f]
-            gens = sorted(f.free_symbols, key=str)
-            if f.has(sp.pi) and not any(a.has(sp.pi) for a in f.atoms(sp.Function)):
-                gens.append(sp.pi)
-            if gens and f.is_polynomial(*gens) and sp.Poly(f, *gens).domain in (sp.ZZ, sp.QQ):
-                parts = [g for g, _ in sp.factor_list(f, *gens)[1] if g.free_symbols]
-            out += [g for g in parts if g not in out]
+            out += [g for g in self.form.factors(f) if g not in out]
         return out
 
     def state(self, factor: sp.Expr, assignment: Assignment, free) -> str:

@@ -131,32 +131,42 @@ class PolyForm:
             numerator = sp.reduced(numerator, self.ideal, *self.generators)[1]
         return numerator
 
-    def factors(self, reduced: sp.Expr) -> tuple[sp.Expr, ...]:
-        """The non-constant irreducible factors of a reduced numerator, with the factors
-        c = cos(theta) that reduction hides split off (see :meth:`without_cosines`)."""
+    def factors(self, expr: sp.Expr) -> tuple[sp.Expr, ...]:
+        """The non-constant irreducible factors of ``expr`` on the circles c^2 + s^2 = 1.
+
+        Reduction modulo c^2 + s^2 - 1 hides products: (d c - a s)(A c + B s) has a c^2
+        term, and once it is rewritten as 1 - s^2 the polynomial no longer factors over
+        QQ (a PUMA's elbow and shoulder conditions came out as one irreducible minor). The
+        ring of trigonometric polynomials is factored instead through the half-angle
+        substitution t = tan(theta / 2), c = (1 - t^2)/(1 + t^2), s = 2t/(1 + t^2), which
+        makes it a polynomial ring, where factoring is complete (:func:`_half_angle`).
+        """
+        expr = sp.expand(expr)
+        if not expr.free_symbols:
+            return ()
+        # roots, say, are not polynomial: SymPy takes their atoms as generators
+        parts = [expr] if _rational_polynomial(expr) else [f for f, _ in sp.factor_list(expr)[1]]
         out: list[sp.Expr] = []
-        for f, _ in sp.factor_list(reduced)[1]:
+        for f in parts:
             if not f.free_symbols:
                 continue
-            for g in self.without_cosines(f):
-                parts = [g] if g in self.generators else [h for h, _ in sp.factor_list(g)[1]]
-                out += [h for h in parts if h.free_symbols and h not in out]
+            for g in _half_angle(self, f) if _rational_polynomial(f) else [f]:
+                g = _primitive(g)
+                if g not in out and -g not in out:
+                    out.append(g)
         return tuple(out)
 
-    def without_cosines(self, f: sp.Expr) -> list[sp.Expr]:
-        """f = A(s) + c B(s) with A divisible by 1 - s^2 = c^2 is c (c A / (1 - s^2) + B) on
-        the circle: reducing c^2 away hides the factor c, which is put back here."""
-        for a in self.angles:
-            if a.c not in f.free_symbols or a.theta in f.free_symbols:
-                continue
-            if not f.is_polynomial(a.c, a.s) or sp.Poly(f, a.c).degree() != 1:
-                continue
-            constant, linear = f.xreplace({a.c: 0}), sp.expand(sp.diff(f, a.c))
-            quotient, remainder = sp.div(constant, 1 - a.s**2, a.s)
-            if remainder == 0 and constant != 0:
-                rest = sp.expand(a.c * quotient + linear)
-                return [a.c, *self.without_cosines(rest)]
-        return [f]
+    def common_factors(self, exprs: list[sp.Expr]) -> tuple[sp.Expr, ...]:
+        """The factors that all of ``exprs`` share on the circles (their common zeros of
+        codimension one), by the gcd of their half-angle forms."""
+        exprs = [sp.expand(e) for e in exprs if sp.expand(e) != 0]
+        if not exprs or not all(_rational_polynomial(e) for e in exprs):
+            return ()
+        t, numerators = _to_half_angle(self, exprs)
+        common = reduce(sp.gcd, numerators)
+        if not common.free_symbols:
+            return ()
+        return tuple(_factor_t(self, t, common))
 
     def parameters_in(self, expr: sp.Expr) -> set[sp.Symbol]:
         return {self.parameter_of[g] for g in expr.free_symbols if g in self.parameter_of}
@@ -180,3 +190,96 @@ def _rational_gcd(a: sp.Expr, b: sp.Expr) -> sp.Expr:
     """The largest k with a/k and b/k integers (for a/b rational), else a."""
     ratio = sp.simplify(b / a)
     return a / ratio.q if ratio.is_Rational else a
+
+
+def _generators(expr: sp.Expr) -> list:
+    """Polynomial generators of ``expr``: its symbols, and pi where it is a coefficient (a
+    pitch of 1/pi; factoring over an algebraic extension is slow in SymPy)."""
+    gens: list = sorted(expr.free_symbols, key=str)
+    if expr.has(sp.pi) and not any(a.has(sp.pi) for a in expr.atoms(sp.Function)):
+        gens.append(sp.pi)
+    return gens
+
+
+def _rational_polynomial(expr: sp.Expr) -> bool:
+    """A polynomial over ZZ or QQ in its symbols (and pi): factored exactly and fast, where
+    algebraic or float coefficients (cos(pi/18)) make SymPy slow."""
+    gens = _generators(expr)
+    return (
+        bool(gens) and expr.is_polynomial(*gens) and sp.Poly(expr, *gens).domain in (sp.ZZ, sp.QQ)
+    )
+
+
+def _half_angle(form: PolyForm, f: sp.Expr) -> list[sp.Expr]:
+    """The trigonometric factors of ``f`` over QQ, by t = tan(theta / 2) (:func:`_factor_t`)."""
+    t, (numerator,) = _to_half_angle(form, [f])
+    return _factor_t(form, t, numerator)
+
+
+def _to_half_angle(form: PolyForm, exprs: list[sp.Expr]) -> tuple[dict, list[sp.Expr]]:
+    """Polynomials in t = tan(theta / 2) with the zeros of ``exprs`` (but theta = pi): the
+    numerators of c = (1 - t^2)/(1 + t^2), s = 2t/(1 + t^2) substituted, and the map from
+    each angle substituted to its t."""
+    involved = set().union(*(e.free_symbols for e in exprs))
+    angles = [a for a in form.angles if {a.c, a.s} & involved and a.theta not in involved]
+    t = {a: sp.Dummy(f"t_{a.parameter}") for a in angles}
+    half = {}
+    for a in angles:
+        half[a.c] = (1 - t[a] ** 2) / (1 + t[a] ** 2)
+        half[a.s] = 2 * t[a] / (1 + t[a] ** 2)
+    return t, [sp.expand(sp.numer(sp.together(e.xreplace(half)))) for e in exprs]
+
+
+def _factor_t(form: PolyForm, t: dict, numerator: sp.Expr) -> list[sp.Expr]:
+    """The factors of a polynomial in t, back in (c, s).
+
+    With k the degree in t of a factor F(t), F(s / (1 + c)) (1 + c)^ceil(k/2) is a
+    polynomial in (c, s) with the same zeros on the circle, plus theta = pi when k is
+    odd. Odd factors of the same angles are multiplied in pairs first ((1 - t)(1 + t) is
+    c, where alone they would give 1 + c -+ s), so theta = pi is added only where the
+    parity forces it.
+    """
+    odd: dict[tuple, list[sp.Expr]] = {}
+    even = []
+    for g, power in sp.factor_list(numerator, *_generators(numerator))[1]:
+        if not g.free_symbols:
+            continue
+        parity = tuple(a for a in t if sp.degree(g, t[a]) % 2)
+        if parity and power % 2 == 0:
+            even.append(sp.expand(g**2))  # (t - 1)^2 is 1 - s: theta = pi is no zero
+        else:
+            (odd.setdefault(parity, []) if parity else even).append(g)
+    for group in odd.values():
+        group.sort(key=lambda g: (len(g.free_symbols), sp.count_ops(g)))
+        even += [sp.expand(group[i] * group[i + 1]) for i in range(0, len(group) - 1, 2)]
+        even += group[len(group) - len(group) % 2 :]
+    out = []
+    for g in even:
+        for a in t:
+            if t[a] in g.free_symbols:
+                g = _from_half_angle(g, t[a], a.c, a.s)
+        g = form.reduce(g)
+        if g.free_symbols:
+            out.append(g)
+    return out
+
+
+def _from_half_angle(g: sp.Expr, t: sp.Symbol, c: sp.Symbol, s: sp.Symbol) -> sp.Expr:
+    """sum_m g_m t^m -> sum_m g_m tau_m, tau_m = t^m (1 + c)^e with t = s / (1 + c) and
+    e = ceil(k / 2), written without denominators by s^2 = (1 - c)(1 + c)."""
+    poly = sp.Poly(g, t)
+    e = (poly.degree() + 1) // 2
+    total = sp.Integer(0)
+    for (m,), coefficient in poly.terms():
+        if m % 2 == 0:
+            tau = (1 - c) ** (m // 2) * (1 + c) ** (e - m // 2)
+        else:
+            tau = s * (1 - c) ** ((m - 1) // 2) * (1 + c) ** (e - (m + 1) // 2)
+        total += coefficient * tau
+    return sp.expand(total)
+
+
+def _primitive(g: sp.Expr) -> sp.Expr:
+    """``g`` without its constant content (the zero set is what matters)."""
+    content, rest = sp.factor_terms(g).as_coeff_Mul()
+    return sp.expand(rest) if content.is_Number and content != 0 else g

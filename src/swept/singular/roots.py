@@ -44,14 +44,67 @@ def solve_factor(
         raise Unresolved("factor has no unknown")
     if len(involved) == 1:
         return constant_roots(factor, involved[0], form, bounds[involved[0]])
-    found = [
-        roots for q in involved if (roots := function_roots(factor, q, form, bounds[q])) is not None
-    ]
+    found = []
+    for q in involved:
+        roots = function_roots(factor, q, form, bounds)
+        if roots is not None:
+            found.append(roots + _degenerate_roots(factor, q, unknowns, form, bounds))
     if not found:
         raise Unresolved(f"{factor} is not linear in any one parameter")
     # a solution defined for every value of the others first: acos(g) of a varying g
-    # exists only where |g| <= 1, and its slope is infinite at that edge
-    return min(found, key=_partial)
+    # exists only where |g| <= 1, and its slope is infinite at that edge; and one that
+    # needs no degenerate pieces (see _degenerate_roots)
+    return min(found, key=lambda roots: (_partial(roots), len({r.parameter for r in roots})))
+
+
+def _degenerate_roots(
+    factor: sp.Expr,
+    q: sp.Symbol,
+    unknowns: list[sp.Symbol],
+    form: PolyForm,
+    bounds: dict[sp.Symbol, tuple[sp.Expr, sp.Expr]],
+) -> list[Root]:
+    """Where ``factor`` vanishes for every q: its coefficients as a function linear in q
+    (in (c_q, s_q, 1), or in (q, 1)) share a zero. q = g(others) misses that piece: in
+    cos(q2 + q3) - sin(q2) = c2 c3 - s2 (s3 + 1), solved for q2, the line q3 = -pi/2
+    (a PUMA elbow) where both coefficients vanish."""
+    coefficients = _linear_coefficients(factor, q, form)
+    others = [u for u in unknowns if u != q]
+    roots = []
+    for common in form.common_factors(coefficients):
+        if not form.parameters_in(common) & set(others):
+            continue
+        try:
+            candidates = solve_factor(common, others, form, bounds)
+        except Unresolved:
+            continue
+        roots += [r for r in candidates if _kills(coefficients, r, form, bounds)]
+    return roots
+
+
+def _linear_coefficients(factor: sp.Expr, q: sp.Symbol, form: PolyForm) -> list[sp.Expr]:
+    """The coefficients of ``factor`` as a function linear in q's generators."""
+    angle = form.angle_of.get(q)
+    if angle is not None and factor.free_symbols & {angle.c, angle.s}:
+        poly = sp.Poly(factor, angle.c, angle.s)
+        return [poly.coeff_monomial(m) for m in (angle.c, angle.s, 1)]
+    poly = sp.Poly(factor, angle.theta if angle else q)
+    return list(poly.all_coeffs())
+
+
+def _kills(coefficients: list[sp.Expr], root: Root, form: PolyForm, bounds) -> bool:
+    """Whether every coefficient vanishes on ``root`` (sampled over the other parameters):
+    the half-angle gcd can add theta = pi, which need not be a common zero."""
+    exprs = [form.to_expr(c).xreplace({root.parameter: root.value}) for c in coefficients]
+    symbols = sorted(set().union(*(e.free_symbols for e in exprs)), key=str)
+    rng = np.random.default_rng(6)
+    samples = [rng.uniform(*(float(b) for b in bounds[x]), 64) for x in symbols]
+    scale = sum(sp.Abs(t) for e in exprs for t in sp.Add.make_args(sp.expand(e)))
+    with np.errstate(all="ignore"):
+        values = lambdify(symbols, [*exprs, scale])(*samples)
+    values = [np.broadcast_to(np.asarray(v, dtype=float), (64,)) for v in values]
+    size = np.maximum(values[-1], 1.0)
+    return all(bool(np.all(np.abs(v) <= 1e-9 * size)) for v in values[:-1])
 
 
 def _partial(roots: list[Root]) -> bool:
@@ -78,9 +131,13 @@ def constant_roots(
 
 
 def function_roots(
-    factor: sp.Expr, q: sp.Symbol, form: PolyForm, bound: tuple[sp.Expr, sp.Expr]
+    factor: sp.Expr,
+    q: sp.Symbol,
+    form: PolyForm,
+    bounds: dict[sp.Symbol, tuple[sp.Expr, sp.Expr]],
 ) -> list[Root] | None:
     """``q`` as closed-form functions of the other parameters, if ``factor`` is linear in it."""
+    bound = bounds[q]
     angle = form.angle_of.get(q)
     if angle is None or not (factor.free_symbols & {angle.c, angle.s}):
         variable = angle.theta if angle else q
@@ -98,6 +155,8 @@ def function_roots(
     if poly.total_degree() != 1:
         return None
     a, b, c = (poly.coeff_monomial(m) for m in (angle.c, angle.s, 1))
+    if _mostly_negative(form.to_expr(a), bounds):
+        a, b, c = -a, -b, -c  # the same zeros; atan2(b, a) then keeps off its branch cut
     # a cos(theta) + b sin(theta) + c = 0  <=>  theta = atan2(b, a) +- acos(-c / |(a, b)|)
     base = sp.atan2(b, a)
     spread = sp.acos(-c / sp.sqrt(a**2 + b**2))
@@ -110,6 +169,18 @@ def function_roots(
             theta = base + sign * spread + 2 * sp.pi * k
             roots.append(Root(q, form.to_expr(theta / angle.factor)))
     return roots
+
+
+def _mostly_negative(expr: sp.Expr, bounds, count: int = 512) -> bool:
+    """Whether ``expr`` is negative at most points of the box of its parameters."""
+    symbols = sorted(expr.free_symbols, key=str)
+    if not symbols:
+        return bool(expr.is_negative)
+    rng = np.random.default_rng(5)
+    samples = [rng.uniform(*(float(b) for b in bounds[s]), count) for s in symbols]
+    with np.errstate(all="ignore"):
+        values = np.broadcast_to(np.asarray(lambdify(symbols, expr)(*samples), float), (count,))
+    return bool(np.mean(values < 0) > 0.5)
 
 
 def _real_roots(factor: sp.Expr, variable: sp.Symbol) -> list[sp.Expr]:

@@ -1,0 +1,84 @@
+"""Rank conditions that reduction modulo c^2 + s^2 = 1 hides: factors and degenerate pieces."""
+
+import numpy as np
+import pytest
+import sympy as sp
+
+from swept import load
+from swept.singular import analyze
+from swept.singular.polyform import PolyForm
+
+PUMA = """
+name = "puma"
+[parameters]
+q1 = ["deg(-160)", "deg(160)"]
+q2 = ["deg(-45)", "deg(225)"]
+q3 = ["deg(-225)", "deg(45)"]
+[robot]
+dh = [
+  {{ theta = "q1", d = 0, a = 0, alpha = "pi/2" }},
+  {{ theta = "q2", d = 0, a = 0.4318, alpha = 0 }},
+  {{ theta = "q3", d = 0.15005, a = {a3}, alpha = "-pi/2" }},
+]
+tool = [0, 0, 0.4318]
+"""
+
+
+def minor_factors(text: str):
+    sweep = load(text)
+    form = PolyForm.of(list(sweep.point), sweep.symbols)
+    columns = list(zip(*form.jacobian(list(sweep.point))))
+    minor = form.reduce(sp.Matrix(columns).T.det(method="berkowitz"))
+    return sweep, form, form.factors(minor)
+
+
+def q3_only(form, factors):
+    c, s = form.angle_of[sp.Symbol("q3", real=True)].c, form.angle_of[sp.Symbol("q3", real=True)].s
+    return [f for f in factors if f.free_symbols <= {c, s}], c, s
+
+
+def test_the_puma_elbow_factor_is_split_off():
+    """det x_q = a2 (d4 c3 - a3 s3) (the wrist's reach from the base axis): reduced modulo
+    c3^2 + s3^2 = 1 the product looked irreducible and the elbow singularity was lost."""
+    _, form, factors = minor_factors(PUMA.format(a3=0.0203))
+    (elbow,), c, s = q3_only(form, factors)
+    ratio = sp.Poly(elbow, c, s)
+    assert ratio.coeff_monomial(c) / ratio.coeff_monomial(s) == pytest.approx(4318 / 203)
+    assert len(factors) == 2
+
+
+def test_a_cosine_elbow_keeps_both_of_its_halves():
+    """With a3 = 0 the elbow condition is c3 = 0; q3 = -pi/2 is inside the limits and must be
+    a stratum (it came back as s3 - 1 = 0 alone, outside them). On the circle the minor is
+    (1 - s3)(c2 c3 - s2 (s3 + 1)): the second factor, solved for q2, misses the line where
+    both of its coefficients vanish, q3 = -pi/2."""
+    sweep = load(PUMA.format(a3=0))
+    q3 = sp.Symbol("q3", real=True)
+    strata = analyze(sweep).strata
+    elbows = [s for s in strata if s.kind == "interior" and set(s.fixed) == {q3}]
+    assert [sp.simplify(s.fixed[q3] + sp.pi / 2) for s in elbows] == [0]
+
+
+@pytest.mark.parametrize("a3", [0, 0.0203, -0.3])
+def test_the_factors_vanish_exactly_where_the_determinant_does(a3):
+    """The product of the factors and det x_q have the same zeros on a grid of Q."""
+    sweep, form, factors = minor_factors(PUMA.format(a3=a3))
+    q = sweep.sample(4000, seed=3)
+    det = np.linalg.det(sweep.evaluate_jacobian(q))
+    product = sp.Mul(*(form.to_expr(f) for f in factors))
+    values = sp.lambdify(sweep.symbols, product)(*q.T)
+    ratio = det / values
+    assert np.all(np.isfinite(ratio))
+    assert np.allclose(ratio, ratio[0], rtol=1e-6)  # det is a constant times the product
+
+
+def test_factors_of_a_product_of_many_angles():
+    """Each factor of a reduced product comes back, up to a constant."""
+    symbols = tuple(sp.symbols("a b c", real=True))
+    form = PolyForm.of([sp.cos(q) for q in symbols], symbols)
+    (ca, sa), (cb, sb), (cc, sc) = ((x.c, x.s) for x in form.angles)
+    expected = [ca + 2 * sb, cb - sa * sb + 1, cc + sc, cc]
+    found = form.factors(form.reduce(sp.expand(sp.Mul(*expected))))
+    assert len(found) == len(expected), found
+    for g in expected:
+        assert any(sp.cancel(f / g).is_number for f in found), (g, found)
