@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import time
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from functools import cached_property
 from pathlib import Path
 
@@ -17,6 +17,7 @@ from swept.mesh.solid import Solid, Unbuilt, assemble
 from swept.mesh.tessellate import tessellate
 from swept.model import Sweep
 from swept.singular.analysis import analyze
+from swept.singular.periods import one_period
 from swept.singular.stratum import Stratum
 
 Progress = Callable[[str, int, int], None]
@@ -136,9 +137,11 @@ def solve(
         raise ValueError(f"method must be 'jacobian' or 'envelope', not {method!r}")
     timings: dict[str, float] = {}
     start = time.perf_counter()
+    sweep, period_notes = one_period(sweep)
     analysis = analyze(
         sweep, budget, progress=(lambda i, n: progress("singular", i, n)) if progress else None
     )
+    analysis = replace(analysis, notes=period_notes + analysis.notes)
     timings["singular"] = time.perf_counter() - start
     start = time.perf_counter()
     absolute = tolerance * sweep.diagonal

@@ -39,6 +39,7 @@ class Unbuilt(Exception):
 MAX_TRIANGLES = 1_500_000
 SNAP = 1e-10  # relative to the bounding-box diagonal
 FLAT = 1e-9  # |det| / (|x_a| |x_b| |x_c|) below this everywhere: a region of no volume
+MAX_SPLITS = 6  # bisections of a region towards one-to-one parts (up to 64 parts)
 COVER = 0.01  # share of sampled points of x(Q) allowed outside the union (its chordal band)
 
 
@@ -116,9 +117,10 @@ def assemble(
     spacing = parameter_spacing(sweep, analysis.strata, patches) / refinement
     notes = [f"fold not cut along {u}; the solid there may be incomplete" for u in cover.uncut]
     boxes = [
-        part
+        piece
         for region in _distinct(sweep, [r for r in cover.regions if not _is_flat(sweep, r)])
         for part in _halves(sweep, region)
+        for piece in _one_to_one(sweep, part)
     ]
     if not boxes:
         notes.append("the image has no interior (every region is flat): zero volume")
@@ -318,6 +320,56 @@ def _halves(sweep: Sweep, region: Region) -> list[Region]:
             split += [replace(part, upper=tuple(upper)), replace(part, lower=tuple(lower))]
         parts = split
     return parts
+
+
+def _one_to_one(sweep: Sweep, region: Region, depth: int = MAX_SPLITS) -> list[Region]:
+    """The region bisected until x is one-to-one on each part.
+
+    det x_q keeps its sign on a region, so x is a local diffeomorphism there, but a long
+    range (a revolution past 2 pi, the turns of a small-pitch screw) can still cover a
+    point twice: the image of the region's boundary then intersects itself, and the union
+    of such a mesh is undefined (3 pi of a torus came out 88.8, not 59.2). By degree
+    theory the winding number of the boundary's image at x(q) counts the preimages of
+    x(q) in the region, so a part is one-to-one where it is 1 at points well inside.
+    """
+    if depth == 0 or _covers_once(sweep, region):
+        return [region]
+    return [
+        piece for half in _bisect(sweep, region) for piece in _one_to_one(sweep, half, depth - 1)
+    ]
+
+
+def _covers_once(sweep: Sweep, region: Region, counts: int = 17, inner: int = 4) -> bool:
+    """|winding number| of the region's (coarse) boundary image below 1.5 at the images of
+    an inner lattice (a fifth of the way in from each side)."""
+    q, triangles = box_surface(region, (counts,) * 3)
+    mesh = trimesh.Trimesh(sweep.evaluate(q), triangles, process=False)
+    t = np.linspace(0.2, 0.8, inner)
+    unit = np.stack(np.meshgrid(t, t, t, indexing="ij"), -1).reshape(-1, 3)
+    points = sweep.evaluate(region.points(unit))
+    with np.errstate(all="ignore"):
+        winding = np.abs(winding_number(mesh, points))
+    return bool(np.nanmax(winding) < 1.5)
+
+
+def _bisect(sweep: Sweep, region: Region) -> list[Region]:
+    """Two halves of the region, cut across the axis along which its image is longest (a
+    slab is cut across its other axes only: its walls are graphs)."""
+    t = np.linspace(0, 1, 9)
+    lengths = []
+    for k in range(3):
+        if region.graphs and k == region.slab_axis:
+            lengths.append(-1.0)
+            continue
+        unit = np.full((len(t), 3), 0.5)
+        unit[:, k] = t
+        x = sweep.evaluate(region.points(unit))
+        lengths.append(float(np.linalg.norm(np.diff(x, axis=0), axis=1).sum()))
+    k = int(np.argmax(lengths))
+    mid = (region.lower[k] + region.upper[k]) / 2
+    upper, lower = list(region.upper), list(region.lower)
+    upper[k], lower[k] = mid, mid
+    return [replace(region, upper=tuple(upper)), replace(region, lower=tuple(lower))]
 
 
 def _snap(points: list[np.ndarray]) -> None:
