@@ -2,7 +2,6 @@
 
 import numpy as np
 import pytest
-import trimesh
 
 import swept
 from cases import CASES, DIRECTORY
@@ -158,11 +157,3 @@ def test_uncovered_five_parameter_sweep_is_refused_not_wrong():
     p = result.contains(points).mean()
     box = np.prod(hi - lo)
     assert abs(p * box - exact) < 4 * box * np.sqrt(p * (1 - p) / len(points))
-
-
-def test_winding_number_tells_inside_from_outside():
-    from swept.mesh.solid import winding_number
-
-    sphere = trimesh.creation.icosphere(3)
-    w = winding_number(sphere, np.array([[0, 0, 0], [0.5, 0.2, 0.1], [2, 0, 0], [0, 0, -1.5]]))
-    assert np.allclose(w, [1, 1, 0, 0], atol=1e-9)

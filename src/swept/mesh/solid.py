@@ -29,6 +29,7 @@ from swept.mesh.regions import (
     parameter_spacing,
     regions,
 )
+from swept.mesh.winding import winding_numbers
 from swept.model import Sweep
 
 
@@ -163,34 +164,13 @@ def _check_cover(sweep: Sweep, mesh: trimesh.Trimesh, count: int = 400) -> None:
     """
     points = sweep.evaluate(sweep.sample(count, seed=11))
     points = points[np.isfinite(points).all(1)]
-    outside = float(np.mean(winding_number(mesh, points) < 0.5)) if len(mesh.faces) else 1.0
+    outside = float(np.mean(winding_numbers(mesh.vertices, mesh.faces, points) < 0.5))
     if outside > COVER:
         raise Unbuilt(
             f"{100 * outside:.1f} % of sampled points of x(Q) lie outside the union of the "
             "3-face images (with 5 or more parameters a point's preimage can miss every "
             "3-face); no solid built"
         )
-
-
-def winding_number(mesh: trimesh.Trimesh, points: np.ndarray, chunk: int = 2_000_000) -> np.ndarray:
-    """The generalised winding number of a closed mesh at each point (1 inside, 0 outside):
-    the sum of the faces' signed solid angles over 4 pi (Van Oosterom and Strackee)."""
-    triangles = mesh.triangles
-    total = np.zeros(len(points))
-    step = max(1, chunk // max(len(triangles), 1))
-    for start in range(0, len(points), step):
-        d = triangles[None] - points[start : start + step, None, None, :]
-        a, b, c = d[..., 0, :], d[..., 1, :], d[..., 2, :]
-        la, lb, lc = (np.linalg.norm(v, axis=-1) for v in (a, b, c))
-        numerator = np.einsum("...i,...i", a, np.cross(b, c))
-        denominator = (
-            la * lb * lc
-            + np.einsum("...i,...i", a, b) * lc
-            + np.einsum("...i,...i", b, c) * la
-            + np.einsum("...i,...i", c, a) * lb
-        )
-        total[start : start + step] = np.arctan2(numerator, denominator).sum(-1) / (2 * np.pi)
-    return total
 
 
 def _triangles(counts: tuple[int, int, int]) -> int:
@@ -343,13 +323,11 @@ def _covers_once(sweep: Sweep, region: Region, counts: int = 17, inner: int = 4)
     """|winding number| of the region's (coarse) boundary image below 1.5 at the images of
     an inner lattice (a fifth of the way in from each side)."""
     q, triangles = box_surface(region, (counts,) * 3)
-    mesh = trimesh.Trimesh(sweep.evaluate(q), triangles, process=False)
     t = np.linspace(0.2, 0.8, inner)
     unit = np.stack(np.meshgrid(t, t, t, indexing="ij"), -1).reshape(-1, 3)
     points = sweep.evaluate(region.points(unit))
-    with np.errstate(all="ignore"):
-        winding = np.abs(winding_number(mesh, points))
-    return bool(np.nanmax(winding) < 1.5)
+    winding = winding_numbers(sweep.evaluate(q), triangles, points[np.isfinite(points).all(1)])
+    return bool(np.abs(winding).max(initial=0) < 1.5)
 
 
 def _bisect(sweep: Sweep, region: Region) -> list[Region]:

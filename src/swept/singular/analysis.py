@@ -301,7 +301,12 @@ class _Analyzer:
         if len(free) <= 2:
             return [(fixed, free)] if len(free) == 2 else []
         box = tuple(p for p in self.sweep.parameters if p.symbol in free)
-        return [({**fixed, **face.fixed}, face.free) for face in faces(box, 2)]
+        out = []
+        for face in faces(box, 2):
+            # a value solved in terms of parameters this face fixes takes their limits too
+            solved = {q: v.xreplace(face.fixed) for q, v in fixed.items()}
+            out.append(({**solved, **face.fixed}, face.free))
+        return out
 
     def numeric_stratum(
         self,
