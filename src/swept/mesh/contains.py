@@ -36,7 +36,7 @@ where it is reachable, and seeds are matched in space.
 **Error.** A True is certified: a q with ``|x(q) - y| <= tolerance`` was found. A False means
 every start ended farther away, so a wrong False (a point of x(Q) called outside) is the only
 possible error. The default tolerance is 1e-6 of the diagonal of x(Q)'s bounding box (taken
-from a grid that includes the limits: within 0.1 % on the ground-truth cases). Measured, on
+from samples of Q with its corners: within 0.1 % on the ground-truth cases). Measured, on
 points x(q) for uniform random q in Q: 0 wrong in 5 * 10^5 for each of the capsule, torus,
 ball torus, partial revolution, both rotated cubes, helix, hollow ball, a folded
 self-overlapping 4-parameter solid and two 3R arms (one folding past its base axis), i.e. a
@@ -201,7 +201,11 @@ class Membership:
     nodes: np.ndarray  # (S, N) seed grid in Q
     tree: cKDTree  # over the nodes' images, or their (rho, h) for a full revolution
     cover: float  # every point of x(Q) is within this of a node image (key)
-    diagonal: float  # of the bounding box of x(Q), from the grid
+
+    @property
+    def diagonal(self) -> float:
+        """Of the bounding box of x(Q) (sampled, limits included)."""
+        return self.sweep.diagonal
 
     @classmethod
     def build(cls, sweep: Sweep, nodes: int = GRID_NODES) -> Membership:
@@ -213,17 +217,13 @@ class Membership:
             searched[symmetry.index] = False
         reach = np.linalg.norm(evaluator(sweep.sample(1024))[1], axis=1).max(0) * (upper - lower)
         counts = _counts(np.where(searched, reach, 0.0), nodes)
-        grid = lower + (upper - lower) * _grid(counts, centred=True)
+        grid = lower + (upper - lower) * _grid(counts)
         grid[:, ~searched] = lower[~searched]
         images, jac = evaluator(grid)
         spacing = np.linalg.norm(jac, axis=1).max(0) * (upper - lower) / counts
         cover = 0.5 * COVER_SAFETY * float(spacing[searched].sum())
-        membership = cls(sweep, evaluator, symmetry, grid, cKDTree(np.empty((0, 3))), cover, 0.0)
-        extent = evaluator(lower + (upper - lower) * _grid(counts, centred=False))[0]
-        if membership.reduced:
-            extent = _revolve(symmetry, extent, lower[symmetry.index])
-        diagonal = float(np.linalg.norm(extent.max(0) - extent.min(0)))
-        return replace(membership, tree=cKDTree(membership.key(images)), diagonal=diagonal)
+        membership = cls(sweep, evaluator, symmetry, grid, cKDTree(np.empty((0, 3))), cover)
+        return replace(membership, tree=cKDTree(membership.key(images)))
 
     @property
     def reduced(self) -> bool:
@@ -422,20 +422,10 @@ def _counts(reach: np.ndarray, total: int) -> np.ndarray:
     return counts
 
 
-def _grid(counts: np.ndarray, centred: bool) -> np.ndarray:
-    """The grid in [0, 1]^N: cell centres (seeds, never on a degenerate limit) or nodes
-    including both limits (for the bounding box, whose extremes often lie on limits)."""
-    axes = [(np.arange(c) + 0.5) / c if centred else np.linspace(0, 1, c) for c in counts]
+def _grid(counts: np.ndarray) -> np.ndarray:
+    """The cell centres of a grid of [0, 1]^N: seeds never sit on a degenerate limit."""
+    axes = [(np.arange(c) + 0.5) / c for c in counts]
     return np.stack(np.meshgrid(*axes, indexing="ij"), -1).reshape(-1, len(counts))
-
-
-def _revolve(symmetry: AxisSymmetry, points: np.ndarray, theta: float) -> np.ndarray:
-    """Points x(q) taken at ``theta``, turned through the reachable angles (for the bbox)."""
-    lower, upper = symmetry.angles
-    turns = np.linspace(lower, min(upper, lower + 2 * np.pi), 25)
-    turns -= symmetry.slope * theta + symmetry.offset
-    v = np.repeat(points - symmetry.origin, len(turns), axis=0)
-    return rotate(v, symmetry.axis, np.tile(turns, len(points))) + symmetry.origin
 
 
 @lru_cache(maxsize=16)

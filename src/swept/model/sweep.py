@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import itertools
 from dataclasses import dataclass, field, replace
 from functools import cached_property
 
@@ -96,18 +97,43 @@ class Sweep:
         return lambda q: flat(q).reshape(*np.shape(q)[:-1], 3, n)
 
     @cached_property
-    def diagonal(self) -> float:
-        """Diagonal of the bounding box of x(Q), from random and corner samples of Q: the
-        length tolerances are relative to."""
+    def bounds(self) -> np.ndarray:
+        """(2, 3) lower and upper corners of the bounding box of x(Q): the best of random
+        and corner samples of Q along each axis, polished by bounded L-BFGS-B (a ball's
+        pole is where no random sample lands)."""
+        from scipy.optimize import minimize
+
         corners = np.array(np.meshgrid(*[p.bounds for p in self.parameters]))
-        corners = corners.reshape(len(self.parameters), -1).T
+        q = np.concatenate([self.sample(20_000), corners.reshape(len(self.parameters), -1).T])
         with np.errstate(all="ignore"):
-            points = self.evaluate(np.concatenate([self.sample(20_000), corners]))
-            points = points[np.isfinite(points).all(1)]
-            diagonal = float(np.linalg.norm(points.max(0) - points.min(0)))
-        if not np.isfinite(diagonal):
+            points = self.evaluate(q)
+        finite = np.isfinite(points).all(1)
+        if not finite.any():
+            raise SpecError(f"{self.source}: x(Q) has no finite point")
+        q, points = q[finite], points[finite]
+        if not np.isfinite(np.linalg.norm(points.max(0) - points.min(0))):
             raise SpecError(f"{self.source}: x(Q) reaches beyond the floating-point range")
-        return diagonal or 1.0
+        bounds = np.empty((2, 3))
+        for k, side in itertools.product(range(3), (0, 1)):
+            w = np.eye(3)[k] * (1.0 if side else -1.0)
+            best = int(np.argmax(points @ w))
+            with np.errstate(all="ignore"):
+                polished = minimize(
+                    lambda p, w=w: -float(self.evaluate(p) @ w),
+                    q[best],
+                    jac=lambda p, w=w: -w @ self.evaluate_jacobian(p),
+                    bounds=list(zip(self.lower, self.upper)),
+                    method="L-BFGS-B",
+                )
+            value = max(-float(polished.fun), float(points[best] @ w))  # nan never wins
+            bounds[side, k] = value if side else -value
+        bounds.flags.writeable = False
+        return bounds
+
+    @cached_property
+    def diagonal(self) -> float:
+        """Diagonal of the bounding box of x(Q): the length tolerances are relative to."""
+        return float(np.linalg.norm(self.bounds[1] - self.bounds[0])) or 1.0
 
     def sample(self, count: int, seed: int = 0) -> np.ndarray:
         """``count`` uniform random parameter vectors in Q."""
