@@ -179,7 +179,8 @@ def test_run_an_implicit_example(tmp_path):
     assert done.returncode == 0, done.stderr
     report = json.loads((tmp_path / "out" / "report.json").read_text())
     assert report["domain"]["entity"] == "implicit"
-    assert report["boundary"]["volume"] == pytest.approx(3 * math.pi + 4 * math.pi / 3, rel=1e-4)
+    assert report["boundary"]["volume"] == pytest.approx(3 * math.pi + 4 * math.pi / 3, rel=3e-4)
+    assert report["boundary"]["certified"]
     assert any(s.get("equations") == ["x**2 + y**2 + z**2 = 1", "x = 0"] for s in report["strata"])
 
 

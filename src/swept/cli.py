@@ -1,7 +1,7 @@
 """The ``swept`` command: a thin layer over the Python API (DESIGN.md, the command line).
 
 Exit status 0 on success, 2 on a bad spec or bad arguments (one line on stderr, no
-traceback), 1 on an internal failure.
+traceback), 3 with ``--strict`` when the solid is not certified, 1 on an internal failure.
 """
 
 from __future__ import annotations
@@ -30,6 +30,10 @@ err = Console(stderr=True, soft_wrap=True)
 
 class BadArguments(SweptError):
     """A command-line value that cannot be used (exit status 2)."""
+
+
+class NotCertified(SweptError):
+    """``--strict``: the solid failed the membership test's check (exit status 3)."""
 
 
 def resolve_spec(spec: str) -> Path | str:
@@ -72,6 +76,7 @@ def run_sweep(
     budget: float,
     view: bool,
     method: str = "jacobian",
+    strict: bool = False,
 ) -> None:
     from swept.solve import solve
 
@@ -112,6 +117,10 @@ def run_sweep(
     for note in result.notes:
         out.print(f"note: {note}", highlight=False)
     out.print(f"wrote {', '.join(p.name for p in paths)} to {target}", highlight=False)
+    if strict and not result.certified:
+        check = result.solid.check if result.solid is not None else None
+        reason = (check.reason if check else "") or "no certified solid was built"
+        raise NotCertified(f"{target}: not certified: {reason}")
 
 
 FormatOption = Annotated[str, typer.Option("--format", help="Mesh formats: stl,ply,obj,glb.")]
@@ -139,9 +148,12 @@ def run(
     method: Annotated[
         str, typer.Option("--method", help="Solid from 'jacobian' regions or the 'envelope'.")
     ] = "jacobian",
+    strict: Annotated[
+        bool, typer.Option("--strict", help="Exit 3 unless the solid is certified.")
+    ] = False,
 ) -> None:
     """Compute the strata of a sweep and write report, meshes and views."""
-    run_sweep(spec, out_dir, formats, resolution, tolerance, budget, not no_view, method)
+    run_sweep(spec, out_dir, formats, resolution, tolerance, budget, not no_view, method, strict)
 
 
 @app.command()
@@ -245,6 +257,8 @@ def main(argv: list[str] | None = None) -> int:
             app(args=argv, standalone_mode=False)
     except (SpecError, BadArguments) as exc:
         return fail(str(exc), 2)
+    except NotCertified as exc:
+        return fail(str(exc), 3)
     except typer.Exit as exc:
         return exc.exit_code
     except typer.Abort:

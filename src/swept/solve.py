@@ -11,6 +11,7 @@ from pathlib import Path
 import numpy as np
 import trimesh
 
+from swept.mesh.certify import certify
 from swept.mesh.classify import boundary_shares, on_boundary
 from swept.mesh.patch import Patch
 from swept.mesh.solid import Solid, Unbuilt, assemble
@@ -39,11 +40,14 @@ class Result:
     solid: Solid | None = None
     shares: dict[str, float] | None = None
 
+    @property
+    def mesh(self) -> trimesh.Trimesh | None:
+        """The solid's watertight boundary (None when no solid was built: see ``notes``)."""
+        return self.solid.mesh if self.solid is not None else None
+
     @cached_property
-    def mesh(self) -> trimesh.Trimesh:
-        """The solid's watertight boundary; all candidate strata together without a solid."""
-        if self.solid is not None:
-            return self.solid.mesh
+    def strata_mesh(self) -> trimesh.Trimesh:
+        """All candidate strata together: a soup of surfaces, not a solid (no volume)."""
         from swept.output.export import concatenate_patches
 
         return concatenate_patches(self.patches)
@@ -62,6 +66,11 @@ class Result:
     @property
     def volume(self) -> float | None:
         return self.solid.volume if self.solid is not None else None
+
+    @property
+    def certified(self) -> bool:
+        """Whether the solid passed the membership test's check (swept.mesh.certify)."""
+        return self.solid is not None and self.solid.certified
 
     @cached_property
     def report(self) -> dict:
@@ -164,10 +173,15 @@ def solve(
             body = assemble(sweep, analysis, patches, absolute, refinement)
     except Unbuilt as exc:
         timings["classify"] = time.perf_counter() - start
-        notes = analysis.notes + (f"{exc}; boundary.stl holds the candidate strata",)
+        notes = analysis.notes + (f"{exc}; strata.stl holds the candidate strata (no volume)",)
         return Result(sweep, analysis.strata, patches, notes, timings, absolute)
     shares = boundary_shares(body, analysis.strata, patches, absolute)
     timings["classify"] = time.perf_counter() - start
+    start = time.perf_counter()
+    if progress:
+        progress("check", 0, 1)
+    body = certify(sweep, body, absolute)
+    timings["check"] = time.perf_counter() - start
     notes = analysis.notes + body.notes
     return Result(sweep, analysis.strata, patches, notes, timings, absolute, body, shares)
 

@@ -30,6 +30,9 @@ def test_volume_and_area_within_a_tenth_of_a_percent(solved, name):
         assert solid.area == pytest.approx(case.area, rel=1e-3)
     # the watertight mesh's own volume is within its stated error estimate (times 2)
     assert abs(solid.mesh_volume - case.volume) <= 2 * solid.volume_error + 1e-12
+    # certified by the membership test, and the reported bound holds
+    assert solid.certified, solid.check
+    assert abs(solid.volume - case.volume) <= solid.volume_bound
 
 
 @pytest.mark.parametrize("name", EXACT)

@@ -60,10 +60,15 @@ def test_complex_and_unknown_values_are_refused() -> None:
 def test_stratum_entries(strata, patches) -> None:
     entries = stratum_entries(strata, patches, on_boundary={"S1": "all", "S3": "none"})
     assert [e["id"] for e in entries] == ["S1", "S2", "S3"]
-    assert entries[1] == {**strata[1].describe(), "area": pytest.approx(4.0)}
+    assert entries[1] == {
+        **strata[1].describe(),
+        "area": pytest.approx(4.0),
+        "on_boundary": None,
+    }
     assert entries[0]["fixed"] == {"r": "1"}
     assert [e.get("on_boundary") for e in entries] == ["all", None, "none"]
-    assert "on_boundary" not in stratum_entries(strata, patches)[0]
+    # without a solid the key is still there (scripts read it), null: not known
+    assert [e["on_boundary"] for e in stratum_entries(strata, patches)] == [None] * 3
     json.dumps(to_json(entries))
 
 

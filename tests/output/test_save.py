@@ -20,7 +20,8 @@ def report(strata, patches) -> dict:
 def test_save_writes_the_whole_folder(tmp_path: Path, report, strata, patches) -> None:
     target = tmp_path / "swept-out" / "demo"
     paths = save(target, report, strata, patches, formats=("stl", "GLB", "stl"))
-    names = ["boundary.stl", "boundary.glb", "view.html", "view.png", "report.json"]
+    # no solid: the candidate strata as strata.<fmt> (a soup is not a boundary)
+    names = ["strata.stl", "strata.glb", "view.html", "view.png", "report.json"]
     assert paths == [target / n for n in names]
     assert sorted(p.name for p in target.iterdir()) == sorted(names)
     assert [p.name for p in target.parent.iterdir()] == ["demo"]
@@ -28,7 +29,7 @@ def test_save_writes_the_whole_folder(tmp_path: Path, report, strata, patches) -
     assert written["timings"]["mesh"] == 0.5 and written["timings"]["output"] > 0
     assert "output" not in report["timings"]  # the caller's report is not changed
     faces = sum(len(p.faces) for p in patches)
-    assert len(trimesh.load(target / "boundary.glb", force="mesh").faces) == faces
+    assert len(trimesh.load(target / "strata.glb", force="mesh").faces) == faces
 
 
 def test_save_without_view_and_with_a_solid(tmp_path: Path, report, strata, patches) -> None:
@@ -44,7 +45,7 @@ def test_rerun_replaces_the_old_folder(tmp_path: Path, report, strata, patches) 
     target = tmp_path / "run"
     save(target, report, strata, patches, formats=("stl", "obj"), view=False)
     save(target, report, strata, patches, formats=("ply",), view=False)
-    assert sorted(p.name for p in target.iterdir()) == ["boundary.ply", "report.json"]
+    assert sorted(p.name for p in target.iterdir()) == ["report.json", "strata.ply"]
 
 
 def test_failure_leaves_no_folder(tmp_path: Path, report, strata, patches) -> None:

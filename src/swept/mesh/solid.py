@@ -22,6 +22,7 @@ import trimesh
 from scipy.sparse import coo_matrix
 from scipy.sparse.csgraph import connected_components
 
+from swept.mesh.certify import Check
 from swept.mesh.regions import (
     Region,
     box_surface,
@@ -55,6 +56,7 @@ class Solid:
     area: float | None = None
     volume_error: float | None = None  # estimate of the mesh volume's tessellation error
     notes: tuple[str, ...] = ()
+    check: Check | None = None  # the membership test's verdict (swept.mesh.certify)
 
     def __post_init__(self):
         if self.volume is None:
@@ -77,6 +79,18 @@ class Solid:
         return [list(map(float, self.mesh.bounds[0])), list(map(float, self.mesh.bounds[1]))]
 
     @property
+    def certified(self) -> bool:
+        return self.check is not None and self.check.certified and self.watertight
+
+    @property
+    def volume_bound(self) -> float | None:
+        """A bound on |volume - true volume|: the larger of the two grids' difference and
+        the interval of the membership test's paired estimate (None before the check)."""
+        if self.check is None:
+            return None
+        return max(self.volume_error or 0.0, self.check.bound(self.volume))
+
+    @property
     def watertight(self) -> bool:
         return bool(len(self.mesh.faces) == 0 or self.mesh.is_watertight)
 
@@ -92,7 +106,10 @@ class Solid:
             "mesh_volume": self.mesh_volume,
             "mesh_area": self.mesh_area,
             "mesh_volume_error": self.volume_error,
+            "volume_error": self.volume_bound,
             "triangles": len(self.mesh.faces),
+            "certified": self.certified,
+            "check": self.check.describe() if self.check is not None else None,
         }
 
 
@@ -126,7 +143,8 @@ def assemble(
     if not boxes:
         notes.append("the image has no interior (every region is flat): zero volume")
         return Solid(trimesh.Trimesh(), 0, 0, notes=tuple(notes))
-    triangles = sum(_triangles(counts_for(box, spacing)) for box in boxes)
+    fine_counts = [_even(counts_for(box, spacing)) for box in boxes]
+    triangles = sum(_triangles(counts) for counts in fine_counts)
     if triangles > max_triangles:
         raise Unbuilt(
             f"the union would take {len(boxes)} pieces of {triangles} triangles in all, "
@@ -141,10 +159,13 @@ def assemble(
             "along a curved rank-deficiency set they are not cut along); no solid built"
         )
     inward = [np.median(d) < 0 for d in dets]
-    fine = _without_membranes(_union(sweep, boxes, inward, spacing), thin)
+    fine = _without_membranes(_union(sweep, boxes, inward, fine_counts, tolerance), thin)
     if len(sweep.parameters) >= 5:
         _check_cover(sweep, fine.mesh)
-    coarse = _without_membranes(_union(sweep, boxes, inward, 2 * spacing), 2 * thin)
+    coarse_counts = [tuple((n - 1) // 2 + 1 for n in counts) for counts in fine_counts]
+    coarse = _without_membranes(
+        _union(sweep, boxes, inward, coarse_counts, 4 * tolerance), 2 * thin
+    )
     return replace(
         fine,
         volume=(4 * fine.mesh_volume - coarse.mesh_volume) / 3,
@@ -179,31 +200,121 @@ def _triangles(counts: tuple[int, int, int]) -> int:
     return 4 * (a * b + b * c + a * c)
 
 
+def _even(counts: tuple[int, int, int]) -> tuple[int, int, int]:
+    """Grid counts with an even number of intervals per axis, so that the coarse grid of
+    the extrapolation is exactly every other line (a step ratio of 2 on every axis, which
+    Richardson's (4 V_h - V_2h) / 3 assumes)."""
+    return tuple(n + (n - 1) % 2 for n in counts)
+
+
 def _union(
-    sweep: Sweep, boxes: list[Region], inward: list[bool], spacing: np.ndarray
+    sweep: Sweep,
+    boxes: list[Region],
+    inward: list[bool],
+    counts: list[tuple[int, int, int]],
+    reach: float,
 ) -> trimesh.Trimesh:
-    """The union of the images of the boxes, each meshed at ``spacing`` and oriented out
-    (flipped where ``inward``: det x_q < 0 there)."""
+    """The union of the images of the boxes, each meshed with its grid ``counts`` and
+    oriented out (flipped where ``inward``: det x_q < 0 there), with every vertex lifted
+    onto its exact surface.
+
+    Each vertex carries its parameters q as properties, which manifold3d interpolates
+    where it cuts a triangle; each vertex it adds is then moved along the surface normal
+    to the tangent plane of x(q) (normal only: a move within a flat face would fold its
+    slivers). Two pieces on the same curved surface with grids out of phase (a swept
+    segment's two halves on one cylinder) otherwise leave the union of two chord
+    polygons, whose error depends on the phase and does not fall as h^2 (Richardson then
+    fails). A point moves by ``reach`` (the chordal tolerance) at most: where manifold3d
+    cut a degenerate triangle (a collapsed face of the box) the interpolated q means
+    nothing.
+    """
     pieces = []
-    for box, flip in zip(boxes, inward):
-        q, triangles = box_surface(box, counts_for(box, spacing))
+    for box, flip, count in zip(boxes, inward, counts):
+        q, triangles = box_surface(box, count)
         if flip:
             triangles = triangles[:, ::-1]
-        pieces.append((sweep.evaluate(q), triangles))
-    _snap([x for x, _ in pieces])
+        pieces.append((sweep.evaluate(q), q, triangles))
+    _snap([x for x, _, _ in pieces])
     manifolds = [
         manifold3d.Manifold(
             manifold3d.Mesh64(
-                vert_properties=np.array(x, dtype=np.float64),
+                vert_properties=np.ascontiguousarray(
+                    np.hstack([x, q, np.full((len(q), 1), float(i))]), dtype=np.float64
+                ),
                 tri_verts=np.array(t, dtype=np.uint64),
             )
         )
-        for x, t in pieces
+        for i, (x, q, t) in enumerate(pieces)
     ]
     out = manifold3d.Manifold.batch_boolean(manifolds, manifold3d.OpType.Add).to_mesh64()
-    return trimesh.Trimesh(
-        np.asarray(out.vert_properties)[:, :3], np.asarray(out.tri_verts), process=False
+    properties = np.asarray(out.vert_properties)
+    merged = np.arange(len(properties))
+    merged[np.asarray(out.merge_from_vert, dtype=np.int64)] = np.asarray(
+        out.merge_to_vert, dtype=np.int64
     )
+    vertices = properties[:, :3].copy()
+    added = np.flatnonzero(~_known(vertices, np.concatenate([x for x, _, _ in pieces])))
+    if len(added):
+        lifted = _lifted(sweep, boxes, vertices[added], properties[added, 3:])
+        near = np.linalg.norm(lifted - vertices[added], axis=1) <= reach
+        vertices[added[near]] = lifted[near]
+    return trimesh.Trimesh(vertices, merged[np.asarray(out.tri_verts)], process=False)
+
+
+def _lifted(sweep: Sweep, boxes: list[Region], points: np.ndarray, properties: np.ndarray):
+    """Points on the chords of box faces, moved towards x(q) (q interpolated by manifold3d,
+    the last property the box's index).
+
+    On one face of the box (one coordinate at a bound) the exact surface is that face's
+    image and a point moves along its normal x_a x x_b to the tangent plane at x(q): a
+    move within a flat face would fold its slivers. On an edge of the box (two at bounds)
+    the chord's point goes to x(q), the exact crease, which it meets across the chord.
+    Points on a slab's graph walls (not faces of the box) stay.
+    """
+    q, index = properties[:, :-1], np.rint(properties[:, -1]).astype(np.int64)
+    lower = np.array([b.lower for b in boxes])[index]
+    upper = np.array([b.upper for b in boxes])[index]
+    axes = np.array([b.axes for b in boxes])[index]
+    local = np.take_along_axis(q, axes, axis=1)
+    span = np.maximum(upper - lower, 1e-300)
+    at = (np.abs(local - lower) <= 1e-9 * span) | (np.abs(local - upper) <= 1e-9 * span)
+    graphs = np.array([bool(b.graphs) for b in boxes])[index]
+    slab = np.array([b.slab_axis for b in boxes])[index]
+    at[graphs, slab[graphs]] = False  # a slab's ends along its axis are its graph walls
+    moved = points.copy()
+    with np.errstate(all="ignore"):
+        exact = sweep.evaluate(q)
+    finite = np.isfinite(exact).all(1)
+    crease = np.flatnonzero((at.sum(1) == 2) & finite)
+    moved[crease] = exact[crease]
+    rows = np.flatnonzero((at.sum(1) == 1) & finite)
+    if len(rows):
+        fixed = np.argmax(at[rows], axis=1)
+        columns = np.take_along_axis(
+            axes[rows], np.stack([(fixed + 1) % 3, (fixed + 2) % 3], 1), axis=1
+        )
+        with np.errstate(all="ignore"):
+            jacobian = sweep.evaluate_jacobian(q[rows])
+        ta = np.take_along_axis(jacobian, columns[:, None, :1], axis=2)[..., 0]
+        tb = np.take_along_axis(jacobian, columns[:, None, 1:], axis=2)[..., 0]
+        normal = np.cross(ta, tb)
+        length = np.linalg.norm(normal, axis=1)
+        ok = (length > 0) & np.isfinite(length)
+        normal = normal[ok] / length[ok, None]
+        shift = np.einsum("ij,ij->i", exact[rows[ok]] - points[rows[ok]], normal)
+        moved[rows[ok]] += shift[:, None] * normal
+    return moved
+
+
+def _known(points: np.ndarray, inputs: np.ndarray) -> np.ndarray:
+    """Which output vertices are input vertices (exact already: snapped grid points of
+    x(q)); the others manifold3d made on chords."""
+    from scipy.spatial import cKDTree
+
+    if not len(points):
+        return np.zeros(0, dtype=bool)
+    distance, _ = cKDTree(inputs).query(points)
+    return distance == 0
 
 
 def _without_membranes(mesh: trimesh.Trimesh, thin: float) -> Solid:

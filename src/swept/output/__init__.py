@@ -52,7 +52,8 @@ def save(
 ) -> list[Path]:
     """Write ``directory`` with report.json, boundary.<fmt> per format, view.html, view.png.
 
-    The boundary mesh is ``solid`` when given, else all patches concatenated. The folder is
+    The boundary mesh is ``solid``; without one, the candidate strata are written
+    together as strata.<fmt> instead (a soup of surfaces is no boundary). The folder is
     built beside ``directory`` and moved into place only when every file is written (an
     old folder there is replaced then). report.json is written last, with
     ``timings.output`` set to the seconds this took. Returns the final paths, in order.
@@ -61,11 +62,12 @@ def save(
     names = list(dict.fromkeys(check_format(f) for f in formats))
     target = Path(directory)
     mesh = solid if solid is not None else concatenate_patches(patches)
+    stem = "boundary" if solid is not None else "strata"
     title = str(report.get("name", "swept"))
     written: list[str] = []
     with atomic_directory(target) as work:
         for name in names:
-            written.append(export_mesh(mesh, work / f"boundary.{name}").name)
+            written.append(export_mesh(mesh, work / f"{stem}.{name}").name)
         if view:
             html = write_view_html(
                 work / "view.html", strata, patches, title, on_boundary=on_boundary, solid=solid

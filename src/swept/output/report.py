@@ -78,7 +78,7 @@ def stratum_entries(
 ) -> list[dict[str, Any]]:
     """The ``strata`` list of report.json: each ``describe()`` plus its patch area.
 
-    ``on_boundary`` (stratum id -> all | part | none) adds that field where it is known.
+    ``on_boundary`` (stratum id -> all | part | none) is null without a solid.
     """
     area = Counter[str]()
     for patch in patches:
@@ -86,8 +86,7 @@ def stratum_entries(
     entries = []
     for stratum in strata:
         entry = {**stratum.describe(), "area": float(area[stratum.id])}
-        if on_boundary is not None and stratum.id in on_boundary:
-            entry["on_boundary"] = on_boundary[stratum.id]
+        entry["on_boundary"] = (on_boundary or {}).get(stratum.id)
         entries.append(entry)
     return entries
 
@@ -111,12 +110,14 @@ def format_summary(report: Mapping[str, Any]) -> str:
     lines = [f"{head} ({_tally(kinds, list(KIND_COLOURS))})" if strata else head]
     if strata:
         lines.append(f"closed form: {closed}, numeric: {len(strata) - closed}")
-    labels = Counter(str(s["on_boundary"]) for s in strata if "on_boundary" in s)
+    labels = Counter(str(s["on_boundary"]) for s in strata if s.get("on_boundary"))
     if labels:
         lines.append(f"on boundary: {_tally(labels, ['all', 'part', 'none'])}")
     boundary = report.get("boundary")
     if boundary:
         parts = [f"{k} {boundary[k]:.6g}" for k in ("volume", "area") if k in boundary]
+        if parts and boundary.get("volume_error") is not None:
+            parts[0] += f" ± {boundary['volume_error']:.2g}"
         if "watertight" in boundary:
             parts.append("watertight" if boundary["watertight"] else "not watertight")
         if "components" in boundary:
@@ -124,6 +125,11 @@ def format_summary(report: Mapping[str, Any]) -> str:
         if "voids" in boundary:
             parts.append(_count(boundary["voids"], "void", "voids"))
         lines.append("boundary: " + ", ".join(parts))
+        check = boundary.get("check")
+        if check and boundary.get("certified"):
+            lines.append(f"certified: the membership test agrees at {check['points']} points")
+        elif check:
+            lines.append(f"NOT CERTIFIED: {check['reason'] or 'the mesh is not watertight'}")
     timings = report.get("timings")
     if timings:
         stages = ", ".join(f"{stage} {seconds:.2f} s" for stage, seconds in timings.items())

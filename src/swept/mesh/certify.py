@@ -1,0 +1,148 @@
+"""Certifying a solid: its mesh against the membership test, at random points.
+
+The solid is assembled from meshed strata by unions; the membership test
+(:mod:`swept.mesh.contains`) decides each point by solving x(q) = y over Q, a different
+computation that shares nothing with the assembly but the map. At stratified random
+points y of a box around x(Q):
+
+- the mesh's own inside (its winding number, :mod:`swept.mesh.winding`) must be 0 or 1:
+  anything else is a self-overlapping or inverted mesh;
+- the mesh and the membership test must agree except within the chordal band, where the
+  mesh's triangles (chords of the exact surfaces, ``tolerance`` away at most) and the exact
+  surface may put a point on different sides;
+- the volume: the plain estimate ``box * mean(inside)`` with its binomial standard error,
+  and the paired one ``V_mesh + box * mean(inside - mesh_inside)``, whose error is that of
+  the few points where the two differ, ``box * sqrt(k + 1) / n`` for k of n differing
+  (a conservative one: one phantom disagreement stands in for those not yet seen).
+
+A True of the membership test is certified (a q was found); a wrong False, its only
+possible error, counts here as a disagreement, never as agreement.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, replace
+from typing import TYPE_CHECKING
+
+import numpy as np
+import trimesh
+
+from swept.mesh.winding import winding_numbers
+from swept.model import Sweep
+
+if TYPE_CHECKING:
+    from swept.mesh.solid import Solid
+
+POINTS = 8000  # default number of check points
+BAND = 3.0  # chordal band half-width, in tolerances
+SIGMAS = 3.0  # width of the paired estimate's interval in volume_error
+
+
+@dataclass(frozen=True)
+class Check:
+    """What the membership test said of the solid at ``points`` random points."""
+
+    points: int
+    mc_volume: float  # box * share inside, by membership alone
+    mc_stderr: float
+    estimate: float  # the paired estimate of the true volume
+    estimate_stderr: float
+    disagree: int  # points where mesh and membership differ beyond the chordal band
+    band: int  # points where they differ within it (chords of curved surfaces)
+    reason: str = ""  # why the solid is not certified; empty when it is
+
+    @property
+    def certified(self) -> bool:
+        return not self.reason
+
+    def bound(self, volume: float) -> float:
+        """How far the true volume can be from ``volume`` at ``SIGMAS`` standard errors."""
+        return abs(volume - self.estimate) + SIGMAS * self.estimate_stderr
+
+    def describe(self) -> dict:
+        """report.json's ``boundary.check``."""
+        return {
+            "points": self.points,
+            "mc_volume": self.mc_volume,
+            "mc_stderr": self.mc_stderr,
+            "estimate": self.estimate,
+            "estimate_stderr": self.estimate_stderr,
+            "disagree": self.disagree,
+            "band": self.band,
+            "reason": self.reason or None,
+        }
+
+
+def certify(sweep: Sweep, solid: Solid, tolerance: float, points: int = POINTS) -> Solid:
+    """``solid`` with the membership test's check of it (:func:`check_solid`); a solid that
+    fails it says why in its notes."""
+    check = check_solid(sweep, solid.mesh, tolerance, points)
+    notes = solid.notes
+    if not check.certified:
+        notes += (f"NOT CERTIFIED: {check.reason}",)
+    elif not solid.watertight:
+        notes += ("NOT CERTIFIED: the mesh is not watertight",)
+    return replace(solid, check=check, notes=notes)
+
+
+def check_solid(
+    sweep: Sweep, mesh: trimesh.Trimesh, tolerance: float, points: int = POINTS, seed: int = 0
+) -> Check:
+    """The check of ``mesh`` as the boundary of x(Q); ``tolerance`` is the chordal one."""
+    from swept.mesh.contains import membership
+
+    band = BAND * tolerance
+    lower = np.minimum(sweep.bounds[0], mesh.bounds[0] if len(mesh.faces) else np.inf) - band
+    upper = np.maximum(sweep.bounds[1], mesh.bounds[1] if len(mesh.faces) else -np.inf) + band
+    box = float(np.prod(upper - lower))
+    y = lower + (upper - lower) * _jittered(points, seed)
+    n = len(y)
+    inside = membership(sweep).contains(y)
+    winding = winding_numbers(mesh.vertices, mesh.faces, y)
+    mesh_inside = winding > 0.5
+    reasons = []
+    odd = ~np.isin(winding, (0.0, 1.0))
+    if odd.any():
+        reasons.append(
+            f"the mesh wraps {int(odd.sum())} of {n} check points {_values(winding[odd])} "
+            "times (it overlaps itself or is inside out)"
+        )
+    differ = np.flatnonzero(inside != mesh_inside)
+    far = differ
+    if len(differ) and len(mesh.faces):
+        distance = trimesh.proximity.closest_point(mesh, y[differ])[1]
+        far = differ[distance > band]
+    if len(far):
+        missing = int(inside[far].sum())
+        reasons.append(
+            f"{len(far)} of {n} check points disagree with the membership test beyond the "
+            f"chordal band ({missing} in x(Q) but outside the mesh, {len(far) - missing} "
+            "inside the mesh but not found in x(Q))"
+        )
+    p = float(inside.mean())
+    volume = float(mesh.volume) if len(mesh.faces) else 0.0
+    if volume < 0:
+        reasons.append(f"the mesh's volume is negative ({volume:.6g})")
+    estimate = volume + box * float(np.mean(inside.astype(float) - mesh_inside))
+    return Check(
+        points=n,
+        mc_volume=box * p,
+        mc_stderr=box * float(np.sqrt(p * (1 - p) / n)),
+        estimate=estimate,
+        estimate_stderr=box * float(np.sqrt(len(differ) + 1)) / n,
+        disagree=len(far),
+        band=len(differ) - len(far),
+        reason="; ".join(reasons),
+    )
+
+
+def _jittered(count: int, seed: int) -> np.ndarray:
+    """About ``count`` points of the unit cube, one uniform point in each cell of a grid
+    (stratified: the share inside errs less than with independent points)."""
+    m = max(1, round(count ** (1 / 3)))
+    cells = np.stack(np.meshgrid(*[np.arange(m)] * 3, indexing="ij"), -1).reshape(-1, 3)
+    return (cells + np.random.default_rng(seed).uniform(size=cells.shape)) / m
+
+
+def _values(winding: np.ndarray) -> str:
+    return "/".join(str(int(v)) for v in np.unique(winding)[:4])

@@ -1,0 +1,61 @@
+"""The membership test's check of a solid: right solids pass, wrong ones say why."""
+
+import numpy as np
+import pytest
+import trimesh
+
+import swept
+from cases import CASES
+from swept.mesh.certify import certify, check_solid
+
+
+@pytest.fixture(scope="module")
+def torus():
+    return swept.solve(CASES["torus"].sweep())
+
+
+def test_a_right_solid_is_certified_and_its_bound_holds(torus):
+    solid, truth = torus.solid, CASES["torus"].volume
+    assert solid.certified and torus.certified
+    check = solid.check
+    assert check.disagree == 0 and check.reason == ""
+    assert abs(check.mc_volume - truth) < 4 * check.mc_stderr
+    assert abs(solid.volume - truth) <= solid.volume_bound
+    assert torus.report["boundary"]["certified"] is True
+    assert torus.report["boundary"]["volume_error"] == solid.volume_bound
+
+
+def test_a_shrunken_solid_is_not_certified(torus):
+    mesh = torus.solid.mesh.copy()
+    mesh.apply_scale(0.97)
+    check = check_solid(torus.sweep, mesh, torus.tolerance)
+    assert not check.certified
+    assert "in x(Q) but outside the mesh" in check.reason
+    assert check.estimate == pytest.approx(CASES["torus"].volume, rel=0.01)
+
+
+def test_a_missing_piece_is_found(torus):
+    mesh = torus.solid.mesh
+    shells = mesh.split(only_watertight=False)  # one shell: drop the triangles of x < 0
+    (shell,) = shells
+    keep = shell.triangles_center[:, 0] > 0
+    open_half = trimesh.Trimesh(shell.vertices, shell.faces[keep])
+    check = check_solid(torus.sweep, open_half, torus.tolerance)
+    assert not check.certified and check.disagree > 1000
+
+
+def test_a_doubled_mesh_is_caught_by_its_winding_numbers(torus):
+    mesh = torus.solid.mesh
+    doubled = trimesh.util.concatenate([mesh, mesh.copy().apply_translation([0.3, 0, 0])])
+    check = check_solid(torus.sweep, doubled, torus.tolerance)
+    assert "wraps" in check.reason and not check.certified
+
+
+def test_an_uncertified_solid_says_so_in_its_notes(torus):
+    wrong = torus.solid.mesh.copy().apply_scale(1.05)
+    from dataclasses import replace
+
+    solid = certify(torus.sweep, replace(torus.solid, mesh=wrong, check=None), torus.tolerance)
+    assert not solid.certified
+    assert any(n.startswith("NOT CERTIFIED:") for n in solid.notes)
+    assert np.isfinite(solid.volume_bound)
