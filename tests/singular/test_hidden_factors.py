@@ -52,6 +52,9 @@ def test_a_cosine_elbow_keeps_both_of_its_halves():
     a stratum (it came back as s3 - 1 = 0 alone, outside them). On the circle the minor is
     (1 - s3)(c2 c3 - s2 (s3 + 1)): the second factor, solved for q2, misses the line where
     both of its coefficients vanish, q3 = -pi/2."""
+    _, form, factors = minor_factors(PUMA.format(a3=0))
+    (elbow,), c, _ = q3_only(form, factors)
+    assert elbow == c
     sweep = load(PUMA.format(a3=0))
     q3 = sp.Symbol("q3", real=True)
     strata = analyze(sweep).strata
@@ -82,3 +85,20 @@ def test_factors_of_a_product_of_many_angles():
     assert len(found) == len(expected), found
     for g in expected:
         assert any(sp.cancel(f / g).is_number for f in found), (g, found)
+
+
+def test_a_lost_factor_is_found_by_newton_and_left_to_numbers(monkeypatch):
+    """With factoring blind to the circle (the old reduction) and no degenerate roots, the
+    PUMA's elbow is lost: the completeness check finds rank-deficient points off every
+    fold and the face gets the numeric zero set of its determinant, with a note."""
+    import swept.singular.roots as roots
+
+    def blind(self, expr):
+        return tuple(f for f, _ in sp.factor_list(sp.expand(expr))[1] if f.free_symbols)
+
+    monkeypatch.setattr(PolyForm, "factors", blind)
+    monkeypatch.setattr(roots, "_degenerate_roots", lambda *args: [])
+    analysis = analyze(load(PUMA.format(a3=0.0203)))
+    assert any("lie on no closed-form fold" in note for note in analysis.notes)
+    assert any(not s.closed_form for s in analysis.strata)
+    assert analysis.unfolded  # the solid is not built on folds it does not have

@@ -23,6 +23,7 @@ import sympy as sp
 from swept.lambdified import lambdify
 from swept.model import Parameter, Sweep
 from swept.singular.budget import OutOfTime, time_limit
+from swept.singular.completeness import rank_drop_points, unexplained
 from swept.singular.equations import stratum_equations
 from swept.singular.numeric import determinant_zero_set
 from swept.singular.polyform import PolyForm
@@ -153,7 +154,11 @@ class _Analyzer:
             except OutOfTime as exc:
                 branches, self.unresolved = [], [({}, face.free, None, str(exc))]
             if len(face.free) == 3:
-                folds += [Fold(face, *next(iter(a.items()))) for a, _ in branches if len(a) == 1]
+                mine = [Fold(face, *next(iter(a.items()))) for a, _ in branches if len(a) == 1]
+                folds += mine
+                whole = any(not a for a, _ in branches)  # det vanishes on all of the face
+                if not self.unresolved and not whole and self.minor(face.free) is not None:
+                    self.complete(face, mine)
                 if self.unresolved:
                     unfolded.append(face)
             for assignment, free, factor, reason in self.unresolved:
@@ -185,6 +190,18 @@ class _Analyzer:
         if self.sweep.domain is not None:
             strata = [replace(s, equations=stratum_equations(s, self.budget)) for s in strata]
         return Analysis(tuple(strata), tuple(self.notes), tuple(folds), tuple(unfolded))
+
+    def complete(self, face: Face, folds: list[Fold]) -> None:
+        """Newton's rank-deficient points of the face must lie on its closed-form folds
+        (swept.singular.completeness); where some do not, the face is left to numbers."""
+        points = rank_drop_points(self.sweep, face.fixed, face.free)
+        missed = int(unexplained(self.sweep, points, folds).sum())
+        if missed:
+            reason = (
+                f"{missed} of {len(points)} points where Newton's method found det x_q = 0 "
+                "lie on no closed-form fold"
+            )
+            self.unresolved.append(({}, face.free, None, reason))
 
     def solve_face(self, face: Face) -> list[tuple[Assignment, tuple[sp.Symbol, ...]]]:
         values = self.form.values(face.fixed)
@@ -250,6 +267,9 @@ class _Analyzer:
         """Factors again after substituting values: a factor may split at a special value."""
         out: list[sp.Expr] = []
         for f in factors:
+            f = sp.expand(f)
+            if f == 0:
+                return [f]  # a factor vanishing here: so does the minor, on all of it
             out += [g for g in self.form.factors(f) if g not in out]
         return out
 

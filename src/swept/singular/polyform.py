@@ -10,7 +10,7 @@ theta and (c, s) is then transcendental and left to numeric solving).
 from __future__ import annotations
 
 from dataclasses import dataclass
-from functools import cached_property, reduce
+from functools import cached_property, lru_cache, reduce
 
 import sympy as sp
 
@@ -131,6 +131,7 @@ class PolyForm:
             numerator = sp.reduced(numerator, self.ideal, *self.generators)[1]
         return numerator
 
+    @lru_cache(maxsize=4096)  # noqa: B019 (forms live as long as their analysis)
     def factors(self, expr: sp.Expr) -> tuple[sp.Expr, ...]:
         """The non-constant irreducible factors of ``expr`` on the circles c^2 + s^2 = 1.
 
@@ -212,16 +213,26 @@ def _rational_polynomial(expr: sp.Expr) -> bool:
 
 def _half_angle(form: PolyForm, f: sp.Expr) -> list[sp.Expr]:
     """The trigonometric factors of ``f`` over QQ, by t = tan(theta / 2) (:func:`_factor_t`)."""
-    t, (numerator,) = _to_half_angle(form, [f])
+    t, (numerator,) = _to_half_angle(form, [f], hiding=True)
     return _factor_t(form, t, numerator)
 
 
-def _to_half_angle(form: PolyForm, exprs: list[sp.Expr]) -> tuple[dict, list[sp.Expr]]:
+def _to_half_angle(
+    form: PolyForm, exprs: list[sp.Expr], hiding: bool = False
+) -> tuple[dict, list[sp.Expr]]:
     """Polynomials in t = tan(theta / 2) with the zeros of ``exprs`` (but theta = pi): the
     numerators of c = (1 - t^2)/(1 + t^2), s = 2t/(1 + t^2) substituted, and the map from
-    each angle substituted to its t."""
+    each angle substituted to its t. With ``hiding``, only the angles in which some
+    expression has degree 2 or more in (c, s): a product of two factors in theta has, so
+    only those can hide one."""
     involved = set().union(*(e.free_symbols for e in exprs))
-    angles = [a for a in form.angles if {a.c, a.s} & involved and a.theta not in involved]
+    angles = [
+        a
+        for a in form.angles
+        if {a.c, a.s} & involved
+        and a.theta not in involved
+        and (not hiding or any(sp.Poly(e, a.c, a.s).total_degree() >= 2 for e in exprs))
+    ]
     t = {a: sp.Dummy(f"t_{a.parameter}") for a in angles}
     half = {}
     for a in angles:
@@ -240,19 +251,19 @@ def _factor_t(form: PolyForm, t: dict, numerator: sp.Expr) -> list[sp.Expr]:
     parity forces it.
     """
     odd: dict[tuple, list[sp.Expr]] = {}
-    even = []
+    even: list[sp.Expr] = []
     for g, power in sp.factor_list(numerator, *_generators(numerator))[1]:
         if not g.free_symbols:
             continue
         parity = tuple(a for a in t if sp.degree(g, t[a]) % 2)
-        if parity and power % 2 == 0:
-            even.append(sp.expand(g**2))  # (t - 1)^2 is 1 - s: theta = pi is no zero
+        if parity:  # a copy per power to pair: (t - 1)^2 (t + 1) gives c and 1 + c - s
+            odd.setdefault(parity, []).extend([g] * power)
         else:
-            (odd.setdefault(parity, []) if parity else even).append(g)
+            even.append(g)
     for group in odd.values():
         group.sort(key=lambda g: (len(g.free_symbols), sp.count_ops(g)))
-        even += [sp.expand(group[i] * group[i + 1]) for i in range(0, len(group) - 1, 2)]
-        even += group[len(group) - len(group) % 2 :]
+        pairs = [sp.expand(group[i] * group[i + 1]) for i in range(0, len(group) - 1, 2)]
+        even += [g for g in dict.fromkeys(pairs + group[len(group) - len(group) % 2 :])]
     out = []
     for g in even:
         for a in t:
