@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import time
 from collections.abc import Callable
-from dataclasses import dataclass, replace
+from dataclasses import dataclass
 from functools import cached_property
 from pathlib import Path
 
@@ -15,13 +15,16 @@ from swept.mesh.certify import certify
 from swept.mesh.classify import boundary_shares, on_boundary
 from swept.mesh.patch import Patch
 from swept.mesh.solid import Solid, Unbuilt, assemble
+from swept.mesh.staged import staged_solid
 from swept.mesh.tessellate import tessellate
 from swept.model import Sweep
+from swept.model.stages import serial_stages
 from swept.singular.analysis import analyze
 from swept.singular.periods import one_period
 from swept.singular.stratum import Stratum
 
 Progress = Callable[[str, int, int], None]
+STAGED = 5  # parameters from which a serial sweep's solid is built stage by stage
 
 
 @dataclass(frozen=True, eq=False)
@@ -147,13 +150,27 @@ def solve(
     timings: dict[str, float] = {}
     start = time.perf_counter()
     sweep, period_notes = one_period(sweep)
+    absolute = tolerance * sweep.diagonal
+    stages = serial_stages(sweep) if len(sweep.parameters) >= STAGED else None
+    if solid and method == "jacobian" and stages is not None:
+        if progress:
+            progress("stages", 0, 1)
+        try:
+            built = staged_solid(sweep, stages, absolute, refinement, budget, resolution)
+        except Unbuilt as exc:
+            period_notes += (f"{exc}; the solid is built from all of Q's faces instead",)
+        else:
+            timings["stages"] = time.perf_counter() - start
+            notes = period_notes + built.notes
+            return _finished(
+                sweep, built.strata, built.patches, notes, timings, absolute, built.solid, progress
+            )
     analysis = analyze(
         sweep, budget, progress=(lambda i, n: progress("singular", i, n)) if progress else None
     )
-    analysis = replace(analysis, notes=period_notes + analysis.notes)
+    notes = period_notes + analysis.notes
     timings["singular"] = time.perf_counter() - start
     start = time.perf_counter()
-    absolute = tolerance * sweep.diagonal
     patches = []
     for i, stratum in enumerate(analysis.strata):
         if progress:
@@ -162,7 +179,7 @@ def solve(
     timings["mesh"] = time.perf_counter() - start
     patches = tuple(patches)
     if not solid:
-        return Result(sweep, analysis.strata, patches, analysis.notes, timings, absolute)
+        return Result(sweep, analysis.strata, patches, notes, timings, absolute)
     start = time.perf_counter()
     if progress:
         progress("solid", 0, 1)
@@ -173,17 +190,32 @@ def solve(
             body = assemble(sweep, analysis, patches, absolute, refinement)
     except Unbuilt as exc:
         timings["classify"] = time.perf_counter() - start
-        notes = analysis.notes + (f"{exc}; strata.stl holds the candidate strata (no volume)",)
+        notes += (f"{exc}; strata.stl holds the candidate strata (no volume)",)
         return Result(sweep, analysis.strata, patches, notes, timings, absolute)
-    shares = boundary_shares(body, analysis.strata, patches, absolute)
+    timings["solid"] = time.perf_counter() - start
+    return _finished(sweep, analysis.strata, patches, notes, timings, absolute, body, progress)
+
+
+def _finished(
+    sweep: Sweep,
+    strata: tuple[Stratum, ...],
+    patches: tuple[Patch, ...],
+    notes: tuple[str, ...],
+    timings: dict[str, float],
+    tolerance: float,
+    body: Solid,
+    progress: Progress | None,
+) -> Result:
+    """Classify the strata against the solid, certify it, and gather the result."""
+    start = time.perf_counter()
+    shares = boundary_shares(body, strata, patches, tolerance)
     timings["classify"] = time.perf_counter() - start
     start = time.perf_counter()
     if progress:
         progress("check", 0, 1)
-    body = certify(sweep, body, absolute)
+    body = certify(sweep, body, tolerance)
     timings["check"] = time.perf_counter() - start
-    notes = analysis.notes + body.notes
-    return Result(sweep, analysis.strata, patches, notes, timings, absolute, body, shares)
+    return Result(sweep, strata, patches, notes + body.notes, timings, tolerance, body, shares)
 
 
 def _envelope(sweep: Sweep, tolerance: float) -> Solid:

@@ -27,6 +27,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 import trimesh
 
+from swept.mesh.proximity import within
 from swept.mesh.winding import winding_numbers
 from swept.model import Sweep
 
@@ -108,10 +109,7 @@ def check_solid(
             "times (it overlaps itself or is inside out)"
         )
     differ = np.flatnonzero(inside != mesh_inside)
-    far = differ
-    if len(differ) and len(mesh.faces):
-        distance = trimesh.proximity.closest_point(mesh, y[differ])[1]
-        far = differ[distance > band]
+    far = differ[~within(mesh, y[differ], band)]
     if len(far):
         missing = int(inside[far].sum())
         reasons.append(

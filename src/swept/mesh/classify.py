@@ -10,9 +10,9 @@ rim, on the boundary or not, and an internal stratum would otherwise look partly
 from __future__ import annotations
 
 import numpy as np
-import trimesh
 
 from swept.mesh.patch import Patch
+from swept.mesh.proximity import within
 from swept.mesh.solid import Solid
 from swept.singular.stratum import Stratum
 
@@ -38,8 +38,7 @@ def boundary_shares(
         chosen.append(points)
         owner.append(np.full(len(points), i))
     points, owner = np.concatenate(chosen), np.concatenate(owner)
-    _, distance, _ = trimesh.proximity.closest_point(mesh, points)
-    near = distance <= tolerance
+    near = within(mesh, points, tolerance)
     hits = np.bincount(owner, weights=near, minlength=len(strata))
     counts = np.bincount(owner, minlength=len(strata))
     return {s.id: float(hits[i] / counts[i]) if counts[i] else 0.0 for i, s in enumerate(strata)}

@@ -56,7 +56,10 @@ class Region:
         k = self.slab_axis
         thickness = np.full(len(unit), hi[k] - lo[k])
         if self.graphs:
-            rest = [local[:, j] for j in range(3) if j != k]
+            # the graphs at a hair inside the box: the box is cut where a graph's atan2
+            # has no value (its two arguments vanish), so its faces take one-sided limits
+            inside = lo + np.clip(unit, 1e-9, 1 - 1e-9) * (hi - lo)
+            rest = [inside[:, j] for j in range(3) if j != k]
             walls = [np.full(len(unit), lo[k]), np.full(len(unit), hi[k])]
             with np.errstate(all="ignore"):
                 for fn in self.functions:

@@ -113,6 +113,15 @@ class Solid:
         }
 
 
+@dataclass(frozen=True, eq=False)
+class Pair:
+    """The union of a sweep's regions on two grids, h and 2h (raw: membranes kept)."""
+
+    fine: trimesh.Trimesh
+    coarse: trimesh.Trimesh
+    notes: tuple[str, ...] = ()
+
+
 def assemble(
     sweep: Sweep,
     analysis,
@@ -123,14 +132,30 @@ def assemble(
 ) -> Solid:
     """The solid x(Q), its regions meshed ``refinement`` times finer than the strata.
 
-    The union is built twice, at the strata's spacing h and at 2h; its volume and area
-    err as c h^2 (tessellation of exact surfaces), so (4 V_h - V_2h) / 3 removes that
-    term (Richardson). ``volume``/``area`` are those; ``mesh_volume``/``mesh_area`` are
-    the watertight mesh's own. ``tolerance`` (absolute, chordal) is the thickness under
-    which a shell is a sliver of the union, not a void or a component. A union of more
-    than ``max_triangles`` input triangles is not attempted (its time grows faster than
-    its size): :class:`Unbuilt` says so.
+    The union is built twice, at the strata's spacing h and at 2h (:func:`union_pair`);
+    its volume and area err as c h^2 (tessellation of exact surfaces), so
+    (4 V_h - V_2h) / 3 removes that term (:func:`extrapolated`). ``tolerance`` (absolute,
+    chordal) is the thickness under which a shell is a sliver of the union, not a void or
+    a component.
     """
+    pair = union_pair(sweep, analysis, patches, tolerance, refinement, max_triangles)
+    thin = tolerance / refinement
+    if len(sweep.parameters) >= 5 and len(pair.fine.faces):
+        _check_cover(sweep, _without_membranes(pair.fine, thin).mesh)
+    return extrapolated(pair, thin)
+
+
+def union_pair(
+    sweep: Sweep,
+    analysis,
+    patches,
+    tolerance: float,
+    refinement: float = 1.5,
+    max_triangles: int = MAX_TRIANGLES,
+) -> Pair:
+    """The unions of the images of the regions at the strata's spacing / ``refinement``
+    and at twice that. A union of more than ``max_triangles`` input triangles is not
+    attempted (its time grows faster than its size): :class:`Unbuilt` says so."""
     cover = regions(sweep, analysis.folds, analysis.unfolded)
     spacing = parameter_spacing(sweep, analysis.strata, patches) / refinement
     notes = [f"fold not cut along {u}; the solid there may be incomplete" for u in cover.uncut]
@@ -142,7 +167,7 @@ def assemble(
     ]
     if not boxes:
         notes.append("the image has no interior (every region is flat): zero volume")
-        return Solid(trimesh.Trimesh(), 0, 0, notes=tuple(notes))
+        return Pair(trimesh.Trimesh(), trimesh.Trimesh(), tuple(notes))
     fine_counts = [_even(counts_for(box, spacing)) for box in boxes]
     triangles = sum(_triangles(counts) for counts in fine_counts)
     if triangles > max_triangles:
@@ -150,7 +175,6 @@ def assemble(
             f"the union would take {len(boxes)} pieces of {triangles} triangles in all, "
             f"over the limit of {max_triangles}; no solid built"
         )
-    thin = tolerance / refinement
     dets = [_dets(sweep, box) for box in boxes]
     folded = [d for d in dets if _folds(d)]
     if folded:
@@ -159,19 +183,46 @@ def assemble(
             "along a curved rank-deficiency set they are not cut along); no solid built"
         )
     inward = [np.median(d) < 0 for d in dets]
-    fine = _without_membranes(_union(sweep, boxes, inward, fine_counts, tolerance), thin)
-    if len(sweep.parameters) >= 5:
-        _check_cover(sweep, fine.mesh)
     coarse_counts = [tuple((n - 1) // 2 + 1 for n in counts) for counts in fine_counts]
-    coarse = _without_membranes(
-        _union(sweep, boxes, inward, coarse_counts, 4 * tolerance), 2 * thin
+    return Pair(
+        _union(sweep, boxes, inward, fine_counts, tolerance),
+        _union(sweep, boxes, inward, coarse_counts, 4 * tolerance),
+        tuple(notes),
     )
+
+
+def extrapolated(pair: Pair, thin: float) -> Solid:
+    """The fine union as a solid (membranes under ``thin`` dropped), its volume and area
+    extrapolated from the two grids (Richardson: (4 V_h - V_2h) / 3)."""
+    fine = _without_membranes(pair.fine, thin)
+    if not len(fine.mesh.faces):
+        return replace(fine, notes=pair.notes)
+    coarse = _without_membranes(pair.coarse, 2 * thin)
     return replace(
         fine,
         volume=(4 * fine.mesh_volume - coarse.mesh_volume) / 3,
         area=(4 * fine.mesh_area - coarse.mesh_area) / 3,
         volume_error=abs(fine.mesh_volume - coarse.mesh_volume) / 3,
-        notes=tuple(notes),
+        notes=pair.notes,
+    )
+
+
+def union_meshes(meshes: list[trimesh.Trimesh]) -> trimesh.Trimesh:
+    """The union of closed, outward meshes (manifold3d), as one mesh."""
+    pieces = [m for m in meshes if len(m.faces)]
+    if not pieces:
+        return trimesh.Trimesh()
+    points = [np.array(m.vertices, dtype=np.float64) for m in pieces]
+    _snap(points)
+    manifolds = [
+        manifold3d.Manifold(
+            manifold3d.Mesh64(vert_properties=x, tri_verts=np.array(m.faces, dtype=np.uint64))
+        )
+        for x, m in zip(points, pieces)
+    ]
+    out = manifold3d.Manifold.batch_boolean(manifolds, manifold3d.OpType.Add).to_mesh64()
+    return trimesh.Trimesh(
+        np.asarray(out.vert_properties)[:, :3], np.asarray(out.tri_verts), process=False
     )
 
 

@@ -382,46 +382,56 @@ class _Analyzer:
     # -- from candidates to strata ----------------------------------------------------
 
     def build(self, candidates: list[Candidate]) -> list[Stratum]:
-        strata: list[Stratum] = []
-        signatures: list[np.ndarray] = []
-        keys: set = set()
         order = {q: i for i, q in enumerate(self.sweep.symbols)}
+        strata = []
         for candidate in candidates:
-            free = candidate.free
             fixed = dict(sorted(candidate.fixed.items(), key=lambda kv: order[kv[0]]))
-            key = (tuple((str(k), sp.srepr(v)) for k, v in fixed.items()), free)
-            if key in keys:
-                continue
-            keys.add(key)
-            stratum = Stratum(
-                id="",
-                kind=candidate.kind,
-                fixed=fixed,
-                free=free,
-                domain=tuple(tuple(float(b) for b in self.bounds[q]) for q in free),
-                condition=candidate.condition,
-                face=candidate.face,
-                sweep=self.sweep,
-                closed_form=all(not v.atoms(sp.Float) for v in fixed.values()),
-                solved=candidate.solved,
+            strata.append(
+                Stratum(
+                    id="",
+                    kind=candidate.kind,
+                    fixed=fixed,
+                    free=candidate.free,
+                    domain=tuple(tuple(float(b) for b in self.bounds[q]) for q in candidate.free),
+                    condition=candidate.condition,
+                    face=candidate.face,
+                    sweep=self.sweep,
+                    closed_form=all(not v.atoms(sp.Float) for v in fixed.values()),
+                    solved=candidate.solved,
+                )
             )
-            signature = _signature(stratum, self.sweep.diagonal)
-            if signature is None:
-                continue  # empty, or its image is a curve or a point
-            twin = next(
-                (
-                    i
-                    for i, s in enumerate(strata)
-                    if s.free == free and _same(signature, signatures[i])
-                ),
-                None,
-            )
-            if twin is not None:
-                strata[twin] = replace(strata[twin], also=strata[twin].also + (fixed,))
-                continue
-            strata.append(stratum)
-            signatures.append(signature)
-        return strata
+        return distinct(strata, self.sweep.diagonal)
+
+
+def distinct(strata: list[Stratum], diagonal: float) -> list[Stratum]:
+    """``strata`` less the empty and degenerate ones (an image that is a curve or a point)
+    and less repeats: the same fixed values, or the same surface point for point (merged
+    into the first one's ``also``)."""
+    kept: list[Stratum] = []
+    signatures: list[np.ndarray] = []
+    keys: set = set()
+    for stratum in strata:
+        key = (tuple((str(k), sp.srepr(v)) for k, v in stratum.fixed.items()), stratum.free)
+        if key in keys:
+            continue
+        keys.add(key)
+        signature = _signature(stratum, diagonal)
+        if signature is None:
+            continue
+        twin = next(
+            (
+                i
+                for i, s in enumerate(kept)
+                if s.free == stratum.free and _same(signature, signatures[i])
+            ),
+            None,
+        )
+        if twin is not None:
+            kept[twin] = replace(kept[twin], also=kept[twin].also + (stratum.fixed,))
+            continue
+        kept.append(stratum)
+        signatures.append(signature)
+    return kept
 
 
 def _signature(stratum: Stratum, diagonal: float, n: int = 33) -> np.ndarray | None:

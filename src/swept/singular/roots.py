@@ -70,16 +70,20 @@ def _degenerate_roots(
     (a PUMA elbow) where both coefficients vanish."""
     coefficients = _linear_coefficients(factor, q, form)
     others = [u for u in unknowns if u != q]
-    roots = []
-    for common in form.common_factors(coefficients):
-        if not form.parameters_in(common) & set(others):
-            continue
-        try:
-            candidates = solve_factor(common, others, form, bounds)
-        except Unresolved:
-            continue
-        roots += [r for r in candidates if _kills(coefficients, r, form, bounds)]
-    return roots
+    involved = set().union(*(form.parameters_in(c) for c in coefficients)) & set(others)
+    if len(involved) == 1:  # the roots of one coefficient, kept where all vanish
+        (p,) = involved
+        simplest = min((c for c in coefficients if c != 0), key=sp.count_ops)
+        found = [constant_roots(simplest, p, form, bounds[p])]
+    else:  # a shared factor: the gcd of their half-angle forms (rational coefficients)
+        found = []
+        for common in form.common_factors(coefficients):
+            if form.parameters_in(common) & set(others):
+                try:
+                    found.append(solve_factor(common, others, form, bounds))
+                except Unresolved:
+                    continue
+    return [r for roots in found for r in roots if _kills(coefficients, r, form, bounds)]
 
 
 def _linear_coefficients(factor: sp.Expr, q: sp.Symbol, form: PolyForm) -> list[sp.Expr]:
@@ -211,7 +215,7 @@ def _circle_points(factor: sp.Expr, c: sp.Symbol, s: sp.Symbol) -> list[tuple[sp
             (sign * sp.sqrt(1 - v**2), v) for v in _real_roots(eliminated, s) for sign in (1, -1)
         ]
         pairs = [(cv, sv) for cv, sv in pairs if _vanishes(factor.xreplace({c: cv, s: sv}))]
-    return _unique([(cv, sv) for cv, sv in pairs if _is_real(cv) and abs(complex(sv)) <= 1])
+    return _unique([(cv, sv) for cv, sv in pairs if _is_real(cv) and _is_real(sv)])
 
 
 def _periodic(thetas: list[sp.Expr], factor: sp.Expr, bound) -> list[sp.Expr]:

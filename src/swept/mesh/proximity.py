@@ -1,0 +1,71 @@
+"""Which points lie within a distance of a triangle mesh's surface, for many points.
+
+Triangles are hashed into a uniform grid of cells of side ``distance`` (each into every
+cell its bounding box, grown by ``distance``, overlaps), so a point meets only the
+triangles of its own cell; their exact closest points (trimesh.triangles) decide. The
+work follows the mesh and the points, not their distance apart: trimesh's closest_point
+sizes each point's search by its nearest vertex and exceeded its memory limit on points
+deep inside a robot's workspace.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import trimesh
+
+PAIRS = 2_000_000  # (point, triangle) candidates handled at once
+CELLS = 1 << 22  # at most this many grid cells hold triangles: the side grows if needed
+
+
+def within(mesh: trimesh.Trimesh, points: np.ndarray, distance: float) -> np.ndarray:
+    """(M,) bool: the distance from each of the (M, 3) points to the mesh is <= distance."""
+    points = np.asarray(points, dtype=float).reshape(-1, 3)
+    near = np.zeros(len(points), dtype=bool)
+    if not len(mesh.faces) or not len(points) or not distance > 0:
+        return near
+    triangles = np.asarray(mesh.triangles, dtype=float)
+    lo, hi = triangles.min(1) - distance, triangles.max(1) + distance
+    origin = lo.min(0)
+    side = distance
+    while np.prod(np.ceil((hi - lo) / side) + 1, axis=1).sum() > CELLS:
+        side *= 2
+    first = np.floor((lo - origin) / side).astype(np.int64)
+    last = np.floor((hi - origin) / side).astype(np.int64)
+    spans = last - first + 1
+    counts = spans.prod(1)
+    owner = np.repeat(np.arange(len(triangles)), counts)
+    offset = np.arange(len(owner)) - np.repeat(np.cumsum(counts) - counts, counts)
+    cell = first[owner] + np.stack(
+        [
+            offset % spans[owner, 0],
+            (offset // spans[owner, 0]) % spans[owner, 1],
+            offset // (spans[owner, 0] * spans[owner, 1]),
+        ],
+        1,
+    )
+    keys, owner = _keys(cell), owner
+    order = np.argsort(keys, kind="stable")
+    keys, owner = keys[order], owner[order]
+    pkeys = _keys(np.floor((points - origin) / side).astype(np.int64))
+    starts = np.searchsorted(keys, pkeys)
+    n = np.searchsorted(keys, pkeys, side="right") - starts
+    done = 0
+    while done < len(points):
+        stop = done + max(1, int(np.searchsorted(np.cumsum(n[done:]), PAIRS)))
+        rows = np.arange(done, min(stop, len(points)))
+        point = np.repeat(rows, n[rows])
+        slot = np.arange(len(point)) - np.repeat(np.cumsum(n[rows]) - n[rows], n[rows])
+        t = owner[starts[point] + slot]
+        if len(t):
+            gap = np.linalg.norm(
+                trimesh.triangles.closest_point(triangles[t], points[point]) - points[point], axis=1
+            )
+            np.logical_or.at(near, point, gap <= distance)
+        done = rows[-1] + 1
+    return near
+
+
+def _keys(cells: np.ndarray) -> np.ndarray:
+    """One integer per grid cell (coordinates may be negative for points off the mesh)."""
+    c = cells + (1 << 20)
+    return (c[:, 0] << 42) | (c[:, 1] << 21) | c[:, 2]

@@ -1,0 +1,264 @@
+"""Solids of serial sweeps built stage by stage (swept.model.stages): cost linear in N.
+
+The inner three-parameter solid S_0 is assembled as any sweep of three parameters. Each
+further motion M(v), v in [lo, hi], gives S_k = M(lo) S_{k-1} u M(hi) S_{k-1} u the sweeps
+of the strata on the boundary of S_{k-1} (Weld and Leu): for each such stratum s(a, b)
+the three-parameter sweep M(v) s(a, b) is analysed and assembled like any other, its
+folds (the grazing curves of the moving surface) in closed form. Only strata that reach
+the boundary are swept on: internal ones lie inside S_{k-1} and so do their sweeps. The
+strata of the last stage are strata of the whole map (their fixed values: limits, roots
+of rank conditions), so the boundary stays closed form where each stage's is.
+
+Every stage is built on two grids (h and 2h), so the final volume is extrapolated like a
+single union's.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, replace
+
+import numpy as np
+import sympy as sp
+import trimesh
+from scipy.optimize import brentq
+
+from swept.lambdified import lambdify
+from swept.mesh.classify import boundary_shares
+from swept.mesh.patch import Patch
+from swept.mesh.solid import Pair, Solid, Unbuilt, extrapolated, union_meshes, union_pair
+from swept.mesh.tessellate import tessellate
+from swept.model import Parameter, ParametricEntity, Sweep
+from swept.model.stages import Stage, Stages
+from swept.singular.analysis import Analysis, analyze, distinct
+from swept.singular.stratum import Kind, Stratum
+
+GRID = 2001  # samples of a solved value along its parameter, to find where it is in bounds
+
+
+@dataclass(frozen=True, eq=False)
+class Staged:
+    """What the stages give: the last stage's strata and patches, and the solid."""
+
+    strata: tuple[Stratum, ...]
+    patches: tuple[Patch, ...]
+    solid: Solid
+    notes: tuple[str, ...]
+
+
+def staged_solid(
+    sweep: Sweep,
+    stages: Stages,
+    tolerance: float,
+    refinement: float = 1.5,
+    budget: float = 3.0,
+    resolution: int | None = None,
+) -> Staged:
+    """The solid of ``sweep`` by its ``stages``; ``tolerance`` is absolute (chordal).
+
+    Raises :class:`Unbuilt` where a stage cannot be built this way (a stratum solved as
+    a function of both its free parameters, folds with no closed form).
+    """
+    analysis = analyze(stages.inner, budget)
+    strata = list(analysis.strata)
+    patches = [tessellate(s, tolerance, resolution) for s in strata]
+    pair = union_pair(stages.inner, analysis, patches, tolerance, refinement)
+    notes = list(analysis.notes) + list(pair.notes)
+    thin = tolerance / refinement
+    for k, stage in enumerate(stages.outer):
+        after = stages.sweep_after(k + 1)
+        shares = boundary_shares(extrapolated(pair, thin), strata, patches, tolerance)
+        kept = [s for s in strata if shares[s.id] > 0]
+        fine, coarse = [], []
+        for value in (stage.parameter.lower, stage.parameter.upper):
+            fine.append(_moved(pair.fine, stage, value))
+            coarse.append(_moved(pair.coarse, stage, value))
+        swept: list[Stratum] = []
+        for stratum in kept:
+            for limit in (stage.parameter.lower, stage.parameter.upper):
+                swept.append(_extended(stratum, {stage.parameter.symbol: limit}, after))
+            for sub in _sweeps(sweep, stratum, stage):
+                sub_analysis = analyze(sub, budget)
+                _closed(sub_analysis, stratum)
+                sub_patches = [tessellate(s, tolerance, resolution) for s in sub_analysis.strata]
+                sub_pair = union_pair(sub, sub_analysis, sub_patches, tolerance, refinement)
+                fine.append(sub_pair.fine)
+                coarse.append(sub_pair.coarse)
+                swept += [
+                    _joined(stratum, s, after)
+                    for s in sub_analysis.strata
+                    if stage.parameter.symbol not in s.fixed  # M(lo) s, M(hi) s: above
+                ]
+        pair = Pair(union_meshes(fine), union_meshes(coarse), pair.notes)
+        strata = [replace(s, id=f"S{i + 1}") for i, s in enumerate(distinct(swept, after.diagonal))]
+        if k + 1 < len(stages.outer):
+            patches = [tessellate(s, tolerance, resolution) for s in strata]
+    notes.append(
+        f"built in stages: a solid of {', '.join(p.name for p in stages.inner.parameters)}, "
+        f"then swept by {', '.join(s.parameter.name for s in stages.outer)} in turn"
+    )
+    final = [replace(s, sweep=sweep) for s in strata]
+    return Staged(
+        tuple(final),
+        tuple(tessellate(s, tolerance, resolution) for s in final),
+        extrapolated(Pair(pair.fine, pair.coarse), thin),
+        tuple(notes),
+    )
+
+
+def _moved(mesh: trimesh.Trimesh, stage: Stage, value: sp.Expr) -> trimesh.Trimesh:
+    """``mesh`` carried by the stage's motions at ``parameter = value``."""
+    if not len(mesh.faces):
+        return mesh
+    points = np.asarray(mesh.vertices, dtype=float)
+    for motion in stage.motions:
+        rotation, translation = motion.rigid()
+        at = {stage.parameter.symbol: value}
+        r = np.array(rotation.xreplace(at).evalf(), dtype=float)
+        y = np.array(translation.xreplace(at).evalf(), dtype=float).ravel()
+        points = points @ r.T + y
+    return trimesh.Trimesh(points, mesh.faces, process=False)
+
+
+def _sweeps(sweep: Sweep, stratum: Stratum, stage: Stage) -> list[Sweep]:
+    """The three-parameter sweeps of the stratum by the stage's motion, one per box of its
+    domain on which its solved values stay within their bounds."""
+    a, b = stratum.free
+    out = []
+    for (a0, a1), (b0, b1) in _valid_boxes(stratum):
+        parameters = (
+            Parameter(a.name, *_exact(stratum, a, a0, a1)),
+            Parameter(b.name, *_exact(stratum, b, b0, b1)),
+            stage.parameter,
+        )
+        out.append(
+            Sweep(
+                name=sweep.name,
+                parameters=parameters,
+                entity=ParametricEntity(tuple(stratum.point)),
+                motions=stage.motions,
+                constants=sweep.constants,
+                source=sweep.source,
+            )
+        )
+    return out
+
+
+def _exact(stratum: Stratum, symbol: sp.Symbol, lo: float, hi: float) -> tuple[sp.Expr, sp.Expr]:
+    """The bounds as exact numbers: the parameter's own where they are its limits."""
+    p = stratum.sweep.parameters[stratum.sweep.symbols.index(symbol)]
+    exact = {float(p.lower): p.lower, float(p.upper): p.upper}
+    return tuple(exact.get(v, sp.Rational(v).limit_denominator(10**12)) for v in (lo, hi))
+
+
+def _valid_boxes(stratum: Stratum) -> list[tuple[tuple[float, float], tuple[float, float]]]:
+    """Boxes of the stratum's domain where every solved value lies within its bounds.
+
+    A value solved as a function of one free parameter bounds that one to intervals (its
+    ends by root finding where it meets a bound, by bisection where it stops being
+    defined, as acos past 1); one of both free parameters is :class:`Unbuilt`.
+    """
+    intervals = [[stratum.domain[0]], [stratum.domain[1]]]
+    for q, value in stratum.fixed.items():
+        used = value.free_symbols & set(stratum.free)
+        if not used:
+            continue
+        if len(used) > 1:
+            raise Unbuilt(
+                f"{q} = {value} depends on both free parameters of a stratum; "
+                "not swept stage by stage"
+            )
+        (p,) = used
+        k = stratum.free.index(p)
+        lo, hi = stratum.sweep.parameters[stratum.sweep.symbols.index(q)].bounds
+        runs = _runs(lambdify(p, value), *stratum.domain[k], lo, hi)
+        intervals[k] = _intersect(intervals[k], runs)
+    return [(i, j) for i in intervals[0] for j in intervals[1] if i[1] > i[0] and j[1] > j[0]]
+
+
+def _runs(fn, start: float, stop: float, lo: float, hi: float) -> list[tuple[float, float]]:
+    """The maximal intervals of [start, stop] where lo <= fn <= hi (fn defined)."""
+
+    def inside(t: np.ndarray) -> np.ndarray:
+        with np.errstate(all="ignore"):
+            v = np.broadcast_to(np.asarray(fn(t), dtype=float), np.shape(t))
+        slack = 1e-12 * max(hi - lo, 1.0)
+        return np.isfinite(v) & (v >= lo - slack) & (v <= hi + slack)
+
+    t = np.linspace(start, stop, GRID)
+    ok = inside(t)
+    edges = np.flatnonzero(ok[1:] != ok[:-1])
+    cuts = [_edge(fn, inside, t[i], t[i + 1], lo, hi) for i in edges]
+    bounds = [start, *cuts, stop]
+    states = [bool(ok[0])] + [not bool(ok[i]) for i in edges]
+    return [(bounds[i], bounds[i + 1]) for i, state in enumerate(states) if state]
+
+
+def _edge(fn, inside, t0: float, t1: float, lo: float, hi: float) -> float:
+    """Where ``inside`` changes between t0 and t1: a root of fn - bound, else bisection."""
+    with np.errstate(all="ignore"):
+        v0, v1 = float(fn(t0)), float(fn(t1))
+    for bound in (lo, hi):
+        if np.isfinite(v0) and np.isfinite(v1) and (v0 - bound) * (v1 - bound) < 0:
+            return brentq(lambda t, b=bound: float(fn(t)) - b, t0, t1, xtol=1e-14)
+    first = bool(inside(np.array([t0]))[0])
+    for _ in range(60):
+        mid = (t0 + t1) / 2
+        if bool(inside(np.array([mid]))[0]) == first:
+            t0 = mid
+        else:
+            t1 = mid
+    return t0 if first else t1
+
+
+def _intersect(a: list[tuple[float, float]], b: list[tuple[float, float]]):
+    out = []
+    for a0, a1 in a:
+        for b0, b1 in b:
+            lo, hi = max(a0, b0), min(a1, b1)
+            if hi > lo:
+                out.append((lo, hi))
+    return out
+
+
+def _closed(analysis: Analysis, stratum: Stratum) -> None:
+    """A stage needs closed-form folds: regions are cut along them."""
+    if analysis.unfolded or any(not s.closed_form for s in analysis.strata):
+        raise Unbuilt(
+            f"the sweep of {stratum.condition} has folds with no closed form; "
+            "not swept stage by stage"
+        )
+
+
+def _extended(stratum: Stratum, fixed: dict, after: Sweep) -> Stratum:
+    """The stratum of the next stage at a limit of its parameter: M(limit) s."""
+    values = {**stratum.fixed, **fixed}
+    return _stratum(after, values, stratum.free, stratum.domain, stratum.condition, stratum)
+
+
+def _joined(stratum: Stratum, sub: Stratum, after: Sweep) -> Stratum:
+    """A stratum of the sweep of ``stratum`` as a stratum of the next stage: its fixed
+    values, and the stratum's own with the sweep's fixed ones put in."""
+    values = {q: v.xreplace(sub.fixed) for q, v in stratum.fixed.items()}
+    values.update(sub.fixed)
+    condition = f"{stratum.condition}; swept: {sub.condition}"
+    return _stratum(after, values, sub.free, sub.domain, condition, stratum, sub)
+
+
+def _stratum(after: Sweep, fixed: dict, free, domain, condition: str, *sources) -> Stratum:
+    order = {q: i for i, q in enumerate(after.symbols)}
+    fixed = dict(sorted(fixed.items(), key=lambda kv: order[kv[0]]))
+    bounds = {p.symbol: (p.lower, p.upper) for p in after.parameters}
+    at_limit = [not v.free_symbols and v in bounds[q] for q, v in fixed.items()]
+    kind: Kind = "face" if all(at_limit) else "interior" if not any(at_limit) else "mixed"
+    return Stratum(
+        id="",
+        kind=kind,
+        fixed=fixed,
+        free=free,
+        domain=domain,
+        condition=condition,
+        face=tuple(q for q in after.symbols if q not in fixed or fixed[q].free_symbols),
+        sweep=after,
+        closed_form=all(s.closed_form for s in sources),
+        solved=tuple(q for s in sources for q in s.solved),
+    )
