@@ -5,11 +5,12 @@ that each spec's map and bounds are the model's (tests/cases/test_truth_models.p
 Sources of the published arms (all standard Denavit-Hartenberg, base first):
 
 - PUMA 560: P. Corke, Robotics Toolbox for MATLAB, ``mdl_puma560.m`` (Corke and
-  Armstrong-Helouvry, ICRA 1994; limits from Wang and Chen, IEEE T-RA 7(4) 1991):
-  alpha1 = pi/2; a2 = 0.4318; d3 = 0.15005, a3 = 0.0203, alpha3 = -pi/2; d4 = 0.4318.
-  The wrist centre is frame 4's origin, (0, 0, d4) in frame 3. Limits q1 +-160 deg, q2
-  -45..225 deg, q3 -225..45 deg. Craig's table (modified DH, a3 = 0.0203, d3 = 0.15005,
-  d4 = 0.4318) gives the same wrist-centre workspace.
+  Armstrong-Helouvry, ICRA 1994; limits from Wang and Chen, IEEE T-RA 7(4) 1991), checked
+  row by row: alpha1 = pi/2; a2 = 0.4318; d3 = 0.15005, a3 = 0.0203, alpha3 = -pi/2;
+  d4 = 0.4318, alpha4 = pi/2. The wrist centre is frame 4's origin, (0, 0, d4) in frame 3.
+  Limits q1 +-160 deg, q2 -45..225 deg, q3 -225..45 deg. Other published tables (Craig's
+  modified DH; Lee's d3 = 0.14909, which Corke's notes say he moved to 0.15005) put the
+  same offsets in other rows or round them differently; this spec follows Corke.
 - Stanford arm: Corke, ``mdl_stanford.m`` (Stanford AIM-177, Paul 1981): d1 = 0.412,
   alpha1 = -pi/2; d2 = 0.154, alpha2 = pi/2; prismatic joint 3 with theta3 = -pi/2, a3 = 0,
   stroke 12..50 in (0.3048..1.27 m); q1, q2 within +-170 deg (Dobrotin and Scheinman 1973).
@@ -18,9 +19,12 @@ Sources of the published arms (all standard Denavit-Hartenberg, base first):
   every joint +-360 deg (UR5 data sheet).
 - ABB IRB 140: Corke, ``mdl_irb140.m`` (ABB IRB 140 data sheet; Djuric and Urbanic):
   d1 = 0.352, a1 = 0.070, alpha1 = -pi/2; a2 = 0.360; alpha3 = pi/2; d4 = 0.380. Corke's
-  data-sheet pose qd = (0, -90, 180) deg (lower arm vertical, upper arm horizontal) is
-  taken as ABB's zero, so theta2 = q2 - pi/2, theta3 = q3 + pi with ABB's axis ranges axis
-  1 +-180 deg, axis 2 -90..110 deg, axis 3 -230..50 deg (IRB 140 product specification).
+  data-sheet pose qd = (0, -90, 180) deg puts the lower arm vertical and the upper arm
+  horizontal, which is ABB's zero; we take it as that zero, with ABB's positive senses
+  those of the DH angles (both tip the arm forward), so theta2 = q2 - pi/2, theta3 = q3 +
+  pi with ABB's axis ranges: axis 1 +-180 deg, axis 2 -90..110 deg, axis 3 -230..50 deg
+  (IRB 140 product specification). The volume is that of this spec whatever ABB's
+  controller convention turns out to be.
 - Adept Cobra 600 (SCARA): Corke, ``mdl_cobra600.m``: d1 = 0.387, a1 = 0.325; a2 =
   0.275, alpha2 = pi; prismatic stroke 0..0.210; q1 +-50 deg, q2 +-88 deg (Corke's
   hardstop limits).
