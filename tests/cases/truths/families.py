@@ -79,9 +79,9 @@ def angle(k: int, den: int = 12) -> tuple[str, float]:
     f = Fraction(k, den)
     if f == 0:
         return "0", 0.0
-    if f.denominator == 1:
-        return f'"{f.numerator}*pi"', float(f) * pi
-    return f'"{f.numerator}*pi/{f.denominator}"', float(f) * pi
+    num = {1: "", -1: "-"}.get(f.numerator, f"{f.numerator}*")
+    den = "" if f.denominator == 1 else f"/{f.denominator}"
+    return f'"{num}pi{den}"', float(f) * pi
 
 
 def limits(rng, most: int = 24) -> tuple[tuple[str, str], tuple[float, float]]:
