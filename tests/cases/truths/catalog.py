@@ -353,7 +353,7 @@ ENTRIES: tuple[Entry, ...] = (
         "at each exact (union of one interval per turn, ends by bisection of a concave "
         "function)",
         bbox=((-2, -2, -0.5), (2, 2, 0.4 * pi + 0.5)),
-        voids=0,
+        voids=None,
     ),
     Entry(
         ScrewBall(
@@ -371,7 +371,7 @@ ENTRIES: tuple[Entry, ...] = (
         "at each exact (union of one interval per turn, ends by bisection of a concave "
         "function)",
         bbox=((-1.4, -1.4, -0.4), (1.4, 1.4, 0.25 * pi + 0.4)),
-        voids=0,
+        voids=None,
     ),
     # ---- consecutive sweeps ----------------------------------------------------------
     Entry(

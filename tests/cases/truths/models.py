@@ -985,7 +985,14 @@ class ScrewBall(Model):
     heights p (phi + 2 pi k) + [min (p t - w(t)), max (p t + w(t))], w(t)^2 = r^2 - rho^2 -
     R^2 + 2 rho R cos t, t over the window and [0, turn]; p t + w(t) is concave there, so
     each end is one bisection and a clip. V = int int rho |union of those| drho dphi, the
-    length exact and (rho, phi) uniform in [R - r, R + r] x [0, 2 pi)."""
+    length exact and (rho, phi) uniform in [R - r, R + r] x [0, 2 pi).
+
+    Voids: none while no half-plane section has a hole (a point of the complement then
+    leaves within its half plane). Each turn's part of a section meets every line rho =
+    const in one interval, over an interval of rho, and consecutive whole turns are the same
+    shape shifted by 2 pi p, so a hole needs two turns that overlap at two separate rho
+    but not between. For both specs here no section has one: checked on a 200 x 900 raster
+    of 72 half planes. That is not a proof, so the catalog leaves their voids unknown."""
 
     big: float = 1.5
     r: float = 0.5
