@@ -56,15 +56,21 @@ class Region:
         k = self.slab_axis
         thickness = np.full(len(unit), hi[k] - lo[k])
         if self.graphs:
-            # the graphs at a hair inside the box: the box is cut where a graph's atan2
-            # has no value (its two arguments vanish), so its faces take one-sided limits
+            # the box is cut where a graph's atan2 has no value (its two arguments
+            # vanish): there its faces take the one-sided limit, the graph a hair inside
+            # the box; elsewhere the graph at the point itself, so that neighbouring
+            # boxes share their walls' vertices exactly
             inside = lo + np.clip(unit, 1e-9, 1 - 1e-9) * (hi - lo)
-            rest = [inside[:, j] for j in range(3) if j != k]
+            at = [local[:, j] for j in range(3) if j != k]
+            near = [inside[:, j] for j in range(3) if j != k]
             walls = [np.full(len(unit), lo[k]), np.full(len(unit), hi[k])]
-            with np.errstate(all="ignore"):
-                for fn in self.functions:
-                    g = np.broadcast_to(np.asarray(fn(*rest), dtype=float), (len(unit),))
-                    walls.append(np.clip(np.nan_to_num(g, nan=hi[k]), lo[k], hi[k]))
+            for fn in self.functions:
+                g = _graph(fn, at, len(unit))
+                limit = _graph(fn, near, len(unit))
+                with np.errstate(invalid="ignore"):
+                    jump = ~(np.abs(g - limit) <= 1e-6 * (hi[k] - lo[k]))
+                g[jump] = limit[jump]
+                walls.append(np.clip(np.nan_to_num(g, nan=hi[k]), lo[k], hi[k]))
             walls = np.sort(np.stack(walls, -1), -1)
             bottom, top = walls[:, self.layer], walls[:, self.layer + 1]
             local[:, k] = bottom + unit[:, k] * (top - bottom)
@@ -72,6 +78,12 @@ class Region:
         q = np.tile(np.array(self.base, dtype=float), (len(unit), 1))
         q[:, list(self.axes)] = local
         return q, thickness
+
+
+def _graph(fn: Callable, arguments: list[np.ndarray], count: int) -> np.ndarray:
+    """A lambdified graph's values at the points, as floats (NaN where undefined)."""
+    with np.errstate(all="ignore"):
+        return np.array(np.broadcast_to(np.asarray(fn(*arguments), dtype=float), (count,)))
 
 
 @dataclass(frozen=True)
