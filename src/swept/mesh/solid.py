@@ -266,14 +266,12 @@ def _union(
     reach: float,
 ) -> trimesh.Trimesh:
     """The union of the images of the boxes, each meshed with its grid ``counts`` and
-    oriented out (flipped where ``inward``: det x_q < 0 there), with every vertex lifted
-    onto its exact surface.
+    oriented out (flipped where ``inward``: det x_q < 0 there), with the vertices it adds
+    on box edges lifted onto their exact crease.
 
     Each vertex carries its parameters q as properties, which manifold3d interpolates
-    where it cuts a triangle; each vertex it adds is then moved along the surface normal
-    to the tangent plane of x(q) (normal only: a move within a flat face would fold its
-    slivers). Two pieces on the same curved surface with grids out of phase (a swept
-    segment's two halves on one cylinder) otherwise leave the union of two chord
+    where it cuts a triangle (:func:`_lifted`). Two pieces with grids out of phase whose
+    edges cross (a swept square's two halves) otherwise leave the union of two chord
     polygons, whose error depends on the phase and does not fall as h^2 (Richardson then
     fails). A point moves by ``reach`` (the chordal tolerance) at most: where manifold3d
     cut a degenerate triangle (a collapsed face of the box) the interpolated q means
@@ -313,16 +311,17 @@ def _union(
 
 
 def _lifted(sweep: Sweep, boxes: list[Region], points: np.ndarray, properties: np.ndarray):
-    """Points on the chords of box faces, moved towards x(q) (q interpolated by manifold3d,
-    the last property the box's index).
+    """Points on the chords of box edges, moved onto x(q), the exact crease (q interpolated
+    by manifold3d, the last property the box's index).
 
-    On one face of the box (one coordinate at a bound) the exact surface is that face's
-    image and a point moves along its normal x_a x x_b to the tangent plane at x(q): a
-    move within a flat face would fold its slivers. On an edge of the box (two at bounds)
-    the chord's point goes to x(q), the exact crease, which it meets across the chord.
-    Points on a slab's graph walls (not faces of the box) stay.
+    Only creases move: a point on a chord of one face of the box stays, since moving it
+    along the face's normal onto the surface (tried) mixes chord and exact points in one
+    triangle, whose volume error then no longer falls as h^2 (the paper's revolved
+    surface: +0.14 % after Richardson instead of -0.02 %). Points on a slab's graph walls
+    (not faces of the box) stay.
     """
-    q, index = properties[:, :-1], np.rint(properties[:, -1]).astype(np.int64)
+    q, index = properties[:, :-1], np.rint(np.nan_to_num(properties[:, -1])).astype(np.int64)
+    index = np.clip(index, 0, len(boxes) - 1)
     lower = np.array([b.lower for b in boxes])[index]
     upper = np.array([b.upper for b in boxes])[index]
     axes = np.array([b.axes for b in boxes])[index]
@@ -335,25 +334,8 @@ def _lifted(sweep: Sweep, boxes: list[Region], points: np.ndarray, properties: n
     moved = points.copy()
     with np.errstate(all="ignore"):
         exact = sweep.evaluate(q)
-    finite = np.isfinite(exact).all(1)
-    crease = np.flatnonzero((at.sum(1) == 2) & finite)
+    crease = np.flatnonzero((at.sum(1) == 2) & np.isfinite(exact).all(1))
     moved[crease] = exact[crease]
-    rows = np.flatnonzero((at.sum(1) == 1) & finite)
-    if len(rows):
-        fixed = np.argmax(at[rows], axis=1)
-        columns = np.take_along_axis(
-            axes[rows], np.stack([(fixed + 1) % 3, (fixed + 2) % 3], 1), axis=1
-        )
-        with np.errstate(all="ignore"):
-            jacobian = sweep.evaluate_jacobian(q[rows])
-        ta = np.take_along_axis(jacobian, columns[:, None, :1], axis=2)[..., 0]
-        tb = np.take_along_axis(jacobian, columns[:, None, 1:], axis=2)[..., 0]
-        normal = np.cross(ta, tb)
-        length = np.linalg.norm(normal, axis=1)
-        ok = (length > 0) & np.isfinite(length)
-        normal = normal[ok] / length[ok, None]
-        shift = np.einsum("ij,ij->i", exact[rows[ok]] - points[rows[ok]], normal)
-        moved[rows[ok]] += shift[:, None] * normal
     return moved
 
 
