@@ -24,3 +24,16 @@ def test_large_triangles_and_far_points():
     points = np.array([[0, 0, 5.0005], [0, 0, 0], [100, 0, 0], [5.0, 5.0, 5.0]])
     assert within(box, points, 1e-3).tolist() == [True, False, False, True]
     assert not within(trimesh.Trimesh(), points, 1.0).any()
+
+
+def test_the_grid_coarsens_to_at_most_eight_cells_a_triangle(monkeypatch):
+    """More triangles than the cell allowance: the side grows until each triangle spans 8
+    cells at most, and stops there (it once doubled to infinity: every point against every
+    triangle, a UR5 workspace past 400 s)."""
+    import swept.mesh.proximity as proximity
+
+    monkeypatch.setattr(proximity, "CELLS", 1)
+    mesh = trimesh.creation.icosphere(3)
+    points = np.random.default_rng(1).uniform(-1.5, 1.5, (300, 3))
+    exact = trimesh.proximity.closest_point(mesh, points)[1]
+    assert np.array_equal(within(mesh, points, 0.05), exact <= 0.05)

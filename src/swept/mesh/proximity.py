@@ -1,8 +1,8 @@
 """Which points lie within a distance of a triangle mesh's surface, for many points.
 
-Triangles are hashed into a uniform grid of cells of side ``distance`` (each into every
-cell its bounding box, grown by ``distance``, overlaps), so a point meets only the
-triangles of its own cell; their exact closest points (trimesh.triangles) decide. The
+Triangles are hashed into a uniform grid of cells about the size of a triangle's bounding
+box grown by ``distance`` (each into every cell that box overlaps), so a point meets only
+the few triangles of its own cell; their exact closest points (trimesh.triangles) decide. The
 work follows the mesh and the points, not their distance apart: trimesh's closest_point
 sizes each point's search by its nearest vertex and exceeded its memory limit on points
 deep inside a robot's workspace.
@@ -14,7 +14,7 @@ import numpy as np
 import trimesh
 
 PAIRS = 2_000_000  # (point, triangle) candidates handled at once
-CELLS = 1 << 22  # at most this many grid cells hold triangles: the side grows if needed
+CELLS = 1 << 22  # (triangle, cell) pairs allowed, or 8 per triangle: the side grows to fit
 
 
 def within(mesh: trimesh.Trimesh, points: np.ndarray, distance: float) -> np.ndarray:
@@ -26,12 +26,14 @@ def within(mesh: trimesh.Trimesh, points: np.ndarray, distance: float) -> np.nda
     triangles = np.asarray(mesh.triangles, dtype=float)
     lo, hi = triangles.min(1) - distance, triangles.max(1) + distance
     origin = lo.min(0)
-    side = distance
-    while np.prod(np.ceil((hi - lo) / side) + 1, axis=1).sum() > CELLS:
+    side = float(np.median((hi - lo).max(1)))  # about 8 cells a triangle, a few per cell
+    while True:  # ends: once the side passes every triangle, each spans 8 cells at most
+        first = np.floor((lo - origin) / side).astype(np.int64)
+        last = np.floor((hi - origin) / side).astype(np.int64)
+        spans = last - first + 1
+        if spans.prod(1).sum() <= max(CELLS, 8 * len(triangles)):
+            break
         side *= 2
-    first = np.floor((lo - origin) / side).astype(np.int64)
-    last = np.floor((hi - origin) / side).astype(np.int64)
-    spans = last - first + 1
     counts = spans.prod(1)
     owner = np.repeat(np.arange(len(triangles)), counts)
     offset = np.arange(len(owner)) - np.repeat(np.cumsum(counts) - counts, counts)
