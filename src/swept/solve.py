@@ -213,7 +213,10 @@ def _finished(
     start = time.perf_counter()
     if progress:
         progress("check", 0, 1)
-    body = certify(sweep, body, tolerance)
+    from swept.output.export import concatenate_patches
+
+    soup = concatenate_patches(patches) if not len(body.mesh.faces) else None
+    body = certify(sweep, body, tolerance, strata=soup)
     timings["check"] = time.perf_counter() - start
     return Result(sweep, strata, patches, notes + body.notes, timings, tolerance, body, shares)
 

@@ -74,10 +74,18 @@ class Check:
         }
 
 
-def certify(sweep: Sweep, solid: Solid, tolerance: float, points: int = POINTS) -> Solid:
+def certify(
+    sweep: Sweep,
+    solid: Solid,
+    tolerance: float,
+    points: int = POINTS,
+    strata: trimesh.Trimesh | None = None,
+) -> Solid:
     """``solid`` with the membership test's check of it (:func:`check_solid`); a solid that
-    fails it says why in its notes."""
-    check = check_solid(sweep, solid.mesh, tolerance, points)
+    fails it says why in its notes. A solid without faces (a flat image) has its chordal
+    band around the ``strata`` (its candidate surfaces), not around its empty mesh."""
+    surface = strata if strata is not None and not len(solid.mesh.faces) else None
+    check = check_solid(sweep, solid.mesh, tolerance, points, surface=surface)
     notes = solid.notes
     if not check.certified:
         notes += (f"NOT CERTIFIED: {check.reason}",)
@@ -87,9 +95,15 @@ def certify(sweep: Sweep, solid: Solid, tolerance: float, points: int = POINTS) 
 
 
 def check_solid(
-    sweep: Sweep, mesh: trimesh.Trimesh, tolerance: float, points: int = POINTS, seed: int = 0
+    sweep: Sweep,
+    mesh: trimesh.Trimesh,
+    tolerance: float,
+    points: int = POINTS,
+    seed: int = 0,
+    surface: trimesh.Trimesh | None = None,
 ) -> Check:
-    """The check of ``mesh`` as the boundary of x(Q); ``tolerance`` is the chordal one."""
+    """The check of ``mesh`` as the boundary of x(Q); ``tolerance`` is the chordal one,
+    the band measured from ``surface`` (the mesh itself by default)."""
     from swept.mesh.contains import membership
 
     band = BAND * tolerance
@@ -109,7 +123,7 @@ def check_solid(
             "times (it overlaps itself or is inside out)"
         )
     differ = np.flatnonzero(inside != mesh_inside)
-    far = differ[~within(mesh, y[differ], band)]
+    far = differ[~within(mesh if surface is None else surface, y[differ], band)]
     if len(far):
         missing = int(inside[far].sum())
         reasons.append(
