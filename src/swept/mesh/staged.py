@@ -58,7 +58,7 @@ def staged_solid(
     Raises :class:`Unbuilt` where a stage cannot be built this way (a stratum solved as
     a function of both its free parameters, folds with no closed form).
     """
-    analysis = analyze(stages.inner, budget)
+    analysis = analyze(stages.inner, budget, diagonal=sweep.diagonal)
     strata = list(analysis.strata)
     patches = [tessellate(s, tolerance, resolution) for s in strata]
     pair = union_pair(stages.inner, analysis, patches, tolerance, refinement)
@@ -77,7 +77,7 @@ def staged_solid(
             for limit in (stage.parameter.lower, stage.parameter.upper):
                 swept.append(_extended(stratum, {stage.parameter.symbol: limit}, after))
             for sub in _sweeps(sweep, stratum, stage):
-                sub_analysis = analyze(sub, budget)
+                sub_analysis = analyze(sub, budget, diagonal=sweep.diagonal)
                 _closed(sub_analysis, stratum)
                 sub_patches = [tessellate(s, tolerance, resolution) for s in sub_analysis.strata]
                 sub_pair = union_pair(sub, sub_analysis, sub_patches, tolerance, refinement)
@@ -89,7 +89,7 @@ def staged_solid(
                     if stage.parameter.symbol not in s.fixed  # M(lo) s, M(hi) s: above
                 ]
         pair = Pair(union_meshes(fine), union_meshes(coarse), pair.notes)
-        strata = [replace(s, id=f"S{i + 1}") for i, s in enumerate(distinct(swept, after.diagonal))]
+        strata = [replace(s, id=f"S{i + 1}") for i, s in enumerate(distinct(swept, sweep.diagonal))]
         if k + 1 < len(stages.outer):
             patches = [tessellate(s, tolerance, resolution) for s in strata]
     notes.append(

@@ -87,15 +87,19 @@ def faces(params: tuple[Parameter, ...], dimension: int) -> list[Face]:
     return out
 
 
-def analyze(sweep: Sweep, budget: float = 3.0, progress=None) -> Analysis:
-    """All candidate boundary strata of x(Q). ``budget``: symbolic seconds per face."""
-    return _Analyzer(sweep, budget).run(progress)
+def analyze(
+    sweep: Sweep, budget: float = 3.0, progress=None, diagonal: float | None = None
+) -> Analysis:
+    """All candidate boundary strata of x(Q). ``budget``: symbolic seconds per face;
+    ``diagonal``: the length under which an image is a point (x(Q)'s bounding diagonal)."""
+    return _Analyzer(sweep, budget, diagonal).run(progress)
 
 
 class _Analyzer:
-    def __init__(self, sweep: Sweep, budget: float):
+    def __init__(self, sweep: Sweep, budget: float, diagonal: float | None = None):
         self.sweep = sweep
         self.budget = budget
+        self.diagonal = diagonal  # the scale of "a point, not a surface"; x(Q)'s by default
         self.form = PolyForm.of(list(sweep.point), sweep.symbols)
         self.bounds = {p.symbol: (p.lower, p.upper) for p in sweep.parameters}
         self.minors: dict[tuple[sp.Symbol, ...], Minor] = {}
@@ -400,7 +404,7 @@ class _Analyzer:
                     solved=candidate.solved,
                 )
             )
-        return distinct(strata, self.sweep.diagonal)
+        return distinct(strata, self.diagonal or self.sweep.diagonal)
 
 
 def distinct(strata: list[Stratum], diagonal: float) -> list[Stratum]:
