@@ -2,7 +2,8 @@
 
 Baseline: the times seed 000 reports for its examples in Mathematica on a 300 MHz
 Pentium II (10.987 s for the rotated surface, 12.812 s for the RRPRR robot), printed as
-ratios beside ours. Run: ``python benchmarks/bench_examples.py [NAME ...]``.
+ratios beside ours. The check share is the certification's part of a run (load to output).
+Run: ``python benchmarks/bench_examples.py [NAME ...]``.
 """
 
 from __future__ import annotations
@@ -36,14 +37,19 @@ def stages(name: str) -> dict[str, float]:
 
 
 def main(names: list[str]) -> None:
-    columns = ["load", "singular", "mesh", "classify", "output", "swept run"]
-    print(f"{'example':26s}" + "".join(f"{c:>11s}" for c in columns) + "   paper/ours (symbolic)")
+    columns = ["load", "singular", "mesh", "solid", "classify", "check", "output", "swept run"]
+    print(
+        f"{'example':26s}"
+        + "".join(f"{c:>11s}" for c in columns)
+        + "   check share   paper/ours (symbolic)"
+    )
     for name in names or examples.names():
         times = stages(name)
         row = "".join(f"{times.get(c, 0.0):11.3f}" for c in columns)
+        share = times.get("check", 0.0) / sum(times.get(c, 0.0) for c in columns[:-1])
         paper = PAPER_SECONDS.get(name)
         ratio = f"   {paper / times['singular']:.1f}x" if paper else ""
-        print(f"{name:26s}{row}{ratio}", flush=True)
+        print(f"{name:26s}{row}   {share:10.0%}{ratio}", flush=True)
 
 
 if __name__ == "__main__":

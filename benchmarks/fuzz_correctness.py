@@ -10,10 +10,12 @@ and past a full turn; screws of balls and disks; ellipsoid and cylinder along se
 a ball over a parallelogram or a triangle), solved by swept in a child process with a time
 limit, and judged as test_truths does: right within 0.1 % of a closed form or 0.3 % of a
 Monte Carlo truth (never under 4 standard errors; a zero-volume truth is met by 0 or a
-refusal). Counted: cases, right, wrong, refused / no solid, crashed (timeouts too), and
-how many were reported certified (report["boundary"]["certified"]) yet wrong, the number
-that must be 0. ``--show K`` prints case K's spec and truth and exits; ``--save`` writes
-the specs of the wrong, crashed and timed-out cases there.
+refusal). Counted: cases, right, wrong, refused / no solid, crashed (timeouts too), how
+many were reported certified (report["boundary"]["certified"]) yet wrong, and how many
+certified ones miss the truth by more than their own ``volume_error``: the number that
+must be 0 (a certified solid promises V +- volume_error). ``--show K`` prints case K's
+spec and truth and exits; ``--save`` writes the specs of the wrong, crashed and timed-out
+cases there.
 """
 
 from __future__ import annotations
@@ -70,6 +72,14 @@ def run_case(seed: int, index: int, family: str | None, timeout: float) -> dict:
     }
 
 
+def _within_bound(r: dict) -> bool:
+    """The truth lies within the certified volume's own stated error (and the truth's
+    4 standard errors): the promise a certified solid makes."""
+    got = r["got"]
+    bound = (got.get("volume_error") or 0.0) + 4 * r["stderr"] + 1e-9
+    return abs(got["volume"] - r["truth"]) <= bound
+
+
 def line(r: dict) -> str:
     if "skip" in r:
         return f"{r['index']:5d} {r['family']:24s} skipped draw: {r['skip']}"
@@ -109,7 +119,7 @@ def main(argv=None) -> int:
         return 0
     counts: Counter = Counter()
     by_family: dict[str, Counter] = {}
-    certified_wrong = certified = 0
+    certified_wrong = certified = outside_bound = 0
     results = []
     with ThreadPoolExecutor(args.jobs) as pool:
         futures = [
@@ -131,6 +141,7 @@ def main(argv=None) -> int:
             if r["got"].get("certified"):
                 certified += 1
                 certified_wrong += r["verdict"] == "wrong"
+                outside_bound += not _within_bound(r)
             if args.save and r["verdict"] in ("wrong", "crashed"):
                 args.save.mkdir(parents=True, exist_ok=True)
                 (args.save / f"case_{r['index']}.toml").write_text(
@@ -144,7 +155,11 @@ def main(argv=None) -> int:
         f"refused/no solid {counts['refused']}, crashed {counts['crashed']} "
         f"(timeouts {counts['timeouts (in crashed)']})"
     )
-    print(f"certified {certified}, certified yet wrong {certified_wrong} (must be 0)")
+    print(
+        f"certified {certified}, certified yet off by more than 0.1 % / 0.3 % "
+        f"{certified_wrong}, certified yet off by more than its own volume_error "
+        f"{outside_bound} (must be 0)"
+    )
     if counts["skipped draws"]:
         print(f"skipped draws (fuzzer errors, not counted): {counts['skipped draws']}")
     for family, tally in sorted(by_family.items()):

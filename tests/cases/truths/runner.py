@@ -3,7 +3,8 @@
 A crash, a hang or a refusal in one spec is then a result, not the end of the run:
 :func:`solve_in_child` returns a dict with ``status`` one of
 
-- ``"solid"``: a solid was built; ``volume``, ``bbox``, ``voids``, ``components``,
+- ``"solid"``: a solid was built; ``volume``, ``volume_error``, ``bbox``, ``voids``,
+  ``components``,
   ``watertight``, ``certified`` (report["boundary"].get("certified")) and ``notes``;
 - ``"no solid"``: solve returned strata but no solid (its ``notes`` say why);
 - ``"refused"``: swept raised one of its own errors (SweptError), ``error`` says what;
@@ -43,7 +44,8 @@ try:
         else:
             out = {"status": "solid", "notes": notes,
                    "certified": boundary.get("certified")}
-            for key in ("volume", "bbox", "voids", "components", "watertight"):
+            for key in ("volume", "volume_error", "bbox", "voids", "components",
+                        "watertight"):
                 out[key] = boundary.get(key)
 except Exception as exc:
     out = {"status": "crashed", "error": f"{type(exc).__name__}: {exc}",
