@@ -25,7 +25,7 @@ def test_demo_writes_everything(tmp_path):
     assert done.returncode == 0, done.stderr
     folder = tmp_path / "swept-out" / "paper-rotated-surface"
     names = {p.name for p in folder.iterdir()}
-    assert names == {"report.json", "boundary.stl", "view.html", "view.png"}
+    assert names == {".swept-output", "report.json", "boundary.stl", "view.html", "view.png"}
     report = json.loads((folder / "report.json").read_text())
     assert report["name"] == "paper-rotated-surface"
     assert {s["kind"] for s in report["strata"]} == {"face", "interior"}
@@ -49,7 +49,14 @@ def test_run_named_example_with_formats(tmp_path):
     )
     assert code == 0
     names = {p.name for p in (tmp_path / "t").iterdir()}
-    assert names == {"report.json", "boundary.stl", "boundary.ply", "boundary.obj", "boundary.glb"}
+    assert names == {
+        ".swept-output",
+        "report.json",
+        "boundary.stl",
+        "boundary.ply",
+        "boundary.obj",
+        "boundary.glb",
+    }
 
 
 def test_examples_lists_builtins(capsys):

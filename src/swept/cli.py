@@ -1,13 +1,17 @@
 """The ``swept`` command: a thin layer over the Python API (DESIGN.md, the command line).
 
-Exit status 0 on success, 2 on a bad spec or bad arguments (one line on stderr, no
-traceback), 1 on an internal failure.
+Exit status 0 on success, 2 on a bad spec, bad arguments or an output folder swept will not
+write (one line on stderr, no traceback), 130 when interrupted (Ctrl-C), 1 on an internal
+failure.
 """
 
 from __future__ import annotations
 
+import math
 import sys
 import warnings
+from collections.abc import Iterator
+from contextlib import contextmanager
 from pathlib import Path
 from typing import Annotated
 
@@ -16,7 +20,7 @@ from rich.console import Console
 from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
 
 from swept import examples
-from swept.errors import SpecError, SweptError
+from swept.errors import OutputError, SpecError, SweptError
 
 app = typer.Typer(
     add_completion=False,
@@ -43,15 +47,42 @@ def resolve_spec(spec: str) -> Path | str:
     return path
 
 
+@contextmanager
+def reported_warnings() -> Iterator[None]:
+    """Python warnings raised inside as one ``warning: ...`` line each on stderr (not the
+    two-line default with its source line)."""
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        warnings.simplefilter("ignore", RuntimeWarning)
+        try:
+            yield
+        finally:
+            for w in caught:
+                text = " ".join(str(w.message).split())
+                err.print(f"[yellow]warning:[/yellow] {text}", highlight=False)
+
+
 def load_spec(spec: str):
     from swept.spec import load
 
-    with warnings.catch_warnings(record=True) as caught:
-        warnings.simplefilter("always")
-        sweep = load(resolve_spec(spec))
-    for w in caught:
-        err.print(f"[yellow]warning:[/yellow] {w.message}", highlight=False)
-    return sweep
+    with reported_warnings():
+        return load(resolve_spec(spec))
+
+
+def output_folder(out_dir: Path | None, name: str) -> Path:
+    """``--out`` or swept-out/NAME, checked before any long work (see check_target)."""
+    from swept.output.atomic import check_target
+
+    target = out_dir if out_dir is not None else Path("swept-out") / name
+    check_target(target)
+    return target
+
+
+def positive(value: float, option: str, most: float) -> float:
+    """``value`` if it is a number in (0, most], else the one-line error for ``option``."""
+    if not (math.isfinite(value) and 0 < value <= most):
+        raise BadArguments(f"{option}: must be a number above 0 and at most {most:g}, got {value}")
+    return value
 
 
 def parse_formats(text: str) -> list[str]:
@@ -75,20 +106,25 @@ def run_sweep(
 ) -> None:
     from swept.solve import solve
 
-    if resolution is not None and resolution < 2:
-        raise BadArguments(f"--resolution: must be at least 2, got {resolution}")
+    if resolution is not None and not 2 <= resolution <= MAX_RESOLUTION:
+        raise BadArguments(
+            f"--resolution: must be between 2 and {MAX_RESOLUTION}, got {resolution}"
+        )
     if method not in ("jacobian", "envelope"):
         raise BadArguments(f"--method: 'jacobian' or 'envelope', not {method!r}")
     if not 0 < tolerance < 1:
         raise BadArguments(f"--tolerance: must be between 0 and 1, got {tolerance}")
+    positive(budget, "--budget", MAX_BUDGET)
     names = parse_formats(formats)
     sweep = load_spec(spec)
+    target = output_folder(out_dir, sweep.name)
     with Progress(
         TextColumn("{task.description}"),
         BarColumn(),
         TimeElapsedColumn(),
         console=err,
         transient=True,
+        disable=not err.is_terminal,  # off a terminal it would only leave a blank line
     ) as bar:
         tasks: dict[str, int] = {}
 
@@ -105,7 +141,6 @@ def run_sweep(
             progress=progress,
             method=method,
         )
-        target = out_dir or Path("swept-out") / sweep.name
         bar.add_task("writing output", total=None)
         paths = result.save(target, names, view)
     out.print(str(result), highlight=False)
@@ -125,6 +160,9 @@ ToleranceOption = Annotated[
 BudgetOption = Annotated[
     float, typer.Option("--budget", help="Symbolic seconds per face before numbers.")
 ]
+MAX_RESOLUTION = 1000
+MAX_BUDGET = 3600.0
+MAX_COORDINATE = 1e100  # as swept.expr.MAX_MAGNITUDE: beyond it squares overflow
 
 
 @app.command()
@@ -165,22 +203,25 @@ def motion(
 ) -> None:
     """Sweep-differential-equation analysis: kind, screw axis, pitch, type 1/2."""
     from swept.sde.command import run_motion_command
+    from swept.spec import is_name
 
     source = resolve_spec(spec) if spec is not None else None
     if source is not None:
         name = load_spec(spec).name
     else:
-        name = Path(keyframes or markers or "motion").stem
+        stem = Path(keyframes or markers or "motion").stem
+        name = stem if is_name(stem) else "motion"
     for path, flag in ((keyframes, "--keyframes"), (markers, "--markers")):
         if path is not None and not path.is_file():
             raise BadArguments(f"{flag}: {path}: no such file")
-    target = out_dir or Path("swept-out") / name
-    summary, paths = run_motion_command(
-        str(source) if source else None,
-        str(keyframes) if keyframes else None,
-        str(markers) if markers else None,
-        target,
-    )
+    target = output_folder(out_dir, name)
+    with reported_warnings():
+        summary, paths = run_motion_command(
+            str(source) if source else None,
+            str(keyframes) if keyframes else None,
+            str(markers) if markers else None,
+            target,
+        )
     out.print(summary, highlight=False)
     out.print(f"wrote {', '.join(p.name for p in paths)} to {target}", highlight=False)
 
@@ -206,22 +247,59 @@ def contains(
     if coordinates is not None:
         if len(coordinates) != 3:
             raise BadArguments(f"expected 3 coordinates X Y Z, got {len(coordinates)}")
-        xyz = np.array([coordinates], dtype=float)
+        xyz = checked_points(np.array([coordinates], dtype=float), "X Y Z")
     else:
-        if not points.is_file():
-            raise BadArguments(f"--points: {points}: no such file")
-        try:
-            xyz = np.loadtxt(points, delimiter=None, ndmin=2, comments="#")
-        except ValueError as exc:
-            raise BadArguments(f"--points: {points}: {exc}") from None
-        if xyz.shape[1] != 3:
-            raise BadArguments(f"--points: {points}: expected 3 columns, got {xyz.shape[1]}")
-    inside = membership(load_spec(spec), xyz, tolerance)
+        xyz = read_points(points)
+    sweep = load_spec(spec)
+    if tolerance is not None:
+        positive(tolerance, "--tolerance", sweep.diagonal)
+    inside = membership(sweep, xyz, tolerance)
     for point, flag in zip(xyz, inside):
         out.print(
             f"{point[0]:.9g} {point[1]:.9g} {point[2]:.9g} {'inside' if flag else 'outside'}",
             highlight=False,
         )
+
+
+def read_points(path: Path):
+    """The (M, 3) points of a file of ``x y z`` lines (``#`` comments), checked."""
+    import numpy as np
+
+    label = f"--points: {path}"
+    try:
+        lines = path.read_text(encoding="utf-8-sig").splitlines()
+    except (OSError, UnicodeDecodeError) as exc:
+        problem = getattr(exc, "strerror", None) or exc
+        raise BadArguments(f"{label}: cannot read ({problem})") from None
+    rows = []
+    for number, line in enumerate(lines, start=1):
+        fields = line.split("#", 1)[0].replace(",", " ").split()
+        if not fields:
+            continue
+        if len(fields) != 3:
+            raise BadArguments(f"{label}: line {number} has {len(fields)} values, expected 3")
+        try:
+            rows.append([float(f) for f in fields])
+        except ValueError:
+            problem = f"line {number} is not three numbers: {line.strip()!r}"
+            raise BadArguments(f"{label}: {problem}") from None
+    if not rows:
+        raise BadArguments(f"{label}: no points in the file")
+    return checked_points(np.array(rows), label)
+
+
+def checked_points(xyz, label: str):
+    """``xyz`` if every coordinate is finite and within :data:`MAX_COORDINATE`."""
+    import numpy as np
+
+    bad = ~(np.abs(xyz) <= MAX_COORDINATE).all(axis=1)
+    if bad.any():
+        k = int(np.argmax(bad))
+        raise BadArguments(
+            f"{label}: point {k + 1} ({' '.join(f'{c:g}' for c in xyz[k])}) is not finite or "
+            f"beyond {MAX_COORDINATE:g}"
+        )
+    return xyz
 
 
 @app.command("examples")
@@ -242,11 +320,13 @@ def main(argv: list[str] | None = None) -> int:
     try:
         with warnings.catch_warnings():
             warnings.simplefilter("ignore", RuntimeWarning)
-            app(args=argv, standalone_mode=False)
-    except (SpecError, BadArguments) as exc:
+            status = app(args=argv, standalone_mode=False)
+    except (SpecError, BadArguments, OutputError) as exc:
         return fail(str(exc), 2)
+    except KeyboardInterrupt:
+        status = INTERRUPTED
     except typer.Exit as exc:
-        return exc.exit_code
+        status = exc.exit_code
     except typer.Abort:
         return fail("aborted", 1)
     except typer.TyperException as exc:  # click's usage errors, as typer re-exports them
@@ -254,11 +334,19 @@ def main(argv: list[str] | None = None) -> int:
         return fail(message, 2)
     except Exception as exc:  # an internal failure: one line, status 1
         return fail(f"internal error: {type(exc).__name__}: {exc}", 1)
-    return 0
+    if status == INTERRUPTED:  # typer's app returns this status for Ctrl-C
+        err.print("swept: interrupted", highlight=False, markup=False)
+        return INTERRUPTED
+    return status if isinstance(status, int) else 0
+
+
+INTERRUPTED = 130
 
 
 def fail(message: str, status: int) -> int:
-    err.print(f"swept: error: {message}", highlight=False, markup=False, soft_wrap=True)
+    """Print the one line ``swept: error: MESSAGE`` (newlines in it folded) and return."""
+    line = " ".join(str(message).split())
+    err.print(f"swept: error: {line}", highlight=False, markup=False, soft_wrap=True)
     return status
 
 

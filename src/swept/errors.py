@@ -16,3 +16,7 @@ class DomainError(SweptError, ValueError):
         super().__init__(f"{key}: {problem}")
         self.key = key
         self.problem = problem
+
+
+class OutputError(SweptError):
+    """An output path swept must not or cannot write (a user's folder, a file, no access)."""

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import keyword
 import math
+import re
 import warnings
 from dataclasses import replace
 from pathlib import Path
@@ -103,8 +104,18 @@ RawMotion = Annotated[
 ]
 
 
+NAME_PATTERN = r"^[A-Za-z0-9_][A-Za-z0-9_.\-]{0,99}$"
+"""A spec's name, the folder swept-out/NAME: no path separators, no leading dot (so neither
+``.`` nor ``..`` nor a hidden name), at most 100 characters."""
+
+
+def is_name(text: str) -> bool:
+    """Whether ``text`` may name a sweep (and so its output folder)."""
+    return re.fullmatch(NAME_PATTERN, text) is not None
+
+
 class RawSpec(_Raw):
-    name: Annotated[str, Field(min_length=1, pattern=r"^[A-Za-z0-9_.\-]+$")]
+    name: str
     description: str = ""
     constants: dict[str, Scalar] = {}
     parameters: dict[str, Bounds] = {}
@@ -207,6 +218,12 @@ class _Builder:
 
     def build(self) -> Sweep:
         raw = self.raw
+        if not is_name(raw.name):
+            raise self.fail(
+                "name",
+                f"{raw.name!r} cannot name the output folder: use letters, digits, '_', '.', "
+                "'-' (at most 100, not starting with '.')",
+            )
         constants = {}
         for name, value in raw.constants.items():
             key = f"constants.{name}"

@@ -9,6 +9,7 @@ import pytest
 import trimesh
 
 from swept.output import save
+from swept.output.atomic import MARKER
 from swept.output.report import stratum_entries
 
 
@@ -22,7 +23,7 @@ def test_save_writes_the_whole_folder(tmp_path: Path, report, strata, patches) -
     paths = save(target, report, strata, patches, formats=("stl", "GLB", "stl"))
     names = ["boundary.stl", "boundary.glb", "view.html", "view.png", "report.json"]
     assert paths == [target / n for n in names]
-    assert sorted(p.name for p in target.iterdir()) == sorted(names)
+    assert sorted(p.name for p in target.iterdir()) == sorted([MARKER, *names])
     assert [p.name for p in target.parent.iterdir()] == ["demo"]
     written = json.loads((target / "report.json").read_text())
     assert written["timings"]["mesh"] == 0.5 and written["timings"]["output"] > 0
@@ -44,7 +45,7 @@ def test_rerun_replaces_the_old_folder(tmp_path: Path, report, strata, patches) 
     target = tmp_path / "run"
     save(target, report, strata, patches, formats=("stl", "obj"), view=False)
     save(target, report, strata, patches, formats=("ply",), view=False)
-    assert sorted(p.name for p in target.iterdir()) == ["boundary.ply", "report.json"]
+    assert sorted(p.name for p in target.iterdir()) == [MARKER, "boundary.ply", "report.json"]
 
 
 def test_failure_leaves_no_folder(tmp_path: Path, report, strata, patches) -> None:

@@ -17,6 +17,8 @@ def names() -> list[str]:
 
 def path(name: str) -> Path | None:
     """The spec file of a built-in example, or None if there is none by that name."""
+    if name not in names():
+        return None
     candidate = _folder() / f"{name}.toml"
     return Path(str(candidate)) if candidate.is_file() else None
 

@@ -11,6 +11,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from swept.mesh.patch import Patch
+from swept.mplconfig import private_config
 from swept.output.atomic import write_bytes_atomic
 from swept.output.colours import DIMMED_OPACITY, KIND_COLOURS, hex_to_rgb, kind_colour
 from swept.output.scene import view_pieces
@@ -72,6 +73,7 @@ def write_view_png(
     strata with ``on_boundary`` "none" are drawn faint. The Agg canvas is used directly,
     so no display is needed and pyplot's global backend is left alone.
     """
+    private_config()
     from matplotlib.backends.backend_agg import FigureCanvasAgg
     from matplotlib.figure import Figure
     from matplotlib.patches import Patch as LegendPatch

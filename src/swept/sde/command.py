@@ -6,7 +6,7 @@ import json
 from pathlib import Path
 
 from swept.errors import SpecError
-from swept.output.atomic import write_bytes_atomic, write_text_atomic
+from swept.output.atomic import atomic_directory, write_bytes_atomic, write_text_atomic
 from swept.sde.analysis import MotionAnalysis, analyze_motion
 from swept.sde.inverse import load_markers
 from swept.sde.keyframes import QUATERNION_ORDER, load_keyframes
@@ -44,13 +44,17 @@ def motion_analysis(spec: str | None, keyframes: str | None, markers: str | None
 def run_motion_command(
     spec: str | None, keyframes: str | None, markers: str | None, out: Path
 ) -> tuple[str, list[Path]]:
-    """Analyse, write out/report.json and out/motion.png atomically; (summary, paths)."""
+    """Analyse, then write the folder ``out`` with report.json and motion.png as one atomic
+    folder (both new or both old, as ``swept run``'s); (summary, paths)."""
     analysis = motion_analysis(spec, keyframes, markers)
     entry = analysis.whole or analysis.entries[0]
-    out = Path(out)
-    report = write_text_atomic(out / "report.json", json.dumps(analysis.report, indent=2) + "\n")
     title = f"{analysis.name}: {entry.kind}"
     if entry.sweep_type is not None:
         title += f", type {entry.sweep_type.type}"
-    picture = write_bytes_atomic(out / "motion.png", motion_png(entry, analysis.points, title))
-    return str(analysis), [report, picture]
+    picture = motion_png(entry, analysis.points, title)
+    report = json.dumps(analysis.report, indent=2) + "\n"
+    out = Path(out)
+    with atomic_directory(out, kind="motion") as work:
+        write_bytes_atomic(work / "motion.png", picture)
+        write_text_atomic(work / "report.json", report)
+    return str(analysis), [out / "report.json", out / "motion.png"]

@@ -4,7 +4,10 @@ from __future__ import annotations
 
 import io
 
-import matplotlib
+from swept.mplconfig import private_config
+
+private_config()
+import matplotlib  # noqa: E402
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
