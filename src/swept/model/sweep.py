@@ -69,14 +69,20 @@ class Sweep:
 
     @cached_property
     def point(self) -> sp.Matrix:
-        """x(q) as a 3x1 SymPy matrix, motions composed in order (then phi, if any)."""
-        x = self.entity.position
+        """x(q) as a 3x1 SymPy matrix, motions composed in order (then phi, if any).
+
+        Expanded after every motion: each step then multiplies sums no longer than the
+        result's, where one expansion at the end (of a tree that triples with each motion)
+        took minutes for twenty rotations. The expanded form is canonical, so the map is
+        the same either way.
+        """
+        x = self.entity.position.applyfunc(sp.expand)
         for motion in self.motions:
             rotation, translation = motion.rigid()
-            x = rotation * x + translation
+            x = (rotation * x + translation).applyfunc(sp.expand)
         if self.domain is not None:
-            x = x.xreplace(self.domain.substitution)
-        return x.applyfunc(sp.expand)
+            x = x.xreplace(self.domain.substitution).applyfunc(sp.expand)
+        return x
 
     @cached_property
     def jacobian(self) -> sp.Matrix:
