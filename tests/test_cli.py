@@ -195,7 +195,6 @@ def test_a_map_beyond_floating_point_is_exit_2_without_warnings(tmp_path):
     (tmp_path / "huge.toml").write_text(spec)
     done = run(["run", "huge.toml"], tmp_path)
     assert done.returncode == 2
-    assert (
-        done.stderr.strip()
-        == "swept: error: huge.toml: x(Q) reaches beyond the floating-point range"
+    assert done.stderr.strip() == (
+        "swept: error: huge.toml: motions[0].offset[0]: 1e+300 is larger than 1e+100 in magnitude"
     )

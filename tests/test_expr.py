@@ -21,7 +21,6 @@ def parse(text):
     [
         ("3 + cos(pi*u)", 3 + sp.cos(sp.pi * u)),
         ("u**2", u**2),
-        ("u^2", u**2),
         ("R*sin(u)/2", sp.Rational(3, 2) * sp.sin(u)),
         ("deg(90)", sp.pi / 2),
         ("atan2(1, u)", sp.atan2(1, u)),
@@ -56,6 +55,31 @@ def test_numbers_are_exact():
         ("", "empty expression"),
         ("sin", "without arguments"),
         ("u < 1", "a comparison is not an expression"),
+        ("2 + u^2", "use ** for powers"),  # Python's ^ binds looser than +: (2 + u)^2
+        ("u ^ 2", "use ** for powers"),
+        ("\uff45*u", "'\uff45' (U+FF45) is not plain ASCII"),  # NFKC would make it e
+        ("\uff50\uff49", "not plain ASCII"),
+        ("sqrt(-1)", "sqrt(-1) is not a real number"),
+        ("u + sqrt(-1)", "is not a real number"),
+        ("u**sqrt(-1)", "is not a real number"),
+        ("asin(2)*u", "asin(2) is not a real number"),
+        ("log(-1)", "is not a real number"),
+        ("log(0)", "log(0) is undefined"),
+        ("u + log(0)", "is undefined"),
+        ("0**-1", "is undefined"),
+        ("(u - u)**-1", "is undefined"),
+        ("atan2(0, 0)", "is undefined"),
+        ("u + (((((9**64)**64)**64)**64)**64)", "(9 ** 64) ** 64 is too large"),
+        ("2**10**50", "too large or too precise"),
+        ("sqrt(2)**100000", "too large or too precise"),
+        ("exp(exp(exp(exp(exp(1)))))", "larger than 1e+100"),
+        ("1e308", "larger than 1e+100"),
+        ("-((-7.63463009110616) ** (64))", "too precise"),
+        ("1" + "0" * 400, "too large or too precise"),
+        ("1e-300**2", "too large or too precise"),
+        ("(u**64)**64", "exponent 4096 too large"),
+        ("(u + 1)**64 * (u + 1)**64", "exponent 128 too large"),
+        ("u**(10**99)", "too large"),
     ],
 )
 def test_rejects_code_and_nonsense(text, problem):
@@ -63,6 +87,36 @@ def test_rejects_code_and_nonsense(text, problem):
         parse(text)
     assert problem in str(info.value)
     assert "\n" not in str(info.value)
+
+
+@pytest.mark.parametrize(
+    "text, expected",
+    [
+        ("1e-300", sp.Rational(1, 10**300)),
+        ("10**-300", sp.Rational(1, 10**300)),
+        ("sin(10**99)", sp.sin(sp.Integer(10) ** 99)),
+        ("exp(exp(u))", sp.exp(sp.exp(u))),
+        ("9**64", sp.Integer(9) ** 64),
+        ("(1/3)**65", sp.Rational(1, 3**65)),
+        ("0**1000", sp.Integer(0)),
+    ],
+)
+def test_small_and_large_within_the_limits(text, expected):
+    assert parse(text) == expected
+
+
+@pytest.mark.parametrize(
+    "value, problem",
+    [
+        (1e308, "larger than 1e+100"),
+        (10**400, "too large or too precise"),
+        (float("nan"), "not a finite number"),
+    ],
+)
+def test_toml_numbers_are_checked_like_literals(value, problem):
+    with pytest.raises(SpecError, match="spec.toml: key") as info:
+        parse(value)
+    assert problem in str(info.value)
 
 
 def test_rejects_non_strings():

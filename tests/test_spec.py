@@ -300,7 +300,7 @@ IMPLICIT_BAD = [
     (implicit('[["x", "y", 1]]'), "entity.constraints[0][1]: must not depend on a parameter"),
     (implicit("[3]"), "entity.constraints[0]"),
     (implicit('["x**2 <= 1e400"]'), "entity.constraints[0]: inf is not a finite number"),
-    (implicit('["x**2 <= log(0)"]'), "entity.constraints[0]: 'x**2 <= log(0)' is not a real"),
+    (implicit('["x**2 <= log(0)"]'), "entity.constraints[0]: log(0) is undefined"),
     (implicit('["x <= 1"]', "lambda = [-1, 1], y = [-1, 1], z = [-1, 1]"), "reserved word"),
 ]
 

@@ -4,11 +4,20 @@ A spec is untrusted input, so expressions are never evaluated: the text is parse
 :func:`ast.parse` (which only builds a tree) and the tree is walked against a whitelist of
 arithmetic nodes, names and functions. Decimal literals become exact rationals
 (``0.412 -> 103/250``) so that the polynomial algebra downstream stays over QQ.
+
+The text must be plain ASCII: Python's parser folds look-alike letters (NFKC), so a
+fullwidth ``ｅ`` would silently become Euler's ``e``. ``^`` is refused, not read as a power:
+Python gives it XOR's precedence, so ``2 + u^2`` would be ``(2 + u)^2``. Every constant part
+is checked as it is built, so no number grows past what floats can hold: it must be real
+and defined (not ``sqrt(-1)``, ``asin(2)``, ``log(0)``, ``0**-1``), at most
+:data:`MAX_MAGNITUDE` in size and with at most :data:`MAX_DIGITS` digits in its exact
+numerator and denominator (a tower ``9**64**64`` stops at its first step too big).
 """
 
 from __future__ import annotations
 
 import ast
+import math
 from collections.abc import Mapping
 
 import sympy as sp
@@ -37,6 +46,9 @@ BUILTIN_NAMES: dict[str, sp.Expr] = {"pi": sp.pi, "e": sp.E}
 
 MAX_LENGTH = 4000
 MAX_EXPONENT = 64
+MAX_MAGNITUDE = 1e100  # cubes (volumes) of lengths this long still fit in a float
+MAX_DIGITS = 330  # every float literal (1e-308 has 309 digits below the line) fits
+_MAX_BITS = int(MAX_DIGITS * 3.3219280948873626)
 
 
 def number(value: float | int | str) -> sp.Rational:
@@ -62,9 +74,10 @@ def parse_expression(text: object, names: Mapping[str, sp.Expr], where: str) -> 
         raise SpecError(f"{where}: expected a number or an expression string, got {text!r}")
     if not isinstance(text, str):
         try:
-            return number(text)
+            value = number(text)
         except ValueError as exc:
             raise SpecError(f"{where}: {exc}") from None
+        return _Converter({}, where).checked(value, text)
     tree = _tree(text, where)
     if isinstance(tree, ast.Compare):
         raise SpecError(f"{where}: a comparison is not an expression: {text!r}")
@@ -121,9 +134,15 @@ _FLIPPED = {"<=": ">=", ">=": "<=", "==": "=="}
 
 
 def _tree(text: str, where: str) -> ast.expr:
-    """The AST of ``text`` (never evaluated), its size and syntax checked."""
+    """The AST of ``text`` (never evaluated), its size, characters and syntax checked."""
     if len(text) > MAX_LENGTH:
         raise SpecError(f"{where}: expression longer than {MAX_LENGTH} characters")
+    if not text.isascii():
+        char = next(c for c in text if not c.isascii())
+        raise SpecError(
+            f"{where}: character {char!r} (U+{ord(char):04X}) is not plain ASCII; names, "
+            "numbers and operators are written in ASCII"
+        )
     source = text.strip()
     if not source:
         raise SpecError(f"{where}: empty expression")
@@ -136,10 +155,33 @@ def _tree(text: str, where: str) -> ast.expr:
 
 
 def _convert(tree: ast.expr, names: Mapping[str, sp.Expr], where: str) -> sp.Expr:
+    converter = _Converter(names, where)
     try:
-        return _Converter(names, where).visit(tree)
+        result = converter.visit(tree)
     except RecursionError:
         raise SpecError(f"{where}: expression nested too deeply") from None
+    for power in result.atoms(sp.Pow):  # products of powers combine: (u**64)**64 = u**4096
+        if power.exp.is_number and abs(power.exp) > MAX_EXPONENT:
+            raise converter.fail(f"exponent {power.exp} too large (at most {MAX_EXPONENT})")
+    return result
+
+
+def _power_digits(base: sp.Expr, exponent: sp.Expr) -> float:
+    """About how many digits the exact constant ``base**exponent`` would have, found without
+    computing it (``2**10**50`` would never finish): its magnitude's, or for a rational base
+    those of its numerator and denominator raised."""
+    if base == 0:
+        return 0.0
+    digits = abs(float((exponent * sp.log(abs(base), 10)).evalf(20)))
+    if base.is_Rational:
+        digits = max(digits, abs(float(exponent)) * math.log10(max(abs(base.p), base.q)))
+    return digits
+
+
+def _short(text: object) -> str:
+    """``text`` for a message, at most 60 characters."""
+    text = str(text)
+    return text if len(text) <= 60 else text[:57] + "..."
 
 
 class _Converter:
@@ -153,6 +195,32 @@ class _Converter:
         return SpecError(f"{self.where}: {problem}")
 
     def visit(self, node: ast.AST) -> sp.Expr:
+        value = self.build(node)
+        if isinstance(node, ast.Name):
+            return value  # a parameter, or a constant checked where it was defined
+        return self.checked(value, ast.unparse(node))
+
+    def checked(self, value: sp.Expr, text: object) -> sp.Expr:
+        """``value`` unless it is a constant swept cannot compute with (see the module)."""
+        if value.free_symbols:
+            return value
+        if value.has(sp.zoo, sp.nan, sp.oo, -sp.oo):
+            raise self.fail(f"{_short(text)} is undefined (a division by zero, log(0) or the like)")
+        for r in value.atoms(sp.Rational):
+            if max(abs(r.p).bit_length(), r.q.bit_length()) > _MAX_BITS:
+                raise self.fail(
+                    f"{_short(text)} is too large or too precise (more than {MAX_DIGITS} digits)"
+                )
+        real, imaginary = value.evalf(30).as_real_imag()
+        if not (real.is_Number and imaginary.is_Number):
+            raise self.fail(f"{_short(text)} cannot be evaluated to a number")
+        if abs(imaginary) > 1e-20 * max(1, abs(real)):
+            raise self.fail(f"{_short(text)} is not a real number (it is {value.evalf(6)})")
+        if abs(real) > MAX_MAGNITUDE:
+            raise self.fail(f"{_short(text)} is larger than {MAX_MAGNITUDE:g} in magnitude")
+        return value
+
+    def build(self, node: ast.AST) -> sp.Expr:
         if isinstance(node, ast.Constant):
             if isinstance(node.value, (int, float)) and not isinstance(node.value, bool):
                 try:
@@ -190,10 +258,18 @@ class _Converter:
             if right == 0:
                 raise self.fail("division by zero")
             return left / right
-        if isinstance(op, (ast.Pow, ast.BitXor)):
-            if right.is_number and abs(float(right)) > MAX_EXPONENT:
-                raise self.fail(f"exponent {right} too large (at most {MAX_EXPONENT})")
+        if isinstance(op, ast.Pow):
+            if right.is_number and abs(right) > MAX_EXPONENT:
+                if left.free_symbols:
+                    raise self.fail(f"exponent {right} too large (at most {MAX_EXPONENT})")
+                if _power_digits(left, right) > MAX_DIGITS:
+                    raise self.fail(
+                        f"{_short(ast.unparse(node))} is too large or too precise "
+                        f"(more than {MAX_DIGITS} digits)"
+                    )
             return left**right
+        if isinstance(op, ast.BitXor):
+            raise self.fail("'^' is not a power: use ** for powers")
         raise self.fail(f"operator {type(op).__name__} is not allowed")
 
     def call(self, node: ast.Call) -> sp.Expr:

@@ -2,12 +2,15 @@
 
 Exact constants are evaluated to floats first: an exact rational or a square root of a
 big integer (what a normalised axis such as (0.6, 0, 0.8) becomes) would reach NumPy as
-a Python int too large for int64 and break its ufuncs. No docstring is generated (SymPy
+a Python int too large for int64 and break its ufuncs; complex infinity (``log(0)`` on a
+face) becomes NaN, an undefined value NumPy knows. No docstring is generated (SymPy
 would print every expression into it, the slowest part of lambdify here).
 """
 
 from __future__ import annotations
 
+import builtins
+import keyword
 from collections.abc import Callable, Sequence
 
 import numpy as np
@@ -17,8 +20,34 @@ import sympy as sp
 def lambdify(
     arguments: Sequence[sp.Symbol] | sp.Symbol, exprs, modules: str = "numpy", **options
 ) -> Callable:
-    """``sp.lambdify`` of ``exprs`` (an expression, a list or a Matrix) with float constants."""
+    """``sp.lambdify`` of ``exprs`` (an expression, a list or a Matrix) with float constants.
+
+    Arguments whose names the generated code cannot use are renamed first: SymPy puts every
+    symbol of the expressions into that code's namespace by name, so a parameter named
+    ``arctan2`` would replace NumPy's function there, and ``__debug__`` cannot be an
+    argument at all.
+    """
+    single = isinstance(arguments, sp.Symbol)
+    names = [arguments] if single else list(arguments)
+    unsafe = {a for a in names if isinstance(a, sp.Symbol) and not _usable(a.name)}
+    if unsafe:
+        safe = {a: sp.Dummy(f"q{i}", **a.assumptions0) for i, a in enumerate(unsafe)}
+        exprs = _renamed(exprs, safe)
+        arguments = safe.get(arguments, arguments) if single else [safe.get(a, a) for a in names]
     return sp.lambdify(arguments, _floats(exprs), modules=modules, docstring_limit=0, **options)
+
+
+_TAKEN = set(dir(np)) | set(dir(builtins)) | {"numpy", "math", "mpmath", "scipy", "sympy"}
+
+
+def _usable(name: str) -> bool:
+    """Whether ``name`` can stand for itself in the code lambdify writes."""
+    return (
+        name.isidentifier()
+        and not keyword.iskeyword(name)
+        and not name.startswith("_")
+        and name not in _TAKEN
+    )
 
 
 def vectorise(exprs: list[sp.Expr], symbols: tuple[sp.Symbol, ...]):
@@ -29,9 +58,27 @@ def vectorise(exprs: list[sp.Expr], symbols: tuple[sp.Symbol, ...]):
         q = np.asarray(q, dtype=float)
         columns = fn(*np.moveaxis(q, -1, 0))
         shape = q.shape[:-1]
-        return np.stack([np.broadcast_to(np.asarray(c, dtype=float), shape) for c in columns], -1)
+        return np.stack([np.broadcast_to(_real(c), shape) for c in columns], -1)
 
     return evaluate
+
+
+def _real(values) -> np.ndarray:
+    """Float values; a complex one (an expression with I in it, such as a root of x**2 = -1
+    taken by the domain decomposition) is NaN, undefined, where it is not real."""
+    values = np.asarray(values)
+    if np.iscomplexobj(values):
+        real = values.real
+        return np.where(np.abs(values.imag) <= 1e-12 * (1 + np.abs(real)), real, np.nan)
+    return values.astype(float, copy=False)
+
+
+def _renamed(exprs, names: dict):
+    if isinstance(exprs, sp.MatrixBase):
+        return exprs.xreplace(names)
+    if isinstance(exprs, (list, tuple)):
+        return type(exprs)(_renamed(e, names) for e in exprs)
+    return exprs.xreplace(names) if isinstance(exprs, sp.Basic) else exprs
 
 
 def _floats(exprs):
@@ -39,4 +86,26 @@ def _floats(exprs):
         return exprs.applyfunc(_floats)
     if isinstance(exprs, (list, tuple)):
         return type(exprs)(_floats(e) for e in exprs)
-    return sp.sympify(exprs).evalf(17) if isinstance(exprs, sp.Basic) else exprs
+    if not isinstance(exprs, sp.Basic):
+        return exprs
+    expr = sp.sympify(exprs).evalf(17)
+    special = expr.atoms(sp.Rational, type(sp.zoo))
+    if sp.zoo in special:
+        expr = expr.xreplace({sp.zoo: sp.nan})
+    if any(r.is_Rational and _big(r) for r in special):
+        expr = sp.bottom_up(expr, _evaluated, atoms=True)
+    return expr
+
+
+def _evaluated(e: sp.Basic) -> sp.Basic:
+    """A numeric node as a float, small integers (exponents) kept exact."""
+    if not e.is_number or (e.is_Integer and not _big(e)):
+        return e
+    return e.evalf(17)
+
+
+def _big(r: sp.Rational) -> bool:
+    """An exact number that evalf left inside a function of the parameters and that NumPy
+    could not take (a Python int past int64) or SymPy could not print (4300+ digits); its
+    node is then evaluated alone."""
+    return max(abs(r.p).bit_length(), r.q.bit_length()) > 62
