@@ -2,6 +2,7 @@
 
 import json
 import math
+import re
 import subprocess
 import sys
 
@@ -191,10 +192,12 @@ def test_run_an_implicit_example(tmp_path):
 
 
 def test_a_map_beyond_floating_point_is_exit_2_without_warnings(tmp_path):
-    spec = EMPTY_K.replace('"z >= 2"', '"z >= 0"').replace('["s", 0, 0]', '["1e300*s", 0, 0]')
+    spec = EMPTY_K.replace('"z >= 2"', '"z >= 0"').replace('["s", 0, 0]', '["1e90*s*1e20", 0, 0]')
     (tmp_path / "huge.toml").write_text(spec)
     done = run(["run", "huge.toml"], tmp_path)
     assert done.returncode == 2
-    assert done.stderr.strip() == (
-        "swept: error: huge.toml: motions[0].offset[0]: 1e+300 is larger than 1e+100 in magnitude"
+    assert re.fullmatch(
+        r"swept: error: huge.toml: motions\[0\]: the motion is beyond 1e\+100 in magnitude at "
+        r"x = \S+, y = \S+, z = \S+, s = \S+\n",
+        done.stderr,
     )

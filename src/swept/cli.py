@@ -20,7 +20,7 @@ from rich.console import Console
 from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
 
 from swept import examples
-from swept.errors import OutputError, SpecError, SweptError
+from swept.errors import OutputError, SpecError, SweptError, TimeLimitError
 
 app = typer.Typer(
     add_completion=False,
@@ -30,6 +30,11 @@ app = typer.Typer(
 )
 out = Console(soft_wrap=True)
 err = Console(stderr=True, soft_wrap=True)
+MAX_RESOLUTION = 1000
+MAX_BUDGET = 3600.0  # seconds per face
+TIME_LIMIT = 600.0  # seconds per command, by default
+MAX_TIME = 7 * 86400.0
+MAX_COORDINATE = 1e100  # as swept.expr.MAX_MAGNITUDE: beyond it squares overflow
 
 
 class BadArguments(SweptError):
@@ -50,16 +55,14 @@ def resolve_spec(spec: str) -> Path | str:
 @contextmanager
 def reported_warnings() -> Iterator[None]:
     """Python warnings raised inside as one ``warning: ...`` line each on stderr (not the
-    two-line default with its source line)."""
+    two-line default with its source line), once the block has succeeded."""
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")
         warnings.simplefilter("ignore", RuntimeWarning)
-        try:
-            yield
-        finally:
-            for w in caught:
-                text = " ".join(str(w.message).split())
-                err.print(f"[yellow]warning:[/yellow] {text}", highlight=False)
+        yield  # on an error only its one line is printed
+    for w in caught:
+        text = " ".join(str(w.message).split())
+        err.print(f"[yellow]warning:[/yellow] {text}", highlight=False)
 
 
 def load_spec(spec: str):
@@ -85,6 +88,20 @@ def positive(value: float, option: str, most: float) -> float:
     return value
 
 
+@contextmanager
+def time_limited(seconds: float, label: object) -> Iterator[None]:
+    """The block under ``--time-limit`` (wall clock, loading included): past it, one line
+    that names ``label`` (the spec or file being worked on)."""
+    from swept.deadline import deadline
+
+    positive(seconds, "--time-limit", MAX_TIME)
+    message = (
+        f"{label}: stopped at the time limit of {seconds:g} s (--time-limit); nothing was written"
+    )
+    with deadline(seconds, error=lambda: TimeLimitError(message)):
+        yield
+
+
 def parse_formats(text: str) -> list[str]:
     from swept.output.export import check_format
 
@@ -103,9 +120,9 @@ def run_sweep(
     budget: float,
     view: bool,
     method: str = "jacobian",
+    time_limit: float = TIME_LIMIT,
 ) -> None:
-    from swept.solve import solve
-
+    """Check the options, then load, solve and save within ``time_limit`` seconds."""
     if resolution is not None and not 2 <= resolution <= MAX_RESOLUTION:
         raise BadArguments(
             f"--resolution: must be between 2 and {MAX_RESOLUTION}, got {resolution}"
@@ -116,6 +133,22 @@ def run_sweep(
         raise BadArguments(f"--tolerance: must be between 0 and 1, got {tolerance}")
     positive(budget, "--budget", MAX_BUDGET)
     names = parse_formats(formats)
+    with time_limited(time_limit, spec):
+        solve_and_save(spec, out_dir, names, resolution, tolerance, budget, view, method)
+
+
+def solve_and_save(
+    spec: str,
+    out_dir: Path | None,
+    names: list[str],
+    resolution: int | None,
+    tolerance: float,
+    budget: float,
+    view: bool,
+    method: str,
+) -> None:
+    from swept.solve import solve
+
     sweep = load_spec(spec)
     target = output_folder(out_dir, sweep.name)
     with Progress(
@@ -160,9 +193,9 @@ ToleranceOption = Annotated[
 BudgetOption = Annotated[
     float, typer.Option("--budget", help="Symbolic seconds per face before numbers.")
 ]
-MAX_RESOLUTION = 1000
-MAX_BUDGET = 3600.0
-MAX_COORDINATE = 1e100  # as swept.expr.MAX_MAGNITUDE: beyond it squares overflow
+TimeLimitOption = Annotated[
+    float, typer.Option("--time-limit", help="Seconds for the whole command, then it stops.")
+]
 
 
 @app.command()
@@ -177,15 +210,22 @@ def run(
     method: Annotated[
         str, typer.Option("--method", help="Solid from 'jacobian' regions or the 'envelope'.")
     ] = "jacobian",
+    time_limit: TimeLimitOption = TIME_LIMIT,
 ) -> None:
     """Compute the strata of a sweep and write report, meshes and views."""
-    run_sweep(spec, out_dir, formats, resolution, tolerance, budget, not no_view, method)
+    run_sweep(
+        spec, out_dir, formats, resolution, tolerance, budget, not no_view, method, time_limit
+    )
 
 
 @app.command()
-def demo(out_dir: OutOption = None, formats: FormatOption = "stl") -> None:
+def demo(
+    out_dir: OutOption = None,
+    formats: FormatOption = "stl",
+    time_limit: TimeLimitOption = TIME_LIMIT,
+) -> None:
     """Run the built-in default example (seed 000's rotated surface)."""
-    run_sweep(examples.DEFAULT, out_dir, formats, None, 1e-3, 3.0, True)
+    run_sweep(examples.DEFAULT, out_dir, formats, None, 1e-3, 3.0, True, time_limit=time_limit)
 
 
 @app.command()
@@ -200,8 +240,16 @@ def motion(
         Path | None, typer.Option("--markers", help="CSV of tracked marker positions.")
     ] = None,
     out_dir: OutOption = None,
+    time_limit: TimeLimitOption = TIME_LIMIT,
 ) -> None:
     """Sweep-differential-equation analysis: kind, screw axis, pitch, type 1/2."""
+    with time_limited(time_limit, spec or keyframes or markers):
+        analyse_motion(spec, keyframes, markers, out_dir)
+
+
+def analyse_motion(
+    spec: str | None, keyframes: Path | None, markers: Path | None, out_dir: Path | None
+) -> None:
     from swept.sde.command import run_motion_command
     from swept.spec import is_name
 
@@ -236,8 +284,16 @@ def contains(
     tolerance: Annotated[
         float | None, typer.Option("--tolerance", help="Absolute; default 1e-6 of the diagonal.")
     ] = None,
+    time_limit: TimeLimitOption = TIME_LIMIT,
 ) -> None:
     """Whether points lie in the swept solid: one line per point, inside or outside."""
+    with time_limited(time_limit, spec):
+        membership_lines(spec, coordinates, points, tolerance)
+
+
+def membership_lines(
+    spec: str, coordinates: list[float] | None, points: Path | None, tolerance: float | None
+) -> None:
     import numpy as np
 
     from swept.mesh.contains import contains as membership
@@ -321,7 +377,7 @@ def main(argv: list[str] | None = None) -> int:
         with warnings.catch_warnings():
             warnings.simplefilter("ignore", RuntimeWarning)
             status = app(args=argv, standalone_mode=False)
-    except (SpecError, BadArguments, OutputError) as exc:
+    except (SpecError, BadArguments, OutputError, TimeLimitError) as exc:
         return fail(str(exc), 2)
     except KeyboardInterrupt:
         status = INTERRUPTED

@@ -20,9 +20,10 @@ import sympy as sp
 import tomllib
 from pydantic import BaseModel, ConfigDict, Field, ValidationError
 
+from swept.deadline import deadline
 from swept.errors import DomainError, SpecError
-from swept.expr import BUILTIN_NAMES, FUNCTIONS, parse_expression, parse_inequality
-from swept.lambdified import lambdify
+from swept.expr import BUILTIN_NAMES, FUNCTIONS, MAX_MAGNITUDE, parse_expression, parse_inequality
+from swept.lambdified import lambdify, vectorise
 from swept.model import (
     Constraint,
     DHJoint,
@@ -36,8 +37,13 @@ from swept.model import (
     Translation,
     decompose,
 )
+from swept.model.clip import clipping_bounds
+from swept.model.sweep import MapError
 
 Scalar = float | int | str
+IDENTIFIER = r"[A-Za-z_][A-Za-z0-9_]*"  # ASCII only: Python would fold look-alike letters
+LOAD_SECONDS = 30.0
+MAX_TERMS = 2000
 Triple = Annotated[list[Scalar], Field(min_length=3, max_length=3)]
 
 
@@ -126,13 +132,22 @@ class RawSpec(_Raw):
 
 
 def read(source: str | Path) -> tuple[str, str]:
-    """(text, label): ``source`` is a path to a TOML file, or TOML text itself."""
+    """(text, label): ``source`` is a path to a TOML file, or TOML text itself.
+
+    A file is UTF-8, a leading byte-order mark dropped.
+    """
     if isinstance(source, Path) or (source.strip() and "\n" not in source and "=" not in source):
         path = Path(source)
         try:
-            return path.read_text(encoding="utf-8"), str(path)
-        except (OSError, UnicodeDecodeError) as exc:
-            raise SpecError(f"{path}: cannot read ({exc.strerror or exc})") from None
+            return path.read_text(encoding="utf-8-sig"), str(path)
+        except UnicodeDecodeError as exc:
+            raise SpecError(
+                f"{path}: not UTF-8 text (byte 0x{exc.object[exc.start]:02x} at offset {exc.start})"
+            ) from None
+        except (OSError, ValueError) as exc:
+            raise SpecError(
+                f"{path}: cannot read ({getattr(exc, 'strerror', None) or exc})"
+            ) from None
     return source, "<spec>"
 
 
@@ -143,13 +158,18 @@ def load(source: str | Path) -> Sweep:
         raise SpecError(f"{label}: the spec is empty")
     try:
         data = tomllib.loads(text)
-    except tomllib.TOMLDecodeError as exc:
+    except (tomllib.TOMLDecodeError, ValueError) as exc:  # ValueError: an int of 4300+ digits
         raise SpecError(f"{label}: not valid TOML ({exc})") from None
     try:
         raw = RawSpec.model_validate(data)
     except ValidationError as exc:
         raise SpecError(f"{label}: {_validation_message(exc)}") from None
-    return _Builder(raw, label).build()
+    too_long = SpecError(
+        f"{label}: reading the spec took more than {LOAD_SECONDS:g} s (composing or "
+        "decomposing its map); simplify its expressions, motions or constraints"
+    )
+    with deadline(LOAD_SECONDS, error=lambda: too_long):
+        return _Builder(raw, label).build()
 
 
 _TAGS = {"parametric", "implicit", "rotation", "translation", "screw", "matrix"}
@@ -192,8 +212,13 @@ class _Builder:
         return tuple(self.expr(v, f"{key}[{i}]") for i, v in enumerate(values))  # type: ignore[return-value]
 
     def claim(self, name: str, key: str) -> None:
-        if not name.isidentifier():
-            raise self.fail(key, f"{name!r} is not a valid name")
+        if not re.fullmatch(IDENTIFIER, name):
+            raise self.fail(
+                key,
+                f"{name!r} is not a valid name (ASCII letters, digits and _, not a digit first)",
+            )
+        if name.startswith("__") and name.endswith("__"):
+            raise self.fail(key, f"{name!r} is reserved (names of the form __x__ are Python's)")
         if name in self.names:
             raise self.fail(key, f"duplicate name {name!r}")
         if name in BUILTIN_NAMES or name in FUNCTIONS:
@@ -245,15 +270,21 @@ class _Builder:
                 f"{len(parameters)} free parameter(s); a swept solid needs at least 3 "
                 "(fewer give a curve or a surface)",
             )
+        motion_keys = [f"motions[{i}]" for i in range(len(raw.motions))]
         if implicit:
+            entity_key = "entity.variables"
             entity = ImplicitEntity(tuple(p.symbol for p in variables))  # type: ignore[arg-type]
-            motions = [self.motion(m, f"motions[{i}]") for i, m in enumerate(raw.motions)]
+            motions = [self.motion(m, key) for m, key in zip(raw.motions, motion_keys)]
         elif raw.entity is not None:
+            entity_key = "entity.point"
             entity = ParametricEntity(self.triple(raw.entity.point, "entity.point"))
-            motions = [self.motion(m, f"motions[{i}]") for i, m in enumerate(raw.motions)]
+            motions = [self.motion(m, key) for m, key in zip(raw.motions, motion_keys)]
         else:
+            entity_key = "robot.tool"
             entity, motions = self.robot(raw.robot)
-            motions += [self.motion(m, f"motions[{i}]") for i, m in enumerate(raw.motions)]
+            motions += [self.motion(m, key) for m, key in zip(raw.motions, motion_keys)]
+            motion_keys = [f"robot.dh[{i}]" for i in reversed(range(len(raw.robot.dh)))]
+            motion_keys += [f"motions[{i}]" for i in range(len(raw.motions))]
         entries = [(f"constraints[{i}]", c) for i, c in enumerate(raw.constraints)]
         if raw.entity is not None:
             entries = [
@@ -269,18 +300,61 @@ class _Builder:
             constants=constants,
             source=self.label,
         )
+        terms = sum(len(sp.Add.make_args(c)) for c in sweep.point)
+        if terms > MAX_TERMS:
+            raise self.fail(
+                "robot.dh" if raw.robot is not None else "motions" if motions else entity_key,
+                f"the composed map has {terms} terms (at most {MAX_TERMS}); use fewer motions "
+                "or simpler expressions",
+            )
         used = sweep.point.free_symbols.union(*(c.f.free_symbols for c in constraints))
         for p in parameters:
             if p.symbol not in used:
                 raise self.fail(f"parameters.{p.name}", "does not appear in the sweep map")
-        if not constraints:
-            return sweep
+        if implicit:
+            for variable, side in clipping_bounds(variables, constraints):
+                warnings.warn(
+                    f"{self.label}: entity.variables.{variable.name}: its {side} bound "
+                    f"{getattr(variable, side)} cuts K (the constraints hold beyond it); K is "
+                    "clipped to the variables' box",
+                    stacklevel=2,
+                )
+        if constraints:
+            try:
+                keys = {p.name: f"entity.variables.{p.name}" for p in variables}
+                domain = decompose(sweep.parameters, constraints, implicit, keys)
+            except DomainError as exc:
+                raise self.fail(exc.key, exc.problem) from None
+            sweep = replace(sweep, parameters=domain.parameters, domain=domain)
         try:
-            keys = {p.name: f"entity.variables.{p.name}" for p in variables}
-            domain = decompose(sweep.parameters, constraints, implicit, keys)
-        except DomainError as exc:
-            raise self.fail(exc.key, exc.problem) from None
-        return replace(sweep, parameters=domain.parameters, domain=domain)
+            sweep.diagonal  # noqa: B018 - samples x(Q): undefined or unbounded maps fail here
+        except MapError as exc:
+            raise self.located(sweep, exc, entity_key, motion_keys) from None
+        return sweep
+
+    def located(
+        self, sweep: Sweep, error: MapError, entity_key: str, motion_keys: list[str]
+    ) -> SpecError:
+        """The error of a map that failed its numeric check, naming the first part (the
+        entity, then each motion in order) that is itself bad at the failing parameters."""
+        phi = sweep.domain.substitution if sweep.domain is not None else {}
+        point = list(sweep.entity.position)
+        parts = [(f"{entity_key}[{i}]", "the point", [c]) for i, c in enumerate(point)]
+        if entity_key == "entity.variables":
+            parts = [(entity_key, "the point", point)]
+        for key, motion in zip(motion_keys, sweep.motions):
+            rotation, translation = motion.rigid()
+            parts.append((key, "the motion", [*rotation, *translation]))
+        for key, what, exprs in parts:
+            exprs = [sp.sympify(e).xreplace(phi) for e in exprs]
+            with np.errstate(all="ignore"):
+                values = vectorise(exprs, sweep.symbols)(error.q[None])[0]
+            if not (np.abs(values) <= MAX_MAGNITUDE).all():
+                return self.fail(key, f"{what} {error.problem} at {error.at}")
+        return self.fail(
+            "motions" if motion_keys else entity_key,
+            f"the composed map x(q) {error.problem} at {error.at}",
+        )
 
     def bounded(self, table: dict[str, list[Scalar]], section: str) -> list[Parameter]:
         """Parameters (or implicit variables) from ``name = [lower, upper]`` entries."""

@@ -740,7 +740,12 @@ class _Decomposer:
                 if root.exp != sp.Rational(1, 2) or p not in root.base.free_symbols:
                     continue
                 for factor, power in sp.factor_list(root.base)[1]:
-                    if power % 2 and factor.free_symbols == {p} and sp.degree(factor, p) == 1:
+                    if (
+                        power % 2
+                        and factor.free_symbols == {p}
+                        and factor.is_polynomial(p)
+                        and sp.degree(factor, p) == 1
+                    ):
                         ends |= {end for end in (lo, hi) if factor.xreplace({p: end}) == 0}
         if not ends:
             return

@@ -9,11 +9,25 @@ import numpy as np
 import sympy as sp
 
 from swept.errors import SpecError
+from swept.expr import MAX_MAGNITUDE
 from swept.lambdified import vectorise
 from swept.model.domain import Domain
 from swept.model.entity import ImplicitEntity, ParametricEntity
 from swept.model.motions import Motion
 from swept.model.parameter import Parameter
+
+
+class MapError(SpecError):
+    """x(q) is undefined, infinite or too large at the parameters ``q`` (a numeric sample)."""
+
+    def __init__(self, sweep: Sweep, q: np.ndarray, problem: str):
+        self.q = np.asarray(q, dtype=float)
+        self.problem = problem
+        parameters, values = sweep.parameters, self.q
+        if sweep.domain is not None:  # the user's parameters, not the box's
+            parameters, values = sweep.domain.original, sweep.domain.original_values(self.q)
+        self.at = ", ".join(f"{p.name} = {v:.6g}" for p, v in zip(parameters, values))
+        super().__init__(f"{sweep.source}: the map x(q) {problem} at {self.at}")
 
 
 @dataclass(frozen=True)
@@ -104,16 +118,35 @@ class Sweep:
     @cached_property
     def diagonal(self) -> float:
         """Diagonal of the bounding box of x(Q), from random and corner samples of Q: the
-        length tolerances are relative to."""
+        length tolerances are relative to. Raises :class:`MapError` where the samples show
+        x undefined or unbounded (see :meth:`check`)."""
+        points = self.check()
+        return float(np.linalg.norm(points.max(0) - points.min(0))) or 1.0
+
+    def check(self, count: int = 20_000) -> np.ndarray:
+        """The finite samples of x(Q), after checking that x is real and finite at ``count``
+        random points of Q and finite (or only undefined, as a limit 0 * log 0 can be) at its
+        corners, and within :data:`~swept.expr.MAX_MAGNITUDE` everywhere sampled."""
         corners = np.array(np.meshgrid(*[p.bounds for p in self.parameters]))
         corners = corners.reshape(len(self.parameters), -1).T
+        q = np.concatenate([self.sample(count), corners])
         with np.errstate(all="ignore"):
-            points = self.evaluate(np.concatenate([self.sample(20_000), corners]))
-            points = points[np.isfinite(points).all(1)]
-            diagonal = float(np.linalg.norm(points.max(0) - points.min(0)))
-        if not np.isfinite(diagonal):
-            raise SpecError(f"{self.source}: x(Q) reaches beyond the floating-point range")
-        return diagonal or 1.0
+            points = self.evaluate(q)
+        interior = np.arange(len(q)) < count
+        bad = np.isinf(points).any(1) | (interior & np.isnan(points).any(1))
+        huge = np.nan_to_num(np.abs(points), posinf=0.0).max(1) > MAX_MAGNITUDE
+        for rows, problem in (
+            (bad & np.isnan(points).any(1), "is not a real number"),
+            (bad, "is infinite"),
+            (huge, f"is beyond {MAX_MAGNITUDE:g} in magnitude"),
+        ):
+            if rows.any():
+                k = int(np.argmax(rows))
+                raise MapError(self, q[k], problem)
+        finite = points[np.isfinite(points).all(1)]
+        if not len(finite):
+            raise MapError(self, q[-1], "is undefined at every corner")
+        return finite
 
     def sample(self, count: int, seed: int = 0) -> np.ndarray:
         """``count`` uniform random parameter vectors in Q."""

@@ -1,0 +1,74 @@
+"""Wall-clock limits that nest and that no ``except Exception`` can swallow.
+
+SymPy cannot bound its own work, so swept stops it from outside: when the time is up a
+watchdog thread interrupts the main thread (``_thread.interrupt_main`` with :data:`SIGNAL`,
+simulated, never sent), whose handler raises :class:`TimeLimit` there at the next Python
+step. TimeLimit is a BaseException, like KeyboardInterrupt, so handlers of ordinary errors
+on the way let it pass. No process timer is used, so the symbolic budget's SIGALRM limits
+(:mod:`swept.singular.budget`) run independently inside; limits nest. Off the main thread
+(or without the signal) the block runs unbounded, as the budget's does.
+"""
+
+from __future__ import annotations
+
+import _thread
+import signal
+import threading
+import time
+from collections.abc import Callable, Iterator
+from contextlib import contextmanager
+
+SIGNAL = getattr(signal, "SIGUSR2", None)
+
+
+class TimeLimit(BaseException):
+    """A :func:`deadline` expired; ``limit`` says which."""
+
+    def __init__(self, limit: _Limit):
+        super().__init__(f"time limit of {limit.seconds:g} s reached")
+        self.limit = limit
+
+
+class _Limit:
+    def __init__(self, seconds: float):
+        self.seconds = seconds
+        self.end = time.monotonic() + seconds
+
+
+_active: list[_Limit] = []
+_previous: list = []
+
+
+def _expire(signum, frame) -> None:
+    now = time.monotonic()
+    for limit in _active:
+        if now >= limit.end - 1e-3:
+            raise TimeLimit(limit)
+
+
+@contextmanager
+def deadline(seconds: float, error: Callable[[], BaseException] | None = None) -> Iterator[None]:
+    """Raise :class:`TimeLimit` inside the block after ``seconds`` of wall-clock time; with
+    ``error``, this limit's expiry leaves the block as ``error()`` instead."""
+    usable = SIGNAL is not None and threading.current_thread() is threading.main_thread()
+    if not usable:
+        yield
+        return
+    limit = _Limit(seconds)
+    if not _active:
+        _previous[:] = [signal.signal(SIGNAL, _expire)]
+    _active.append(limit)
+    timer = threading.Timer(seconds, _thread.interrupt_main, args=(SIGNAL,))
+    timer.daemon = True
+    timer.start()
+    try:
+        yield
+    except TimeLimit as exc:
+        if exc.limit is limit and error is not None:
+            raise error() from None
+        raise
+    finally:
+        timer.cancel()
+        _active.remove(limit)
+        if not _active:
+            signal.signal(SIGNAL, _previous.pop())

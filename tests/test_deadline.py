@@ -1,0 +1,60 @@
+"""Wall-clock limits: they fire, nest, survive ``except Exception`` and SIGALRM budgets."""
+
+import time
+
+import pytest
+
+from swept.deadline import TimeLimit, deadline
+from swept.singular.budget import OutOfTime, time_limit
+
+
+def spin() -> None:
+    while True:
+        sum(range(50))
+
+
+def test_fires_through_handlers_of_ordinary_errors():
+    started = time.monotonic()
+    with pytest.raises(TimeLimit), deadline(0.3):
+        try:
+            spin()
+        except Exception:  # what SymPy code does in places
+            pytest.fail("a time limit must not be swallowed")
+    assert time.monotonic() - started < 2
+
+
+def test_nested_limits_each_raise_their_own_error():
+    with (
+        pytest.raises(ValueError, match="outer"),
+        deadline(0.4, lambda: ValueError("outer")),
+        deadline(30, lambda: ValueError("inner")),
+    ):
+        spin()
+    with (
+        pytest.raises(ValueError, match="inner"),
+        deadline(30, lambda: ValueError("outer")),
+        deadline(0.3, lambda: ValueError("inner")),
+    ):
+        spin()
+
+
+def test_symbolic_budgets_inside_do_not_cancel_it():
+    started = time.monotonic()
+
+    def faces():
+        while True:
+            try:
+                with time_limit(0.1):
+                    spin()
+            except OutOfTime:
+                pass
+
+    with pytest.raises(ValueError, match="whole"), deadline(0.5, lambda: ValueError("whole")):
+        faces()
+    assert time.monotonic() - started < 2
+
+
+def test_a_finished_block_is_never_interrupted_later():
+    with deadline(0.1):
+        pass
+    time.sleep(0.3)  # a late TimeLimit would raise here
