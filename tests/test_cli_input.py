@@ -103,3 +103,18 @@ def test_warnings_are_one_line_each_and_only_with_success(tmp_path):
     assert done.returncode == 2
     assert done.stderr.startswith("swept: error: bad.toml: motions[0]: the motion is infinite")
     assert len(done.stderr.splitlines()) == 1  # the warning before the error is not printed
+
+
+def test_keyframes_without_a_header_and_a_quaternion_norm_warning(tmp_path):
+    """tests/fuzz_repro/kf-quat-norm-1.005.csv: no header (exit 2), then with one (a warning)."""
+    rows = REPRO / "kf-quat-norm-1.005.csv"
+    done = swept(["motion", "--keyframes", str(rows), "--out", "m"], tmp_path)
+    assert done.returncode == 2 and len(done.stderr.splitlines()) == 1
+    assert "no header row naming the columns; accepted headers: t,x,y,z,qx,qy,qz,qw" in done.stderr
+    (tmp_path / "k.csv").write_text("t,x,y,z,qx,qy,qz,qw\n" + rows.read_text())
+    done = swept(["motion", "--keyframes", "k.csv", "--out", "m"], tmp_path)
+    assert done.returncode == 0, done.stderr
+    assert done.stderr == "warning: k.csv: keyframe 1: quaternion norm 1.005, not 1; normalised\n"
+    done = swept(["motion", "--keyframes", str(REPRO / "kf-huge.csv"), "--out", "h"], tmp_path)
+    assert done.returncode == 2 and len(done.stderr.splitlines()) == 1
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["k.csv", "m"]

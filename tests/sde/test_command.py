@@ -64,11 +64,12 @@ def test_keyframes_report(tmp_path, make_screw):
     a, xi = motion.frame(times)
     path = tmp_path / "keys.csv"
     rows = np.column_stack([times, xi, a.reshape(9, 9)])
-    np.savetxt(path, rows, delimiter=",", fmt="%.17g")
+    header = "t,x,y,z," + ",".join(f"r{i}{j}" for i in (1, 2, 3) for j in (1, 2, 3))
+    np.savetxt(path, rows, delimiter=",", fmt="%.17g", header=header, comments="")
     text, _ = run_motion_command(None, str(path), None, tmp_path / "out")
     report = json.loads((tmp_path / "out" / "report.json").read_text())
     assert report["motions"][0]["kind"] == "rotation"
-    assert "scalar-last" in report["source"]["quaternion_order"]
+    assert report["source"]["columns"] == header.split(",")
 
 
 def test_markers_report(tmp_path, general):
@@ -102,6 +103,7 @@ def test_bad_keyframe_rotation_names_the_file(tmp_path):
     path = tmp_path / "bad.csv"
     quats = Rotation.identity(2).as_quat()
     quats[1] *= 1.5
-    np.savetxt(path, np.column_stack([[0, 1], np.zeros((2, 3)), quats]), delimiter=",")
+    table = np.column_stack([[0, 1], np.zeros((2, 3)), quats])
+    np.savetxt(path, table, delimiter=",", header="t,x,y,z,qx,qy,qz,qw", comments="")
     with pytest.raises(SpecError, match=f"^{path}: keyframe 2 is not a rotation"):
         run_motion_command(None, str(path), None, tmp_path / "out")

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import warnings
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -112,5 +113,94 @@ def test_keyframe_csv(tmp_path, truth):
     motion = load_keyframes(path)
     assert np.allclose(motion.frame(times)[1], xi)
     path.write_text("t,x,y,z,w\n0,1,2,3,4\n")
-    with pytest.raises(SpecError, match=f"{path}: rows have 5 values"):
+    with pytest.raises(SpecError, match=f"{path}: the header has no rotation columns"):
+        load_keyframes(path)
+
+
+def keyframe_file(tmp_path, header: str, rows: np.ndarray, prefix: bytes = b""):
+    path = tmp_path / "keys.csv"
+    body = header + "\n" + "\n".join(",".join(f"{v:.17g}" for v in row) for row in rows)
+    path.write_bytes(prefix + body.encode() + b"\n")
+    return path
+
+
+def test_columns_are_read_by_name_in_any_order(tmp_path, truth):
+    """qx qy qz qw or qw qx qy qz by their names; a rotation vector; a BOM before the header."""
+    times = np.linspace(0, 1, 17)
+    a, xi = frames_of(truth, times)
+    rotation = Rotation.from_matrix(a)
+    q = rotation.as_quat()  # x, y, z, w
+    tables = {
+        "t,x,y,z,qx,qy,qz,qw": np.column_stack([times, xi, q]),
+        "qw,qx,qy,qz,t,x,y,z": np.column_stack([q[:, 3], q[:, :3], times, xi]),
+        "T, Z, Y, X, QZ, QW, QY, QX": np.column_stack(
+            [times, xi[:, ::-1], q[:, 2], q[:, 3], q[:, 1], q[:, 0]]
+        ),
+        "t,x,y,z,rx,ry,rz": np.column_stack([times, xi, rotation.as_rotvec()]),
+    }
+    for header, rows in tables.items():
+        for prefix in (b"", b"\xef\xbb\xbf"):
+            motion = load_keyframes(keyframe_file(tmp_path, header, rows, prefix))
+            got_a, got_xi = motion.frame(times)
+            assert np.allclose(got_xi, xi) and np.allclose(got_a, a), header
+
+
+def test_planar_headers(tmp_path):
+    times = np.linspace(0, 1, 9)
+    theta = 2 * times
+    xy = np.column_stack([times, 0 * times])
+    c, s = np.cos(theta), np.sin(theta)
+    for header, rows in (
+        ("t,x,y,angle", np.column_stack([times, xy, theta])),
+        ("t,x,y,r11,r12,r21,r22", np.column_stack([times, xy, c, -s, s, c])),
+    ):
+        motion = load_keyframes(keyframe_file(tmp_path, header, rows))
+        assert np.allclose(motion.frame(times)[0][:, 1, 0], s)
+
+
+@pytest.mark.parametrize(
+    "text, problem",
+    [
+        ("0,0,0,0,0,0,0,1\n1,1,0,0,0,0,0,1\n", "no header row naming the columns"),
+        ("t,x,y,z,qx,qy,qz,qw,r11\n", "unknown column 'r11'"),
+        ("t,x,y,z,qx,qy,qz\n", "no rotation columns"),
+        ("t,x,y,qx,qy,qz,qw\n", "no rotation columns"),
+        ("t,x,y,z,qx,qy,qz,qw,rx,ry,rz\n", "two rotation forms"),
+        ("x,y,z,qx,qy,qz,qw\n", "missing column 't'"),
+        ("t,x,x,z,qx,qy,qz,qw\n", "column 'x' twice"),
+        ("t,x,y,z,qx,qy,qz,qw\n", "no data rows"),
+    ],
+)
+def test_headers_are_required_and_checked(tmp_path, text, problem):
+    path = tmp_path / "k.csv"
+    path.write_text(text + ("" if "no data" in problem or "\n0" in text else "0,0,0,0,0,0,0,1\n"))
+    with pytest.raises(SpecError) as info:
+        load_keyframes(path)
+    message = str(info.value)
+    assert message.startswith(f"{path}: ") and problem in message
+    assert "\n" not in message
+    if "twice" not in problem and "no data" not in problem:
+        assert "accepted headers: t,x,y,z,qx,qy,qz,qw | t,x,y,z,rx,ry,rz |" in message
+
+
+def test_quaternion_norm_off_one_is_one_warning(tmp_path):
+    """tests/fuzz_repro/kf-quat-norm-1.005.csv with its header added."""
+    rows = (Path(__file__).parents[1] / "fuzz_repro" / "kf-quat-norm-1.005.csv").read_text()
+    path = tmp_path / "k.csv"
+    path.write_text("t,x,y,z,qx,qy,qz,qw\n" + rows)
+    with pytest.warns(UserWarning) as caught:
+        load_keyframes(path)
+    assert [str(w.message) for w in caught] == [
+        f"{path}: keyframe 1: quaternion norm 1.005, not 1; normalised"
+    ]
+
+
+@pytest.mark.parametrize("header", ["", "t,x,y,angle\n"])
+def test_huge_keyframes_are_one_line(tmp_path, header):
+    """tests/fuzz_repro/kf-huge.csv, as given (no header) and with one."""
+    rows = (Path(__file__).parents[1] / "fuzz_repro" / "kf-huge.csv").read_text()
+    path = tmp_path / "k.csv"
+    path.write_text(header + rows)
+    problem = "column 'x': beyond 1e" if header else "no header row"
+    with pytest.raises(SpecError, match=problem):
         load_keyframes(path)

@@ -21,7 +21,13 @@ from swept.sde.inverse import (
     load_markers,
     markers_of,
 )
-from swept.sde.keyframes import QUATERNION_ORDER, keyframe_motion, load_keyframes
+from swept.sde.keyframes import (
+    QUATERNION_ORDER,
+    KeyframeTable,
+    keyframe_motion,
+    load_keyframes,
+    read_keyframes,
+)
 from swept.sde.motion import (
     T,
     TimeMotion,
@@ -42,6 +48,7 @@ from swept.sde.sweep_type import Arc, PlanarRegion, SweepType, region_of_entity,
 
 __all__ = [
     "QUATERNION_ORDER",
+    "KeyframeTable",
     "EnvelopeError",
     "ParametricSurface",
     "envelope_solid",
@@ -72,6 +79,7 @@ __all__ = [
     "integrate_points",
     "keyframe_motion",
     "load_keyframes",
+    "read_keyframes",
     "load_markers",
     "markers_of",
     "planar_time_change",

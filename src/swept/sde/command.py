@@ -9,7 +9,7 @@ from swept.errors import SpecError
 from swept.output.atomic import atomic_directory, write_bytes_atomic, write_text_atomic
 from swept.sde.analysis import MotionAnalysis, analyze_motion
 from swept.sde.inverse import load_markers
-from swept.sde.keyframes import QUATERNION_ORDER, load_keyframes
+from swept.sde.keyframes import read_keyframes
 from swept.sde.plot import motion_png
 from swept.spec import load
 
@@ -22,8 +22,9 @@ def motion_analysis(spec: str | None, keyframes: str | None, markers: str | None
     if spec is not None:
         return analyze_motion(load(spec))
     if keyframes is not None:
-        analysis = analyze_motion(load_keyframes(keyframes))
-        extra = {"source": {"keyframes": str(keyframes), "quaternion_order": QUATERNION_ORDER}}
+        table = read_keyframes(keyframes)
+        analysis = analyze_motion(table.motion())
+        extra = {"source": {"keyframes": str(keyframes), "columns": list(table.columns)}}
     else:
         fit = load_markers(markers)
         analysis = analyze_motion(fit.motion)

@@ -10,11 +10,19 @@ order) with a CubicSpline for xi; ``"quaternion"`` is a not-a-knot CubicSpline o
 sign-aligned quaternions, normalised (fourth order; w = 2 vec(q* q')); ``"slerp"`` is scipy's
 Slerp (constant angular rate between keyframes) with a piecewise linear xi. A planar motion is
 interpolated as rotations about z.
+
+A keyframe CSV names its columns in a header row, read by name in any order: ``t``, the
+position ``x y z`` and one rotation form, the quaternion ``qx qy qz qw`` (which of its
+columns is the scalar is then never a guess), the rotation vector ``rx ry rz`` (axis times
+angle, radians) or the matrix ``r11 ... r33``; in the plane ``t x y`` with ``angle`` or
+``r11 r12 r21 r22``.
 """
 
 from __future__ import annotations
 
 import warnings
+from collections.abc import Sequence
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
@@ -22,20 +30,31 @@ from scipy.interpolate import CubicSpline, make_interp_spline
 from scipy.spatial.transform import Rotation, RotationSpline, Slerp
 
 from swept.errors import SpecError
+from swept.expr import MAX_MAGNITUDE
 from swept.sde.motion import TimeMotion, check_rigid, rebased
 from swept.sde.rotations import embed_planar, hat, nearest_rotation
-from swept.sde.table import read_table
+from swept.sde.table import read_named_table
 
 QUATERNION_ORDER = "scalar-last (x, y, z, w), as scipy.spatial.transform.Rotation"
 WARN_TOL = 1e-6
 ERROR_TOL = 1e-2
 INTERPOLATIONS = ("spline", "quaternion", "slerp")
-LAYOUTS = {
-    4: "t, x, y, angle",
-    7: "t, x, y, r11, r12, r21, r22",
-    8: "t, x, y, z, qx, qy, qz, qw (quaternion scalar-last)",
-    13: "t, x, y, z, r11, r12, r13, r21, r22, r23, r31, r32, r33",
+ROTATIONS: dict[int, dict[str, tuple[str, ...]]] = {
+    3: {
+        "quaternions": ("qx", "qy", "qz", "qw"),
+        "rotvec": ("rx", "ry", "rz"),
+        "rotations": tuple(f"r{i}{j}" for i in (1, 2, 3) for j in (1, 2, 3)),
+    },
+    2: {"angles": ("angle",), "rotations": ("r11", "r12", "r21", "r22")},
 }
+HEADERS = (
+    " | ".join(
+        ",".join(("t", "x", "y", *(("z",) if n == 3 else ()), *columns))
+        for n in (3, 2)
+        for columns in ROTATIONS[n].values()
+    )
+    + " (any column order)"
+)
 
 
 def checked_times(times: np.ndarray, label: str, what: str = "keyframes") -> np.ndarray:
@@ -54,20 +73,22 @@ def checked_times(times: np.ndarray, label: str, what: str = "keyframes") -> np.
     return times
 
 
-def _projected(matrices: np.ndarray, distance: np.ndarray, label: str) -> np.ndarray:
-    """Enforce the SO(n) tolerances on keyframe rotations already projected."""
+def _projected(
+    matrices: np.ndarray, distance: np.ndarray, label: str, norms: np.ndarray | None = None
+) -> np.ndarray:
+    """Enforce the SO(n) tolerances on keyframe rotations already projected (``norms``: of
+    the quaternions they came from, whose distance is |norm - 1|)."""
     k = int(distance.argmax())
+    if norms is not None:
+        off, fix = f"quaternion norm {norms[k]:.6g}, not 1", "normalised"
+    else:
+        off, fix = f"{distance[k]:.3g} from SO(n)", "projected onto the nearest rotation"
     if distance[k] > ERROR_TOL:
         raise SpecError(
-            f"{label}: keyframe {k + 1} is not a rotation (distance to SO(n) {distance[k]:.3g} "
-            f"> {ERROR_TOL:g})"
+            f"{label}: keyframe {k + 1} is not a rotation ({off}; more than {ERROR_TOL:g} off)"
         )
     if distance[k] > WARN_TOL:
-        warnings.warn(
-            f"{label}: keyframe {k + 1} is {distance[k]:.3g} from a rotation; projected onto "
-            "the nearest rotation",
-            stacklevel=3,
-        )
+        warnings.warn(f"{label}: keyframe {k + 1}: {off}; {fix}", stacklevel=3)
     return matrices
 
 
@@ -83,7 +104,7 @@ def _rotations(n, count, rotations, quaternions, angles, label) -> np.ndarray:
         if (norm == 0).any():
             raise SpecError(f"{label}: keyframe {int(np.argmin(norm)) + 1}: zero quaternion")
         matrices = Rotation.from_quat(q / norm[:, None]).as_matrix()
-        return _projected(matrices, np.abs(norm - 1.0), label)
+        return _projected(matrices, np.abs(norm - 1.0), label, norm)
     if angles is not None:
         theta = np.asarray(angles, dtype=float)
         if n != 2 or theta.shape != (count,):
@@ -177,17 +198,71 @@ def keyframe_motion(
     return rebased(check_rigid(motion))
 
 
-def load_keyframes(path: str | Path, interpolation: str = "spline") -> TimeMotion:
-    """A keyframe CSV (one layout of :data:`LAYOUTS`, inferred from the row width)."""
-    data, _ = read_table(path, LAYOUTS)
-    label = str(path)
-    times, width = data[:, 0], data.shape[1]
-    n = 2 if width in (4, 7) else 3
-    positions, rest = data[:, 1 : 1 + n], data[:, 1 + n :]
-    if width == 4:
-        given = {"angles": rest[:, 0]}
-    elif width == 8:
-        given = {"quaternions": rest}
+@dataclass(frozen=True, eq=False)
+class KeyframeTable:
+    """A keyframe CSV read by its column names: what :func:`keyframe_motion` takes."""
+
+    label: str
+    columns: tuple[str, ...]
+    times: np.ndarray
+    positions: np.ndarray
+    rotation: dict[str, np.ndarray]  # one keyword of keyframe_motion: its values
+
+    def motion(self, interpolation: str = "spline") -> TimeMotion:
+        return keyframe_motion(
+            self.times,
+            self.positions,
+            interpolation=interpolation,
+            label=self.label,
+            **self.rotation,
+        )
+
+
+def rotation_form(names: Sequence[str], label: str) -> tuple[int, str, tuple[str, ...]]:
+    """(dimension, keyword of :func:`keyframe_motion`, its columns) for a header's names;
+    a SpecError listing :data:`HEADERS` for any other set of names."""
+    given = set(names)
+    n = 3 if "z" in given else 2
+    forms = [(key, c) for key, c in ROTATIONS[n].items() if set(c) <= given]
+    problem = None
+    if len(forms) != 1:
+        problem = "two rotation forms" if forms else "no rotation columns"
     else:
-        given = {"rotations": rest.reshape(-1, n, n)}
-    return keyframe_motion(times, positions, interpolation=interpolation, label=label, **given)
+        expected = {"t", *("x", "y", "z")[:n], *forms[0][1]}
+        unknown, missing = sorted(given - expected), sorted(expected - given)
+        if unknown or missing:
+            problem = (
+                f"unknown column {unknown[0]!r}" if unknown else f"missing column {missing[0]!r}"
+            )
+    if problem is not None:
+        raise SpecError(f"{label}: the header has {problem}; accepted headers: {HEADERS}")
+    return n, *forms[0]
+
+
+def read_keyframes(path: str | Path) -> KeyframeTable:
+    """The keyframes of a CSV file with a header of :data:`HEADERS` (see the module)."""
+    label = str(path)
+    columns = read_named_table(path, HEADERS, lambda names: rotation_form(names, label))
+    n, key, rotation_columns = rotation_form(list(columns), label)
+    everything = np.column_stack(list(columns.values()))
+    bad = ~(np.abs(everything) <= MAX_MAGNITUDE)
+    if bad.any():
+        row, column = np.argwhere(bad)[0]
+        raise SpecError(
+            f"{label}: data row {row + 1}, column {list(columns)[column]!r}: beyond "
+            f"{MAX_MAGNITUDE:g} in magnitude"
+        )
+    values = np.column_stack([columns[c] for c in rotation_columns])
+    if key == "rotvec":
+        key, values = "rotations", Rotation.from_rotvec(values).as_matrix()
+    elif key == "rotations":
+        values = values.reshape(-1, n, n)
+    elif key == "angles":
+        values = values[:, 0]
+    positions = np.column_stack([columns[a] for a in ("x", "y", "z")[:n]])
+    return KeyframeTable(label, tuple(columns), columns["t"], positions, {key: values})
+
+
+def load_keyframes(path: str | Path, interpolation: str = "spline") -> TimeMotion:
+    """The motion of a keyframe CSV (see :func:`read_keyframes`)."""
+    return read_keyframes(path).motion(interpolation)
