@@ -200,6 +200,12 @@ class _Converter:
             return value  # a parameter, or a constant checked where it was defined
         return self.checked(value, ast.unparse(node))
 
+    def too_many_digits(self, text: object) -> SpecError:
+        return self.fail(
+            f"{_short(text)} needs more than {MAX_DIGITS} digits exactly (too large, too small "
+            "or too precise)"
+        )
+
     def checked(self, value: sp.Expr, text: object) -> sp.Expr:
         """``value`` unless it is a constant swept cannot compute with (see the module)."""
         if value.free_symbols:
@@ -208,9 +214,7 @@ class _Converter:
             raise self.fail(f"{_short(text)} is undefined (a division by zero, log(0) or the like)")
         for r in value.atoms(sp.Rational):
             if max(abs(r.p).bit_length(), r.q.bit_length()) > _MAX_BITS:
-                raise self.fail(
-                    f"{_short(text)} is too large or too precise (more than {MAX_DIGITS} digits)"
-                )
+                raise self.too_many_digits(text)
         real, imaginary = value.evalf(30).as_real_imag()
         if not (real.is_Number and imaginary.is_Number):
             raise self.fail(f"{_short(text)} cannot be evaluated to a number")
@@ -263,10 +267,7 @@ class _Converter:
                 if left.free_symbols:
                     raise self.fail(f"exponent {right} too large (at most {MAX_EXPONENT})")
                 if _power_digits(left, right) > MAX_DIGITS:
-                    raise self.fail(
-                        f"{_short(ast.unparse(node))} is too large or too precise "
-                        f"(more than {MAX_DIGITS} digits)"
-                    )
+                    raise self.too_many_digits(ast.unparse(node))
             return left**right
         if isinstance(op, ast.BitXor):
             raise self.fail("'^' is not a power: use ** for powers")

@@ -43,6 +43,7 @@ from swept.model.sweep import MapError
 Scalar = float | int | str
 IDENTIFIER = r"[A-Za-z_][A-Za-z0-9_]*"  # ASCII only: Python would fold look-alike letters
 LOAD_SECONDS = 30.0
+MAX_SPEC_BYTES = 1 << 20
 MAX_TERMS = 2000
 Triple = Annotated[list[Scalar], Field(min_length=3, max_length=3)]
 
@@ -139,7 +140,13 @@ def read(source: str | Path) -> tuple[str, str]:
     if isinstance(source, Path) or (source.strip() and "\n" not in source and "=" not in source):
         path = Path(source)
         try:
+            if path.exists() and not path.is_file():  # a folder, a device or a pipe
+                raise SpecError(f"{path}: not a regular file")
+            if path.exists() and path.stat().st_size > MAX_SPEC_BYTES:
+                raise SpecError(f"{path}: larger than {MAX_SPEC_BYTES} bytes; not a spec")
             return path.read_text(encoding="utf-8-sig"), str(path)
+        except SpecError:
+            raise
         except UnicodeDecodeError as exc:
             raise SpecError(
                 f"{path}: not UTF-8 text (byte 0x{exc.object[exc.start]:02x} at offset {exc.start})"

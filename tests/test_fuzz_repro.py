@@ -1,0 +1,96 @@
+"""Every spec the fuzzer found (tests/fuzz_repro, copied from its report): bad ones are one
+SpecError line naming file, key and problem, fast; valid ones run to exit status 0.
+
+The shell and CSV reproducers are tests elsewhere: cli-args.sh and the pt-*.txt files in
+test_cli_input.py, motion-partial.sh and sigint-exit0.sh in test_cli_output.py,
+concurrent-atomic-race.py in output/test_atomic.py, the kf-*.csv files in
+sde/test_keyframes.py and test_cli_input.py.
+"""
+
+import json
+import time
+from pathlib import Path
+
+import pytest
+
+import swept
+from swept.cli import main
+from swept.errors import SpecError
+
+REPRO = Path(__file__).parent / "fuzz_repro"
+
+BAD = {
+    "complex-axis": "motions[0].axis[2]: asin(2) is not a real number",
+    "complex-exponent": "entity.point[0]: sqrt(-1) is not a real number",
+    "complex-point": "entity.point[0]: sqrt(-1) is not a real number",
+    "exp-tower": "entity.point[2]: the point is infinite at",
+    "homoglyph-constant": "constants.\uff45: '\uff45' is not a valid name",
+    "huge-bounds": "parameters.v: -1e+308 is larger than 1e+100 in magnitude",
+    "huge-int-bounds": "parameters.v: 1e+300 is larger than 1e+100",
+    "huge-tool-constant": "robot.tool[0]: (-7.63463009110616) ** 64 needs more than 330 digits",
+    "implicit-eq-negative": "entity.constraints[0]: no point within the bounds satisfies it",
+    "int-4300-digits-robot": "robot.dh[2].d: 1000000000",
+    "int64-min-bound": "parameters.q2: 1e+308 is larger than 1e+100",
+    "invalid-utf8": "not UTF-8 text (byte 0xff at offset 13)",
+    "log-zero-on-face": "entity.point[2]: the point is infinite at u1 = 0",
+    "long-integer": "entity.point[2]: 1000000000",
+    "multiline-type": "motions[0]: Input tag 'rotation\\nsecond line'",
+    "name-dot": "name: '.' cannot name the output folder",
+    "name-dotdot": "name: '..' cannot name the output folder",
+    "param-named-debug": "parameters.__debug__: '__debug__' is reserved",
+    "power-tower": "entity.point[0]: (9 ** 64) ** 64 needs more than 330 digits",
+    "screw-huge-pitch": "motions[0].pitch: 1e+300 is larger than 1e+100",
+    "zoo-in-matrix": "motions[0].rotation[0][0]: 0 ** (-1) is undefined",
+    "zoo-in-point": "entity.point[2]: log(0) is undefined",
+}
+
+VALID = [
+    "many-rotations-24",
+    "tiny-dh-offset",
+    "zoo-atan2-log",
+    "zoo-on-face-atan2-log",
+    "tiny-d-rrprr",
+    "overflow-int-to-float-robot",
+]
+
+
+def test_every_reproducer_is_covered():
+    specs = {p.stem for p in REPRO.glob("*.toml")}
+    assert specs == set(BAD) | set(VALID) | {"cut-ball-shifted-x", "many-dh-rows"}
+
+
+@pytest.mark.parametrize("name", sorted(BAD))
+def test_bad_spec_is_one_line_naming_file_key_problem(name):
+    path = REPRO / f"{name}.toml"
+    started = time.perf_counter()
+    with pytest.raises(SpecError) as info:
+        swept.load(path)
+    assert time.perf_counter() - started < 10
+    message = str(info.value)
+    assert message.startswith(f"{path}: ") and BAD[name] in message
+    assert "\n" not in message
+
+
+@pytest.mark.parametrize("name", VALID)
+def test_valid_spec_runs_to_exit_0(tmp_path, name):
+    args = ["run", str(REPRO / f"{name}.toml"), "--out", str(tmp_path / "o"), "--no-view"]
+    assert main([*args, "--tolerance", "0.1", "--budget", "0.5"]) == 0
+    report = json.loads((tmp_path / "o" / "report.json").read_text())
+    assert report["strata"]
+
+
+def test_many_dh_rows_load_in_seconds():
+    """The 15-row arm loads (its solve is stopped by --time-limit: test_cli_input.py)."""
+    started = time.perf_counter()
+    assert len(swept.load(REPRO / "many-dh-rows.toml").motions) == 15
+    assert time.perf_counter() - started < 30
+
+
+@pytest.mark.xfail(
+    strict=True,
+    reason="geometry: numpy LinAlgError (SVD did not converge) in "
+    "singular/equations.py _independent on NaN samples of the stratum equations",
+)
+def test_cut_ball_shifted_x_runs(tmp_path):
+    args = ["run", str(REPRO / "cut-ball-shifted-x.toml"), "--out", str(tmp_path / "o")]
+    assert main([*args, "--no-view", "--tolerance", "0.1", "--budget", "0.5"]) == 0
