@@ -80,6 +80,8 @@ def test_numbers_are_exact():
         ("(u**64)**64", "exponent 4096 too large"),
         ("(u + 1)**64 * (u + 1)**64", "exponent 128 too large"),
         ("u**(10**99)", "too large"),
+        ("0.412 ** 1e-200", "a power of a constant with a denominator above 1000"),  # q-th root
+        ("2 ** (1/1001)", "denominator above 1000"),
     ],
 )
 def test_rejects_code_and_nonsense(text, problem):
@@ -99,6 +101,9 @@ def test_rejects_code_and_nonsense(text, problem):
         ("9**64", sp.Integer(9) ** 64),
         ("(1/3)**65", sp.Rational(1, 3**65)),
         ("0**1000", sp.Integer(0)),
+        ("8**(1/3)", sp.Integer(2)),
+        ("u**0.333", u ** sp.Rational(333, 1000)),
+        ("2**(1/1000)", sp.Integer(2) ** sp.Rational(1, 1000)),
     ],
 )
 def test_small_and_large_within_the_limits(text, expected):

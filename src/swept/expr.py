@@ -46,6 +46,7 @@ BUILTIN_NAMES: dict[str, sp.Expr] = {"pi": sp.pi, "e": sp.E}
 
 MAX_LENGTH = 4000
 MAX_EXPONENT = 64
+MAX_ROOT = 1000  # the largest denominator of a constant's exact rational power
 MAX_MAGNITUDE = 1e100  # cubes (volumes) of lengths this long still fit in a float
 MAX_DIGITS = 330  # every float literal (1e-308 has 309 digits below the line) fits
 _MAX_BITS = int(MAX_DIGITS * 3.3219280948873626)
@@ -263,6 +264,11 @@ class _Converter:
                 raise self.fail("division by zero")
             return left / right
         if isinstance(op, ast.Pow):
+            if not left.free_symbols and right.is_Rational and right.q > MAX_ROOT:
+                raise self.fail(  # SymPy would look for an exact q-th root of the base
+                    f"{_short(ast.unparse(node))}: a power of a constant with a denominator "
+                    f"above {MAX_ROOT} is not computed exactly"
+                )
             if right.is_number and abs(right) > MAX_EXPONENT:
                 if left.free_symbols:
                     raise self.fail(f"exponent {right} too large (at most {MAX_EXPONENT})")

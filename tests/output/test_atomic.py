@@ -159,6 +159,24 @@ def test_a_parent_that_is_a_file_is_one_error(tmp_path: Path) -> None:
         pass
 
 
+def test_a_parent_without_write_access_is_one_error(tmp_path: Path, monkeypatch) -> None:
+    """As a read-only parent answers (simulated: the tests may run as root)."""
+    real = Path.mkdir
+
+    def refused(self, *args, **kwargs):
+        if self.name.startswith(".out.tmp-"):
+            raise PermissionError(13, "Permission denied", str(self))
+        return real(self, *args, **kwargs)
+
+    monkeypatch.setattr(Path, "mkdir", refused)
+    with (
+        pytest.raises(OutputError, match="out: cannot write beside it \\(Permission denied\\)"),
+        atomic_directory(tmp_path / "out"),
+    ):
+        pass
+    assert names(tmp_path) == []
+
+
 @pytest.mark.skipif(os.geteuid() == 0, reason="root writes into read-only folders")
 def test_a_read_only_parent_is_one_error(tmp_path: Path) -> None:
     parent = tmp_path / "ro"
