@@ -334,7 +334,7 @@ class _Builder:
                 raise self.fail(exc.key, exc.problem) from None
             sweep = replace(sweep, parameters=domain.parameters, domain=domain)
         try:
-            sweep.diagonal  # noqa: B018 - samples x(Q): undefined or unbounded maps fail here
+            sweep.check()
         except MapError as exc:
             raise self.located(sweep, exc, entity_key, motion_keys) from None
         return sweep

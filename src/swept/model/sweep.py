@@ -118,15 +118,26 @@ class Sweep:
     @cached_property
     def diagonal(self) -> float:
         """Diagonal of the bounding box of x(Q), from random and corner samples of Q: the
-        length tolerances are relative to. Raises :class:`MapError` where the samples show
-        x undefined or unbounded (see :meth:`check`)."""
-        points = self.check()
-        return float(np.linalg.norm(points.max(0) - points.min(0))) or 1.0
+        length tolerances are relative to."""
+        corners = np.array(np.meshgrid(*[p.bounds for p in self.parameters]))
+        corners = corners.reshape(len(self.parameters), -1).T
+        with np.errstate(all="ignore"):
+            points = self.evaluate(np.concatenate([self.sample(20_000), corners]))
+            points = points[np.isfinite(points).all(1)]
+            diagonal = float(np.linalg.norm(points.max(0) - points.min(0)))
+        if not np.isfinite(diagonal):
+            raise SpecError(f"{self.source}: x(Q) reaches beyond the floating-point range")
+        return diagonal or 1.0
 
-    def check(self, count: int = 20_000) -> np.ndarray:
-        """The finite samples of x(Q), after checking that x is real and finite at ``count``
-        random points of Q and finite (or only undefined, as a limit 0 * log 0 can be) at its
-        corners, and within :data:`~swept.expr.MAX_MAGNITUDE` everywhere sampled."""
+    def sample(self, count: int, seed: int = 0) -> np.ndarray:
+        """``count`` uniform random parameter vectors in Q."""
+        rng = np.random.default_rng(seed)
+        return rng.uniform(self.lower, self.upper, size=(count, len(self.parameters)))
+
+    def check(self, count: int = 20_000) -> None:
+        """Raise :class:`MapError` unless x is real and finite at ``count`` random points of
+        Q, finite (or only undefined, as a limit 0 * log 0 can be) at its corners, and within
+        :data:`~swept.expr.MAX_MAGNITUDE` wherever sampled."""
         corners = np.array(np.meshgrid(*[p.bounds for p in self.parameters]))
         corners = corners.reshape(len(self.parameters), -1).T
         q = np.concatenate([self.sample(count), corners])
@@ -141,17 +152,9 @@ class Sweep:
             (huge, f"is beyond {MAX_MAGNITUDE:g} in magnitude"),
         ):
             if rows.any():
-                k = int(np.argmax(rows))
-                raise MapError(self, q[k], problem)
-        finite = points[np.isfinite(points).all(1)]
-        if not len(finite):
+                raise MapError(self, q[int(np.argmax(rows))], problem)
+        if not np.isfinite(points).all(1).any():
             raise MapError(self, q[-1], "is undefined at every corner")
-        return finite
-
-    def sample(self, count: int, seed: int = 0) -> np.ndarray:
-        """``count`` uniform random parameter vectors in Q."""
-        rng = np.random.default_rng(seed)
-        return rng.uniform(self.lower, self.upper, size=(count, len(self.parameters)))
 
     def __str__(self) -> str:
         params = ", ".join(str(p) for p in self.parameters)
