@@ -166,3 +166,18 @@ def test_a_box_that_closes_an_open_K_is_no_warning():
 def test_cut_ball_shifted_names_its_clipping_bound():
     with pytest.warns(UserWarning, match="entity.variables.x: its lower bound 1/2 cuts K"):
         swept.load(REPRO / "cut-ball-shifted-x.toml")
+
+
+@pytest.mark.parametrize(
+    "entry",
+    [
+        "atan2(1, sqrt(u1 - 2))",  # found by the fuzz run: Python's complex power, a TypeError
+        "sqrt(u1 - 2)",  # NaN everywhere: it passed the old |R^T R - I| > 1e-9 test
+    ],
+)
+def test_a_matrix_undefined_on_the_box_is_not_a_rotation(entry):
+    text = point("u1", "u2", "v").replace(
+        'type = "translation"\noffset = [0, 0, "v"]',
+        f'type = "matrix"\nrotation = [["{entry}", 0, 0], [0, 1, 0], [0, 0, 1]]',
+    )
+    refused(text, "<spec>: motions[0].rotation: not a rotation (|R^T R - I| = nan", "at u1 = ")

@@ -23,7 +23,7 @@ from pydantic import BaseModel, ConfigDict, Field, ValidationError
 from swept.deadline import deadline
 from swept.errors import DomainError, SpecError
 from swept.expr import BUILTIN_NAMES, FUNCTIONS, MAX_MAGNITUDE, parse_expression, parse_inequality
-from swept.lambdified import lambdify, vectorise
+from swept.lambdified import vectorise
 from swept.model import (
     Constraint,
     DHJoint,
@@ -428,22 +428,25 @@ class _Builder:
         return axis
 
     def check_rotation(self, motion: MatrixMotion, key: str) -> None:
-        """R must be orthogonal with det +1; checked numerically at sample parameters."""
+        """R must be orthogonal with det +1; checked numerically at sample parameters (as
+        arrays: NumPy's NaN where R is undefined, not Python's complex powers)."""
         rotation = sp.Matrix(motion.rotation)
-        symbols = sorted(rotation.free_symbols, key=str)
-        fn = lambdify(symbols, rotation)
+        symbols = tuple(sorted(rotation.free_symbols, key=str))
         bounds = {p.symbol: p.bounds for p in self.parameters_}
         rng = np.random.default_rng(0)
-        for _ in range(8):
-            values = [rng.uniform(*bounds[s]) for s in symbols]
-            r = np.array(fn(*values), dtype=float)
-            error = np.abs(r.T @ r - np.eye(3)).max()
-            if error > 1e-9 or np.linalg.det(r) < 0:
-                raise self.fail(
-                    key,
-                    f"not a rotation (|R^T R - I| = {error:.2g}, det = {np.linalg.det(r):.3g}) "
-                    f"at {dict(zip(map(str, symbols), np.round(values, 4)))}",
-                )
+        values = np.array([[rng.uniform(*bounds[s]) for s in symbols] for _ in range(8)])
+        with np.errstate(all="ignore"):
+            r = vectorise(list(rotation), symbols)(values.reshape(8, len(symbols)))
+            r = r.reshape(8, 3, 3)
+            error = np.abs(np.swapaxes(r, 1, 2) @ r - np.eye(3)).max(axis=(1, 2))
+            det = np.linalg.det(np.nan_to_num(r, nan=0.0, posinf=0.0, neginf=0.0))
+        bad = ~((error <= 1e-9) & (det > 0))
+        if bad.any():
+            k = int(np.argmax(bad))
+            at = ", ".join(f"{s} = {v:.4g}" for s, v in zip(symbols, values.reshape(8, -1)[k]))
+            raise self.fail(
+                key, f"not a rotation (|R^T R - I| = {error[k]:.2g}, det = {det[k]:.3g}) at {at}"
+            )
 
     def robot(self, raw: RawRobot):
         joints = []
