@@ -1,8 +1,8 @@
 """Every spec the fuzzer found (tests/fuzz_repro, copied from its report): bad ones are one
 SpecError line naming file, key and problem, fast; valid ones run to exit status 0.
 
-The shell and CSV reproducers are tests elsewhere: cli-args.sh and the pt-*.txt files in
-test_cli_input.py, motion-partial.sh and sigint-exit0.sh in test_cli_output.py,
+found-*.toml are what benchmarks/fuzz_specs.py found later. The shell and CSV reproducers
+are tests elsewhere: cli-args.sh and the pt-*.txt files in test_cli_input.py, motion-partial.sh and sigint-exit0.sh in test_cli_output.py,
 concurrent-atomic-race.py in output/test_atomic.py, the kf-*.csv files in
 sde/test_keyframes.py and test_cli_input.py.
 """
@@ -56,7 +56,8 @@ VALID = [
 
 def test_every_reproducer_is_covered():
     specs = {p.stem for p in REPRO.glob("*.toml")}
-    assert specs == set(BAD) | set(VALID) | {"cut-ball-shifted-x", "many-dh-rows"}
+    geometry = {"cut-ball-shifted-x", "found-polification-constant-minor"}
+    assert specs == set(BAD) | set(VALID) | geometry | {"many-dh-rows"}
 
 
 @pytest.mark.parametrize("name", sorted(BAD))
@@ -94,3 +95,14 @@ def test_many_dh_rows_load_in_seconds():
 def test_cut_ball_shifted_x_runs(tmp_path):
     args = ["run", str(REPRO / "cut-ball-shifted-x.toml"), "--out", str(tmp_path / "o")]
     assert main([*args, "--no-view", "--tolerance", "0.1", "--budget", "0.5"]) == 0
+
+
+@pytest.mark.xfail(
+    strict=True,
+    reason="geometry: sympy PolificationFailed (factor_list of a constant) in "
+    "singular/polyform.py factors, from _factor_minor; found by benchmarks/fuzz_specs.py",
+)
+def test_found_polification_constant_minor_runs(tmp_path):
+    spec = REPRO / "found-polification-constant-minor.toml"
+    args = ["run", str(spec), "--out", str(tmp_path / "o"), "--no-view", "--tolerance", "0.2"]
+    assert main([*args, "--budget", "3", "--resolution", "6"]) == 0  # factoring has time
