@@ -1,8 +1,8 @@
 """The ``swept`` command: a thin layer over the Python API (DESIGN.md, the command line).
 
 Exit status 0 on success, 2 on a bad spec, bad arguments or an output folder swept will not
-write (one line on stderr, no traceback), 130 when interrupted (Ctrl-C), 1 on an internal
-failure.
+write (one line on stderr, no traceback), 3 with ``--strict`` when the solid is not
+certified, 130 when interrupted (Ctrl-C), 1 on an internal failure.
 """
 
 from __future__ import annotations
@@ -39,6 +39,10 @@ MAX_COORDINATE = 1e100  # as swept.expr.MAX_MAGNITUDE: beyond it squares overflo
 
 class BadArguments(SweptError):
     """A command-line value that cannot be used (exit status 2)."""
+
+
+class NotCertified(SweptError):
+    """``--strict``: the solid failed the membership test's check (exit status 3)."""
 
 
 def resolve_spec(spec: str) -> Path | str:
@@ -121,6 +125,7 @@ def run_sweep(
     view: bool,
     method: str = "jacobian",
     time_limit: float = TIME_LIMIT,
+    strict: bool = False,
 ) -> None:
     """Check the options, then load, solve and save within ``time_limit`` seconds."""
     if resolution is not None and not 2 <= resolution <= MAX_RESOLUTION:
@@ -134,7 +139,7 @@ def run_sweep(
     positive(budget, "--budget", MAX_BUDGET)
     names = parse_formats(formats)
     with time_limited(time_limit, spec):
-        solve_and_save(spec, out_dir, names, resolution, tolerance, budget, view, method)
+        solve_and_save(spec, out_dir, names, resolution, tolerance, budget, view, method, strict)
 
 
 def solve_and_save(
@@ -146,6 +151,7 @@ def solve_and_save(
     budget: float,
     view: bool,
     method: str,
+    strict: bool,
 ) -> None:
     from swept.solve import solve
 
@@ -180,6 +186,10 @@ def solve_and_save(
     for note in result.notes:
         out.print(f"note: {note}", highlight=False)
     out.print(f"wrote {', '.join(p.name for p in paths)} to {target}", highlight=False)
+    if strict and not result.certified:
+        check = result.solid.check if result.solid is not None else None
+        reason = (check.reason if check else "") or "no certified solid was built"
+        raise NotCertified(f"{target}: not certified: {reason}")
 
 
 FormatOption = Annotated[str, typer.Option("--format", help="Mesh formats: stl,ply,obj,glb.")]
@@ -211,10 +221,22 @@ def run(
         str, typer.Option("--method", help="Solid from 'jacobian' regions or the 'envelope'.")
     ] = "jacobian",
     time_limit: TimeLimitOption = TIME_LIMIT,
+    strict: Annotated[
+        bool, typer.Option("--strict", help="Exit 3 unless the solid is certified.")
+    ] = False,
 ) -> None:
     """Compute the strata of a sweep and write report, meshes and views."""
     run_sweep(
-        spec, out_dir, formats, resolution, tolerance, budget, not no_view, method, time_limit
+        spec,
+        out_dir,
+        formats,
+        resolution,
+        tolerance,
+        budget,
+        not no_view,
+        method,
+        time_limit,
+        strict,
     )
 
 
@@ -379,6 +401,8 @@ def main(argv: list[str] | None = None) -> int:
             status = app(args=argv, standalone_mode=False)
     except (SpecError, BadArguments, OutputError, TimeLimitError) as exc:
         return fail(str(exc), 2)
+    except NotCertified as exc:
+        return fail(str(exc), 3)
     except KeyboardInterrupt:
         status = INTERRUPTED
     except typer.Exit as exc:

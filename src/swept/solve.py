@@ -11,15 +11,20 @@ from pathlib import Path
 import numpy as np
 import trimesh
 
+from swept.mesh.certify import certify
 from swept.mesh.classify import boundary_shares, on_boundary
 from swept.mesh.patch import Patch
 from swept.mesh.solid import Solid, Unbuilt, assemble
+from swept.mesh.staged import staged_solid
 from swept.mesh.tessellate import tessellate
 from swept.model import Sweep
+from swept.model.stages import serial_stages
 from swept.singular.analysis import analyze
+from swept.singular.periods import one_period
 from swept.singular.stratum import Stratum
 
 Progress = Callable[[str, int, int], None]
+STAGED = 5  # parameters from which a serial sweep's solid is built stage by stage
 
 
 @dataclass(frozen=True, eq=False)
@@ -38,11 +43,14 @@ class Result:
     solid: Solid | None = None
     shares: dict[str, float] | None = None
 
+    @property
+    def mesh(self) -> trimesh.Trimesh | None:
+        """The solid's watertight boundary (None when no solid was built: see ``notes``)."""
+        return self.solid.mesh if self.solid is not None else None
+
     @cached_property
-    def mesh(self) -> trimesh.Trimesh:
-        """The solid's watertight boundary; all candidate strata together without a solid."""
-        if self.solid is not None:
-            return self.solid.mesh
+    def strata_mesh(self) -> trimesh.Trimesh:
+        """All candidate strata together: a soup of surfaces, not a solid (no volume)."""
         from swept.output.export import concatenate_patches
 
         return concatenate_patches(self.patches)
@@ -61,6 +69,11 @@ class Result:
     @property
     def volume(self) -> float | None:
         return self.solid.volume if self.solid is not None else None
+
+    @property
+    def certified(self) -> bool:
+        """Whether the solid passed the membership test's check (swept.mesh.certify)."""
+        return self.solid is not None and self.solid.certified
 
     @cached_property
     def report(self) -> dict:
@@ -136,12 +149,28 @@ def solve(
         raise ValueError(f"method must be 'jacobian' or 'envelope', not {method!r}")
     timings: dict[str, float] = {}
     start = time.perf_counter()
+    sweep, period_notes = one_period(sweep)
+    absolute = tolerance * sweep.diagonal
+    stages = serial_stages(sweep) if len(sweep.parameters) >= STAGED else None
+    if solid and method == "jacobian" and stages is not None:
+        if progress:
+            progress("stages", 0, 1)
+        try:
+            built = staged_solid(sweep, stages, absolute, refinement, budget, resolution)
+        except Unbuilt as exc:
+            period_notes += (f"{exc}; the solid is built from all of Q's faces instead",)
+        else:
+            timings["stages"] = time.perf_counter() - start
+            notes = period_notes + built.notes
+            return _finished(
+                sweep, built.strata, built.patches, notes, timings, absolute, built.solid, progress
+            )
     analysis = analyze(
         sweep, budget, progress=(lambda i, n: progress("singular", i, n)) if progress else None
     )
+    notes = period_notes + analysis.notes
     timings["singular"] = time.perf_counter() - start
     start = time.perf_counter()
-    absolute = tolerance * sweep.diagonal
     patches = []
     for i, stratum in enumerate(analysis.strata):
         if progress:
@@ -150,7 +179,7 @@ def solve(
     timings["mesh"] = time.perf_counter() - start
     patches = tuple(patches)
     if not solid:
-        return Result(sweep, analysis.strata, patches, analysis.notes, timings, absolute)
+        return Result(sweep, analysis.strata, patches, notes, timings, absolute)
     start = time.perf_counter()
     if progress:
         progress("solid", 0, 1)
@@ -161,12 +190,32 @@ def solve(
             body = assemble(sweep, analysis, patches, absolute, refinement)
     except Unbuilt as exc:
         timings["classify"] = time.perf_counter() - start
-        notes = analysis.notes + (f"{exc}; boundary.stl holds the candidate strata",)
+        notes += (f"{exc}; strata.stl holds the candidate strata (no volume)",)
         return Result(sweep, analysis.strata, patches, notes, timings, absolute)
-    shares = boundary_shares(body, analysis.strata, patches, absolute)
+    timings["solid"] = time.perf_counter() - start
+    return _finished(sweep, analysis.strata, patches, notes, timings, absolute, body, progress)
+
+
+def _finished(
+    sweep: Sweep,
+    strata: tuple[Stratum, ...],
+    patches: tuple[Patch, ...],
+    notes: tuple[str, ...],
+    timings: dict[str, float],
+    tolerance: float,
+    body: Solid,
+    progress: Progress | None,
+) -> Result:
+    """Classify the strata against the solid, certify it, and gather the result."""
+    start = time.perf_counter()
+    shares = boundary_shares(body, strata, patches, tolerance)
     timings["classify"] = time.perf_counter() - start
-    notes = analysis.notes + body.notes
-    return Result(sweep, analysis.strata, patches, notes, timings, absolute, body, shares)
+    start = time.perf_counter()
+    if progress:
+        progress("check", 0, 1)
+    body = certify(sweep, body, tolerance)
+    timings["check"] = time.perf_counter() - start
+    return Result(sweep, strata, patches, notes + body.notes, timings, tolerance, body, shares)
 
 
 def _envelope(sweep: Sweep, tolerance: float) -> Solid:

@@ -2,7 +2,6 @@
 
 import numpy as np
 import pytest
-import trimesh
 
 import swept
 from cases import CASES, DIRECTORY
@@ -31,6 +30,9 @@ def test_volume_and_area_within_a_tenth_of_a_percent(solved, name):
         assert solid.area == pytest.approx(case.area, rel=1e-3)
     # the watertight mesh's own volume is within its stated error estimate (times 2)
     assert abs(solid.mesh_volume - case.volume) <= 2 * solid.volume_error + 1e-12
+    # certified by the membership test, and the reported bound holds
+    assert solid.certified, solid.check
+    assert abs(solid.volume - case.volume) <= solid.volume_bound
 
 
 @pytest.mark.parametrize("name", EXACT)
@@ -158,11 +160,3 @@ def test_uncovered_five_parameter_sweep_is_refused_not_wrong():
     p = result.contains(points).mean()
     box = np.prod(hi - lo)
     assert abs(p * box - exact) < 4 * box * np.sqrt(p * (1 - p) / len(points))
-
-
-def test_winding_number_tells_inside_from_outside():
-    from swept.mesh.solid import winding_number
-
-    sphere = trimesh.creation.icosphere(3)
-    w = winding_number(sphere, np.array([[0, 0, 0], [0.5, 0.2, 0.1], [2, 0, 0], [0, 0, -1.5]]))
-    assert np.allclose(w, [1, 1, 0, 0], atol=1e-9)

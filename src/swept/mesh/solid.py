@@ -22,6 +22,7 @@ import trimesh
 from scipy.sparse import coo_matrix
 from scipy.sparse.csgraph import connected_components
 
+from swept.mesh.certify import Check
 from swept.mesh.regions import (
     Region,
     box_surface,
@@ -29,6 +30,7 @@ from swept.mesh.regions import (
     parameter_spacing,
     regions,
 )
+from swept.mesh.winding import winding_numbers
 from swept.model import Sweep
 
 
@@ -39,6 +41,7 @@ class Unbuilt(Exception):
 MAX_TRIANGLES = 1_500_000
 SNAP = 1e-10  # relative to the bounding-box diagonal
 FLAT = 1e-9  # |det| / (|x_a| |x_b| |x_c|) below this everywhere: a region of no volume
+MAX_SPLITS = 6  # bisections of a region towards one-to-one parts (up to 64 parts)
 COVER = 0.01  # share of sampled points of x(Q) allowed outside the union (its chordal band)
 
 
@@ -53,6 +56,7 @@ class Solid:
     area: float | None = None
     volume_error: float | None = None  # estimate of the mesh volume's tessellation error
     notes: tuple[str, ...] = ()
+    check: Check | None = None  # the membership test's verdict (swept.mesh.certify)
 
     def __post_init__(self):
         if self.volume is None:
@@ -75,6 +79,18 @@ class Solid:
         return [list(map(float, self.mesh.bounds[0])), list(map(float, self.mesh.bounds[1]))]
 
     @property
+    def certified(self) -> bool:
+        return self.check is not None and self.check.certified and self.watertight
+
+    @property
+    def volume_bound(self) -> float | None:
+        """A bound on |volume - true volume|: the larger of the two grids' difference and
+        the interval of the membership test's paired estimate (None before the check)."""
+        if self.check is None:
+            return None
+        return max(self.volume_error or 0.0, self.check.bound(self.volume))
+
+    @property
     def watertight(self) -> bool:
         return bool(len(self.mesh.faces) == 0 or self.mesh.is_watertight)
 
@@ -90,8 +106,20 @@ class Solid:
             "mesh_volume": self.mesh_volume,
             "mesh_area": self.mesh_area,
             "mesh_volume_error": self.volume_error,
+            "volume_error": self.volume_bound,
             "triangles": len(self.mesh.faces),
+            "certified": self.certified,
+            "check": self.check.describe() if self.check is not None else None,
         }
+
+
+@dataclass(frozen=True, eq=False)
+class Pair:
+    """The union of a sweep's regions on two grids, h and 2h (raw: membranes kept)."""
+
+    fine: trimesh.Trimesh
+    coarse: trimesh.Trimesh
+    notes: tuple[str, ...] = ()
 
 
 def assemble(
@@ -104,32 +132,49 @@ def assemble(
 ) -> Solid:
     """The solid x(Q), its regions meshed ``refinement`` times finer than the strata.
 
-    The union is built twice, at the strata's spacing h and at 2h; its volume and area
-    err as c h^2 (tessellation of exact surfaces), so (4 V_h - V_2h) / 3 removes that
-    term (Richardson). ``volume``/``area`` are those; ``mesh_volume``/``mesh_area`` are
-    the watertight mesh's own. ``tolerance`` (absolute, chordal) is the thickness under
-    which a shell is a sliver of the union, not a void or a component. A union of more
-    than ``max_triangles`` input triangles is not attempted (its time grows faster than
-    its size): :class:`Unbuilt` says so.
+    The union is built twice, at the strata's spacing h and at 2h (:func:`union_pair`);
+    its volume and area err as c h^2 (tessellation of exact surfaces), so
+    (4 V_h - V_2h) / 3 removes that term (:func:`extrapolated`). ``tolerance`` (absolute,
+    chordal) is the thickness under which a shell is a sliver of the union, not a void or
+    a component.
     """
+    pair = union_pair(sweep, analysis, patches, tolerance, refinement, max_triangles)
+    thin = tolerance / refinement
+    if len(sweep.parameters) >= 5 and len(pair.fine.faces):
+        _check_cover(sweep, _without_membranes(pair.fine, thin).mesh)
+    return extrapolated(pair, thin)
+
+
+def union_pair(
+    sweep: Sweep,
+    analysis,
+    patches,
+    tolerance: float,
+    refinement: float = 1.5,
+    max_triangles: int = MAX_TRIANGLES,
+) -> Pair:
+    """The unions of the images of the regions at the strata's spacing / ``refinement``
+    and at twice that. A union of more than ``max_triangles`` input triangles is not
+    attempted (its time grows faster than its size): :class:`Unbuilt` says so."""
     cover = regions(sweep, analysis.folds, analysis.unfolded)
     spacing = parameter_spacing(sweep, analysis.strata, patches) / refinement
     notes = [f"fold not cut along {u}; the solid there may be incomplete" for u in cover.uncut]
     boxes = [
-        part
+        piece
         for region in _distinct(sweep, [r for r in cover.regions if not _is_flat(sweep, r)])
         for part in _halves(sweep, region)
+        for piece in _one_to_one(sweep, part)
     ]
     if not boxes:
         notes.append("the image has no interior (every region is flat): zero volume")
-        return Solid(trimesh.Trimesh(), 0, 0, notes=tuple(notes))
-    triangles = sum(_triangles(counts_for(box, spacing)) for box in boxes)
+        return Pair(trimesh.Trimesh(), trimesh.Trimesh(), tuple(notes))
+    fine_counts = [_even(counts_for(box, spacing)) for box in boxes]
+    triangles = sum(_triangles(counts) for counts in fine_counts)
     if triangles > max_triangles:
         raise Unbuilt(
             f"the union would take {len(boxes)} pieces of {triangles} triangles in all, "
             f"over the limit of {max_triangles}; no solid built"
         )
-    thin = tolerance / refinement
     dets = [_dets(sweep, box) for box in boxes]
     folded = [d for d in dets if _folds(d)]
     if folded:
@@ -138,16 +183,46 @@ def assemble(
             "along a curved rank-deficiency set they are not cut along); no solid built"
         )
     inward = [np.median(d) < 0 for d in dets]
-    fine = _without_membranes(_union(sweep, boxes, inward, spacing), thin)
-    if len(sweep.parameters) >= 5:
-        _check_cover(sweep, fine.mesh)
-    coarse = _without_membranes(_union(sweep, boxes, inward, 2 * spacing), 2 * thin)
+    coarse_counts = [tuple((n - 1) // 2 + 1 for n in counts) for counts in fine_counts]
+    return Pair(
+        _union(sweep, boxes, inward, fine_counts, tolerance),
+        _union(sweep, boxes, inward, coarse_counts, 4 * tolerance),
+        tuple(notes),
+    )
+
+
+def extrapolated(pair: Pair, thin: float) -> Solid:
+    """The fine union as a solid (membranes under ``thin`` dropped), its volume and area
+    extrapolated from the two grids (Richardson: (4 V_h - V_2h) / 3)."""
+    fine = _without_membranes(pair.fine, thin)
+    if not len(fine.mesh.faces):
+        return replace(fine, notes=pair.notes)
+    coarse = _without_membranes(pair.coarse, 2 * thin)
     return replace(
         fine,
         volume=(4 * fine.mesh_volume - coarse.mesh_volume) / 3,
         area=(4 * fine.mesh_area - coarse.mesh_area) / 3,
         volume_error=abs(fine.mesh_volume - coarse.mesh_volume) / 3,
-        notes=tuple(notes),
+        notes=pair.notes,
+    )
+
+
+def union_meshes(meshes: list[trimesh.Trimesh]) -> trimesh.Trimesh:
+    """The union of closed, outward meshes (manifold3d), as one mesh."""
+    pieces = [m for m in meshes if len(m.faces)]
+    if not pieces:
+        return trimesh.Trimesh()
+    points = [np.array(m.vertices, dtype=np.float64) for m in pieces]
+    _snap(points)
+    manifolds = [
+        manifold3d.Manifold(
+            manifold3d.Mesh64(vert_properties=x, tri_verts=np.array(m.faces, dtype=np.uint64))
+        )
+        for x, m in zip(points, pieces)
+    ]
+    out = manifold3d.Manifold.batch_boolean(manifolds, manifold3d.OpType.Add).to_mesh64()
+    return trimesh.Trimesh(
+        np.asarray(out.vert_properties)[:, :3], np.asarray(out.tri_verts), process=False
     )
 
 
@@ -161,7 +236,7 @@ def _check_cover(sweep: Sweep, mesh: trimesh.Trimesh, count: int = 400) -> None:
     """
     points = sweep.evaluate(sweep.sample(count, seed=11))
     points = points[np.isfinite(points).all(1)]
-    outside = float(np.mean(winding_number(mesh, points) < 0.5)) if len(mesh.faces) else 1.0
+    outside = float(np.mean(winding_numbers(mesh.vertices, mesh.faces, points) < 0.5))
     if outside > COVER:
         raise Unbuilt(
             f"{100 * outside:.1f} % of sampled points of x(Q) lie outside the union of the "
@@ -170,58 +245,127 @@ def _check_cover(sweep: Sweep, mesh: trimesh.Trimesh, count: int = 400) -> None:
         )
 
 
-def winding_number(mesh: trimesh.Trimesh, points: np.ndarray, chunk: int = 2_000_000) -> np.ndarray:
-    """The generalised winding number of a closed mesh at each point (1 inside, 0 outside):
-    the sum of the faces' signed solid angles over 4 pi (Van Oosterom and Strackee)."""
-    triangles = mesh.triangles
-    total = np.zeros(len(points))
-    step = max(1, chunk // max(len(triangles), 1))
-    for start in range(0, len(points), step):
-        d = triangles[None] - points[start : start + step, None, None, :]
-        a, b, c = d[..., 0, :], d[..., 1, :], d[..., 2, :]
-        la, lb, lc = (np.linalg.norm(v, axis=-1) for v in (a, b, c))
-        numerator = np.einsum("...i,...i", a, np.cross(b, c))
-        denominator = (
-            la * lb * lc
-            + np.einsum("...i,...i", a, b) * lc
-            + np.einsum("...i,...i", b, c) * la
-            + np.einsum("...i,...i", c, a) * lb
-        )
-        total[start : start + step] = np.arctan2(numerator, denominator).sum(-1) / (2 * np.pi)
-    return total
-
-
 def _triangles(counts: tuple[int, int, int]) -> int:
     """Triangles of a region's boundary grid with these point counts."""
     a, b, c = (n - 1 for n in counts)
     return 4 * (a * b + b * c + a * c)
 
 
+def _even(counts: tuple[int, int, int]) -> tuple[int, int, int]:
+    """Grid counts with an even number of intervals per axis, so that the coarse grid of
+    the extrapolation is exactly every other line (a step ratio of 2 on every axis, which
+    Richardson's (4 V_h - V_2h) / 3 assumes)."""
+    return tuple(n + (n - 1) % 2 for n in counts)
+
+
 def _union(
-    sweep: Sweep, boxes: list[Region], inward: list[bool], spacing: np.ndarray
+    sweep: Sweep,
+    boxes: list[Region],
+    inward: list[bool],
+    counts: list[tuple[int, int, int]],
+    reach: float,
 ) -> trimesh.Trimesh:
-    """The union of the images of the boxes, each meshed at ``spacing`` and oriented out
-    (flipped where ``inward``: det x_q < 0 there)."""
+    """The union of the images of the boxes, each meshed with its grid ``counts`` and
+    oriented out (flipped where ``inward``: det x_q < 0 there), with every vertex lifted
+    onto its exact surface.
+
+    Each vertex carries its parameters q as properties, which manifold3d interpolates
+    where it cuts a triangle; each vertex it adds is then moved along the surface normal
+    to the tangent plane of x(q) (normal only: a move within a flat face would fold its
+    slivers). Two pieces on the same curved surface with grids out of phase (a swept
+    segment's two halves on one cylinder) otherwise leave the union of two chord
+    polygons, whose error depends on the phase and does not fall as h^2 (Richardson then
+    fails). A point moves by ``reach`` (the chordal tolerance) at most: where manifold3d
+    cut a degenerate triangle (a collapsed face of the box) the interpolated q means
+    nothing.
+    """
     pieces = []
-    for box, flip in zip(boxes, inward):
-        q, triangles = box_surface(box, counts_for(box, spacing))
+    for box, flip, count in zip(boxes, inward, counts):
+        q, triangles = box_surface(box, count)
         if flip:
             triangles = triangles[:, ::-1]
-        pieces.append((sweep.evaluate(q), triangles))
-    _snap([x for x, _ in pieces])
+        pieces.append((sweep.evaluate(q), q, triangles))
+    _snap([x for x, _, _ in pieces])
     manifolds = [
         manifold3d.Manifold(
             manifold3d.Mesh64(
-                vert_properties=np.array(x, dtype=np.float64),
+                vert_properties=np.ascontiguousarray(
+                    np.hstack([x, q, np.full((len(q), 1), float(i))]), dtype=np.float64
+                ),
                 tri_verts=np.array(t, dtype=np.uint64),
             )
         )
-        for x, t in pieces
+        for i, (x, q, t) in enumerate(pieces)
     ]
     out = manifold3d.Manifold.batch_boolean(manifolds, manifold3d.OpType.Add).to_mesh64()
-    return trimesh.Trimesh(
-        np.asarray(out.vert_properties)[:, :3], np.asarray(out.tri_verts), process=False
+    properties = np.asarray(out.vert_properties)
+    merged = np.arange(len(properties))
+    merged[np.asarray(out.merge_from_vert, dtype=np.int64)] = np.asarray(
+        out.merge_to_vert, dtype=np.int64
     )
+    vertices = properties[:, :3].copy()
+    added = np.flatnonzero(~_known(vertices, np.concatenate([x for x, _, _ in pieces])))
+    if len(added):
+        lifted = _lifted(sweep, boxes, vertices[added], properties[added, 3:])
+        near = np.linalg.norm(lifted - vertices[added], axis=1) <= reach
+        vertices[added[near]] = lifted[near]
+    return trimesh.Trimesh(vertices, merged[np.asarray(out.tri_verts)], process=False)
+
+
+def _lifted(sweep: Sweep, boxes: list[Region], points: np.ndarray, properties: np.ndarray):
+    """Points on the chords of box faces, moved towards x(q) (q interpolated by manifold3d,
+    the last property the box's index).
+
+    On one face of the box (one coordinate at a bound) the exact surface is that face's
+    image and a point moves along its normal x_a x x_b to the tangent plane at x(q): a
+    move within a flat face would fold its slivers. On an edge of the box (two at bounds)
+    the chord's point goes to x(q), the exact crease, which it meets across the chord.
+    Points on a slab's graph walls (not faces of the box) stay.
+    """
+    q, index = properties[:, :-1], np.rint(properties[:, -1]).astype(np.int64)
+    lower = np.array([b.lower for b in boxes])[index]
+    upper = np.array([b.upper for b in boxes])[index]
+    axes = np.array([b.axes for b in boxes])[index]
+    local = np.take_along_axis(q, axes, axis=1)
+    span = np.maximum(upper - lower, 1e-300)
+    at = (np.abs(local - lower) <= 1e-9 * span) | (np.abs(local - upper) <= 1e-9 * span)
+    graphs = np.array([bool(b.graphs) for b in boxes])[index]
+    slab = np.array([b.slab_axis for b in boxes])[index]
+    at[graphs, slab[graphs]] = False  # a slab's ends along its axis are its graph walls
+    moved = points.copy()
+    with np.errstate(all="ignore"):
+        exact = sweep.evaluate(q)
+    finite = np.isfinite(exact).all(1)
+    crease = np.flatnonzero((at.sum(1) == 2) & finite)
+    moved[crease] = exact[crease]
+    rows = np.flatnonzero((at.sum(1) == 1) & finite)
+    if len(rows):
+        fixed = np.argmax(at[rows], axis=1)
+        columns = np.take_along_axis(
+            axes[rows], np.stack([(fixed + 1) % 3, (fixed + 2) % 3], 1), axis=1
+        )
+        with np.errstate(all="ignore"):
+            jacobian = sweep.evaluate_jacobian(q[rows])
+        ta = np.take_along_axis(jacobian, columns[:, None, :1], axis=2)[..., 0]
+        tb = np.take_along_axis(jacobian, columns[:, None, 1:], axis=2)[..., 0]
+        normal = np.cross(ta, tb)
+        length = np.linalg.norm(normal, axis=1)
+        ok = (length > 0) & np.isfinite(length)
+        normal = normal[ok] / length[ok, None]
+        shift = np.einsum("ij,ij->i", exact[rows[ok]] - points[rows[ok]], normal)
+        moved[rows[ok]] += shift[:, None] * normal
+    return moved
+
+
+def _known(points: np.ndarray, inputs: np.ndarray) -> np.ndarray:
+    """Which output vertices are input vertices (exact already: snapped grid points of
+    x(q)); the others manifold3d made on chords."""
+    from scipy.spatial import cKDTree
+
+    if not len(points):
+        return np.zeros(0, dtype=bool)
+    distance, _ = cKDTree(inputs).query(points)
+    return distance == 0
 
 
 def _without_membranes(mesh: trimesh.Trimesh, thin: float) -> Solid:
@@ -318,6 +462,54 @@ def _halves(sweep: Sweep, region: Region) -> list[Region]:
             split += [replace(part, upper=tuple(upper)), replace(part, lower=tuple(lower))]
         parts = split
     return parts
+
+
+def _one_to_one(sweep: Sweep, region: Region, depth: int = MAX_SPLITS) -> list[Region]:
+    """The region bisected until x is one-to-one on each part.
+
+    det x_q keeps its sign on a region, so x is a local diffeomorphism there, but a long
+    range (a revolution past 2 pi, the turns of a small-pitch screw) can still cover a
+    point twice: the image of the region's boundary then intersects itself, and the union
+    of such a mesh is undefined (3 pi of a torus came out 88.8, not 59.2). By degree
+    theory the winding number of the boundary's image at x(q) counts the preimages of
+    x(q) in the region, so a part is one-to-one where it is 1 at points well inside.
+    """
+    if depth == 0 or _covers_once(sweep, region):
+        return [region]
+    return [
+        piece for half in _bisect(sweep, region) for piece in _one_to_one(sweep, half, depth - 1)
+    ]
+
+
+def _covers_once(sweep: Sweep, region: Region, counts: int = 17, inner: int = 4) -> bool:
+    """|winding number| of the region's (coarse) boundary image below 1.5 at the images of
+    an inner lattice (a fifth of the way in from each side)."""
+    q, triangles = box_surface(region, (counts,) * 3)
+    t = np.linspace(0.2, 0.8, inner)
+    unit = np.stack(np.meshgrid(t, t, t, indexing="ij"), -1).reshape(-1, 3)
+    points = sweep.evaluate(region.points(unit))
+    winding = winding_numbers(sweep.evaluate(q), triangles, points[np.isfinite(points).all(1)])
+    return bool(np.abs(winding).max(initial=0) < 1.5)
+
+
+def _bisect(sweep: Sweep, region: Region) -> list[Region]:
+    """Two halves of the region, cut across the axis along which its image is longest (a
+    slab is cut across its other axes only: its walls are graphs)."""
+    t = np.linspace(0, 1, 9)
+    lengths = []
+    for k in range(3):
+        if region.graphs and k == region.slab_axis:
+            lengths.append(-1.0)
+            continue
+        unit = np.full((len(t), 3), 0.5)
+        unit[:, k] = t
+        x = sweep.evaluate(region.points(unit))
+        lengths.append(float(np.linalg.norm(np.diff(x, axis=0), axis=1).sum()))
+    k = int(np.argmax(lengths))
+    mid = (region.lower[k] + region.upper[k]) / 2
+    upper, lower = list(region.upper), list(region.lower)
+    upper[k], lower[k] = mid, mid
+    return [replace(region, upper=tuple(upper)), replace(region, lower=tuple(lower))]
 
 
 def _snap(points: list[np.ndarray]) -> None:

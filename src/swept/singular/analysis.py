@@ -23,6 +23,7 @@ import sympy as sp
 from swept.lambdified import lambdify
 from swept.model import Parameter, Sweep
 from swept.singular.budget import OutOfTime, time_limit
+from swept.singular.completeness import rank_drop_points, unexplained
 from swept.singular.equations import stratum_equations
 from swept.singular.numeric import determinant_zero_set
 from swept.singular.polyform import PolyForm
@@ -153,7 +154,11 @@ class _Analyzer:
             except OutOfTime as exc:
                 branches, self.unresolved = [], [({}, face.free, None, str(exc))]
             if len(face.free) == 3:
-                folds += [Fold(face, *next(iter(a.items()))) for a, _ in branches if len(a) == 1]
+                mine = [Fold(face, *next(iter(a.items()))) for a, _ in branches if len(a) == 1]
+                folds += mine
+                whole = any(not a for a, _ in branches)  # det vanishes on all of the face
+                if not self.unresolved and not whole and self.minor(face.free) is not None:
+                    self.complete(face, mine)
                 if self.unresolved:
                     unfolded.append(face)
             for assignment, free, factor, reason in self.unresolved:
@@ -185,6 +190,18 @@ class _Analyzer:
         if self.sweep.domain is not None:
             strata = [replace(s, equations=stratum_equations(s, self.budget)) for s in strata]
         return Analysis(tuple(strata), tuple(self.notes), tuple(folds), tuple(unfolded))
+
+    def complete(self, face: Face, folds: list[Fold]) -> None:
+        """Newton's rank-deficient points of the face must lie on its closed-form folds
+        (swept.singular.completeness); where some do not, the face is left to numbers."""
+        points = rank_drop_points(self.sweep, face.fixed, face.free)
+        missed = int(unexplained(self.sweep, points, folds).sum())
+        if missed:
+            reason = (
+                f"{missed} of {len(points)} points where Newton's method found det x_q = 0 "
+                "lie on no closed-form fold"
+            )
+            self.unresolved.append(({}, face.free, None, reason))
 
     def solve_face(self, face: Face) -> list[tuple[Assignment, tuple[sp.Symbol, ...]]]:
         values = self.form.values(face.fixed)
@@ -247,21 +264,13 @@ class _Analyzer:
         return curved, len(factors), sum(sp.count_ops(f) for f in factors)
 
     def refactor(self, factors) -> list[sp.Expr]:
-        """Factors again after substituting values: a factor may split at a special value.
-
-        Only over ZZ/QQ, with pi taken as one more generator (a pitch of 1/pi): factoring
-        with algebraic coefficients (cos(pi/18)) is slow in SymPy.
-        """
+        """Factors again after substituting values: a factor may split at a special value."""
         out: list[sp.Expr] = []
         for f in factors:
             f = sp.expand(f)
-            parts = [f]
-            gens = sorted(f.free_symbols, key=str)
-            if f.has(sp.pi) and not any(a.has(sp.pi) for a in f.atoms(sp.Function)):
-                gens.append(sp.pi)
-            if gens and f.is_polynomial(*gens) and sp.Poly(f, *gens).domain in (sp.ZZ, sp.QQ):
-                parts = [g for g, _ in sp.factor_list(f, *gens)[1] if g.free_symbols]
-            out += [g for g in parts if g not in out]
+            if f == 0:
+                return [f]  # a factor vanishing here: so does the minor, on all of it
+            out += [g for g in self.form.factors(f) if g not in out]
         return out
 
     def state(self, factor: sp.Expr, assignment: Assignment, free) -> str:
@@ -312,7 +321,12 @@ class _Analyzer:
         if len(free) <= 2:
             return [(fixed, free)] if len(free) == 2 else []
         box = tuple(p for p in self.sweep.parameters if p.symbol in free)
-        return [({**fixed, **face.fixed}, face.free) for face in faces(box, 2)]
+        out = []
+        for face in faces(box, 2):
+            # a value solved in terms of parameters this face fixes takes their limits too
+            solved = {q: v.xreplace(face.fixed) for q, v in fixed.items()}
+            out.append(({**solved, **face.fixed}, face.free))
+        return out
 
     def numeric_stratum(
         self,
@@ -368,46 +382,56 @@ class _Analyzer:
     # -- from candidates to strata ----------------------------------------------------
 
     def build(self, candidates: list[Candidate]) -> list[Stratum]:
-        strata: list[Stratum] = []
-        signatures: list[np.ndarray] = []
-        keys: set = set()
         order = {q: i for i, q in enumerate(self.sweep.symbols)}
+        strata = []
         for candidate in candidates:
-            free = candidate.free
             fixed = dict(sorted(candidate.fixed.items(), key=lambda kv: order[kv[0]]))
-            key = (tuple((str(k), sp.srepr(v)) for k, v in fixed.items()), free)
-            if key in keys:
-                continue
-            keys.add(key)
-            stratum = Stratum(
-                id="",
-                kind=candidate.kind,
-                fixed=fixed,
-                free=free,
-                domain=tuple(tuple(float(b) for b in self.bounds[q]) for q in free),
-                condition=candidate.condition,
-                face=candidate.face,
-                sweep=self.sweep,
-                closed_form=all(not v.atoms(sp.Float) for v in fixed.values()),
-                solved=candidate.solved,
+            strata.append(
+                Stratum(
+                    id="",
+                    kind=candidate.kind,
+                    fixed=fixed,
+                    free=candidate.free,
+                    domain=tuple(tuple(float(b) for b in self.bounds[q]) for q in candidate.free),
+                    condition=candidate.condition,
+                    face=candidate.face,
+                    sweep=self.sweep,
+                    closed_form=all(not v.atoms(sp.Float) for v in fixed.values()),
+                    solved=candidate.solved,
+                )
             )
-            signature = _signature(stratum, self.sweep.diagonal)
-            if signature is None:
-                continue  # empty, or its image is a curve or a point
-            twin = next(
-                (
-                    i
-                    for i, s in enumerate(strata)
-                    if s.free == free and _same(signature, signatures[i])
-                ),
-                None,
-            )
-            if twin is not None:
-                strata[twin] = replace(strata[twin], also=strata[twin].also + (fixed,))
-                continue
-            strata.append(stratum)
-            signatures.append(signature)
-        return strata
+        return distinct(strata, self.sweep.diagonal)
+
+
+def distinct(strata: list[Stratum], diagonal: float) -> list[Stratum]:
+    """``strata`` less the empty and degenerate ones (an image that is a curve or a point)
+    and less repeats: the same fixed values, or the same surface point for point (merged
+    into the first one's ``also``)."""
+    kept: list[Stratum] = []
+    signatures: list[np.ndarray] = []
+    keys: set = set()
+    for stratum in strata:
+        key = (tuple((str(k), sp.srepr(v)) for k, v in stratum.fixed.items()), stratum.free)
+        if key in keys:
+            continue
+        keys.add(key)
+        signature = _signature(stratum, diagonal)
+        if signature is None:
+            continue
+        twin = next(
+            (
+                i
+                for i, s in enumerate(kept)
+                if s.free == stratum.free and _same(signature, signatures[i])
+            ),
+            None,
+        )
+        if twin is not None:
+            kept[twin] = replace(kept[twin], also=kept[twin].also + (stratum.fixed,))
+            continue
+        kept.append(stratum)
+        signatures.append(signature)
+    return kept
 
 
 def _signature(stratum: Stratum, diagonal: float, n: int = 33) -> np.ndarray | None:
