@@ -2,7 +2,8 @@
 SpecError line naming file, key and problem, fast; valid ones run to exit status 0.
 
 found-*.toml are what benchmarks/fuzz_specs.py found later. The shell and CSV reproducers
-are tests elsewhere: cli-args.sh and the pt-*.txt files in test_cli_input.py, motion-partial.sh and sigint-exit0.sh in test_cli_output.py,
+are tests elsewhere: cli-args.sh and the pt-*.txt files in test_cli_input.py,
+motion-partial.sh and sigint-exit0.sh in test_cli_output.py,
 concurrent-atomic-race.py in output/test_atomic.py, the kf-*.csv files in
 sde/test_keyframes.py and test_cli_input.py.
 """
@@ -97,11 +98,6 @@ def test_cut_ball_shifted_x_runs(tmp_path):
     assert main([*args, "--no-view", "--tolerance", "0.1", "--budget", "0.5"]) == 0
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="geometry: sympy PolificationFailed (factor_list of a constant) in "
-    "singular/polyform.py factors, from _factor_minor; found by benchmarks/fuzz_specs.py",
-)
 def test_found_polification_constant_minor_runs(tmp_path):
     spec = REPRO / "found-polification-constant-minor.toml"
     args = ["run", str(spec), "--out", str(tmp_path / "o"), "--no-view", "--tolerance", "0.2"]

@@ -146,7 +146,7 @@ class PolyForm:
         if not expr.free_symbols:
             return ()
         # roots, say, are not polynomial: SymPy takes their atoms as generators
-        parts = [expr] if _rational_polynomial(expr) else [f for f, _ in sp.factor_list(expr)[1]]
+        parts = [expr] if _rational_polynomial(expr) else _atom_factors(expr)
         out: list[sp.Expr] = []
         for f in parts:
             if not f.free_symbols:
@@ -294,3 +294,13 @@ def _primitive(g: sp.Expr) -> sp.Expr:
     """``g`` without its constant content (the zero set is what matters)."""
     content, rest = sp.factor_terms(g).as_coeff_Mul()
     return sp.expand(rest) if content.is_Number and content != 0 else g
+
+
+def _atom_factors(expr: sp.Expr) -> list[sp.Expr]:
+    """The factors of a non-polynomial expression over its atoms as generators, or the
+    expression itself where SymPy cannot make it a polynomial (abs of a constant that
+    simplifies to 1, say)."""
+    try:
+        return [f for f, _ in sp.factor_list(expr)[1]]
+    except sp.PolynomialError:
+        return [expr]
