@@ -2,6 +2,7 @@
 
 import json
 import math
+import re
 import subprocess
 import sys
 
@@ -25,7 +26,7 @@ def test_demo_writes_everything(tmp_path):
     assert done.returncode == 0, done.stderr
     folder = tmp_path / "swept-out" / "paper-rotated-surface"
     names = {p.name for p in folder.iterdir()}
-    assert names == {"report.json", "boundary.stl", "view.html", "view.png"}
+    assert names == {".swept-output", "report.json", "boundary.stl", "view.html", "view.png"}
     report = json.loads((folder / "report.json").read_text())
     assert report["name"] == "paper-rotated-surface"
     assert {s["kind"] for s in report["strata"]} == {"face", "interior"}
@@ -49,7 +50,14 @@ def test_run_named_example_with_formats(tmp_path):
     )
     assert code == 0
     names = {p.name for p in (tmp_path / "t").iterdir()}
-    assert names == {"report.json", "boundary.stl", "boundary.ply", "boundary.obj", "boundary.glb"}
+    assert names == {
+        ".swept-output",
+        "report.json",
+        "boundary.stl",
+        "boundary.ply",
+        "boundary.obj",
+        "boundary.glb",
+    }
 
 
 def test_examples_lists_builtins(capsys):
@@ -185,11 +193,12 @@ def test_run_an_implicit_example(tmp_path):
 
 
 def test_a_map_beyond_floating_point_is_exit_2_without_warnings(tmp_path):
-    spec = EMPTY_K.replace('"z >= 2"', '"z >= 0"').replace('["s", 0, 0]', '["1e300*s", 0, 0]')
+    spec = EMPTY_K.replace('"z >= 2"', '"z >= 0"').replace('["s", 0, 0]', '["1e90*s*1e20", 0, 0]')
     (tmp_path / "huge.toml").write_text(spec)
     done = run(["run", "huge.toml"], tmp_path)
     assert done.returncode == 2
-    assert (
-        done.stderr.strip()
-        == "swept: error: huge.toml: x(Q) reaches beyond the floating-point range"
+    assert re.fullmatch(
+        r"swept: error: huge.toml: motions\[0\]: the motion is beyond 1e\+100 in magnitude at "
+        r"x = \S+, y = \S+, z = \S+, s = \S+\n",
+        done.stderr,
     )

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import keyword
 import math
+import re
 import warnings
 from dataclasses import replace
 from pathlib import Path
@@ -19,9 +20,10 @@ import sympy as sp
 import tomllib
 from pydantic import BaseModel, ConfigDict, Field, ValidationError
 
+from swept.deadline import deadline
 from swept.errors import DomainError, SpecError
-from swept.expr import BUILTIN_NAMES, FUNCTIONS, parse_expression, parse_inequality
-from swept.lambdified import lambdify
+from swept.expr import BUILTIN_NAMES, FUNCTIONS, MAX_MAGNITUDE, parse_expression, parse_inequality
+from swept.lambdified import vectorise
 from swept.model import (
     Constraint,
     DHJoint,
@@ -35,8 +37,14 @@ from swept.model import (
     Translation,
     decompose,
 )
+from swept.model.clip import clipping_bounds
+from swept.model.sweep import MapError
 
 Scalar = float | int | str
+IDENTIFIER = r"[A-Za-z_][A-Za-z0-9_]*"  # ASCII only: Python would fold look-alike letters
+LOAD_SECONDS = 30.0
+MAX_SPEC_BYTES = 1 << 20
+MAX_TERMS = 2000
 Triple = Annotated[list[Scalar], Field(min_length=3, max_length=3)]
 
 
@@ -103,8 +111,18 @@ RawMotion = Annotated[
 ]
 
 
+NAME_PATTERN = r"^[A-Za-z0-9_][A-Za-z0-9_.\-]{0,99}$"
+"""A spec's name, the folder swept-out/NAME: no path separators, no leading dot (so neither
+``.`` nor ``..`` nor a hidden name), at most 100 characters."""
+
+
+def is_name(text: str) -> bool:
+    """Whether ``text`` may name a sweep (and so its output folder)."""
+    return re.fullmatch(NAME_PATTERN, text) is not None
+
+
 class RawSpec(_Raw):
-    name: Annotated[str, Field(min_length=1, pattern=r"^[A-Za-z0-9_.\-]+$")]
+    name: str
     description: str = ""
     constants: dict[str, Scalar] = {}
     parameters: dict[str, Bounds] = {}
@@ -115,13 +133,28 @@ class RawSpec(_Raw):
 
 
 def read(source: str | Path) -> tuple[str, str]:
-    """(text, label): ``source`` is a path to a TOML file, or TOML text itself."""
+    """(text, label): ``source`` is a path to a TOML file, or TOML text itself.
+
+    A file is UTF-8, a leading byte-order mark dropped.
+    """
     if isinstance(source, Path) or (source.strip() and "\n" not in source and "=" not in source):
         path = Path(source)
         try:
-            return path.read_text(encoding="utf-8"), str(path)
-        except (OSError, UnicodeDecodeError) as exc:
-            raise SpecError(f"{path}: cannot read ({exc.strerror or exc})") from None
+            if path.exists() and not path.is_file():  # a folder, a device or a pipe
+                raise SpecError(f"{path}: not a regular file")
+            if path.exists() and path.stat().st_size > MAX_SPEC_BYTES:
+                raise SpecError(f"{path}: larger than {MAX_SPEC_BYTES} bytes; not a spec")
+            return path.read_text(encoding="utf-8-sig"), str(path)
+        except SpecError:
+            raise
+        except UnicodeDecodeError as exc:
+            raise SpecError(
+                f"{path}: not UTF-8 text (byte 0x{exc.object[exc.start]:02x} at offset {exc.start})"
+            ) from None
+        except (OSError, ValueError) as exc:
+            raise SpecError(
+                f"{path}: cannot read ({getattr(exc, 'strerror', None) or exc})"
+            ) from None
     return source, "<spec>"
 
 
@@ -132,13 +165,18 @@ def load(source: str | Path) -> Sweep:
         raise SpecError(f"{label}: the spec is empty")
     try:
         data = tomllib.loads(text)
-    except tomllib.TOMLDecodeError as exc:
+    except (tomllib.TOMLDecodeError, ValueError) as exc:  # ValueError: an int of 4300+ digits
         raise SpecError(f"{label}: not valid TOML ({exc})") from None
     try:
         raw = RawSpec.model_validate(data)
     except ValidationError as exc:
         raise SpecError(f"{label}: {_validation_message(exc)}") from None
-    return _Builder(raw, label).build()
+    too_long = SpecError(
+        f"{label}: reading the spec took more than {LOAD_SECONDS:g} s (composing or "
+        "decomposing its map); simplify its expressions, motions or constraints"
+    )
+    with deadline(LOAD_SECONDS, error=lambda: too_long):
+        return _Builder(raw, label).build()
 
 
 _TAGS = {"parametric", "implicit", "rotation", "translation", "screw", "matrix"}
@@ -181,8 +219,13 @@ class _Builder:
         return tuple(self.expr(v, f"{key}[{i}]") for i, v in enumerate(values))  # type: ignore[return-value]
 
     def claim(self, name: str, key: str) -> None:
-        if not name.isidentifier():
-            raise self.fail(key, f"{name!r} is not a valid name")
+        if not re.fullmatch(IDENTIFIER, name):
+            raise self.fail(
+                key,
+                f"{name!r} is not a valid name (ASCII letters, digits and _, not a digit first)",
+            )
+        if name.startswith("__") and name.endswith("__"):
+            raise self.fail(key, f"{name!r} is reserved (names of the form __x__ are Python's)")
         if name in self.names:
             raise self.fail(key, f"duplicate name {name!r}")
         if name in BUILTIN_NAMES or name in FUNCTIONS:
@@ -207,6 +250,12 @@ class _Builder:
 
     def build(self) -> Sweep:
         raw = self.raw
+        if not is_name(raw.name):
+            raise self.fail(
+                "name",
+                f"{raw.name!r} cannot name the output folder: use letters, digits, '_', '.', "
+                "'-' (at most 100, not starting with '.')",
+            )
         constants = {}
         for name, value in raw.constants.items():
             key = f"constants.{name}"
@@ -228,15 +277,21 @@ class _Builder:
                 f"{len(parameters)} free parameter(s); a swept solid needs at least 3 "
                 "(fewer give a curve or a surface)",
             )
+        motion_keys = [f"motions[{i}]" for i in range(len(raw.motions))]
         if implicit:
+            entity_key = "entity.variables"
             entity = ImplicitEntity(tuple(p.symbol for p in variables))  # type: ignore[arg-type]
-            motions = [self.motion(m, f"motions[{i}]") for i, m in enumerate(raw.motions)]
+            motions = [self.motion(m, key) for m, key in zip(raw.motions, motion_keys)]
         elif raw.entity is not None:
+            entity_key = "entity.point"
             entity = ParametricEntity(self.triple(raw.entity.point, "entity.point"))
-            motions = [self.motion(m, f"motions[{i}]") for i, m in enumerate(raw.motions)]
+            motions = [self.motion(m, key) for m, key in zip(raw.motions, motion_keys)]
         else:
+            entity_key = "robot.tool"
             entity, motions = self.robot(raw.robot)
-            motions += [self.motion(m, f"motions[{i}]") for i, m in enumerate(raw.motions)]
+            motions += [self.motion(m, key) for m, key in zip(raw.motions, motion_keys)]
+            motion_keys = [f"robot.dh[{i}]" for i in reversed(range(len(raw.robot.dh)))]
+            motion_keys += [f"motions[{i}]" for i in range(len(raw.motions))]
         entries = [(f"constraints[{i}]", c) for i, c in enumerate(raw.constraints)]
         if raw.entity is not None:
             entries = [
@@ -252,18 +307,61 @@ class _Builder:
             constants=constants,
             source=self.label,
         )
+        terms = sum(len(sp.Add.make_args(c)) for c in sweep.point)
+        if terms > MAX_TERMS:
+            raise self.fail(
+                "robot.dh" if raw.robot is not None else "motions" if motions else entity_key,
+                f"the composed map has {terms} terms (at most {MAX_TERMS}); use fewer motions "
+                "or simpler expressions",
+            )
         used = sweep.point.free_symbols.union(*(c.f.free_symbols for c in constraints))
         for p in parameters:
             if p.symbol not in used:
                 raise self.fail(f"parameters.{p.name}", "does not appear in the sweep map")
-        if not constraints:
-            return sweep
+        if implicit:
+            for variable, side in clipping_bounds(variables, constraints):
+                warnings.warn(
+                    f"{self.label}: entity.variables.{variable.name}: its {side} bound "
+                    f"{getattr(variable, side)} cuts K (the constraints hold beyond it); K is "
+                    "clipped to the variables' box",
+                    stacklevel=2,
+                )
+        if constraints:
+            try:
+                keys = {p.name: f"entity.variables.{p.name}" for p in variables}
+                domain = decompose(sweep.parameters, constraints, implicit, keys)
+            except DomainError as exc:
+                raise self.fail(exc.key, exc.problem) from None
+            sweep = replace(sweep, parameters=domain.parameters, domain=domain)
         try:
-            keys = {p.name: f"entity.variables.{p.name}" for p in variables}
-            domain = decompose(sweep.parameters, constraints, implicit, keys)
-        except DomainError as exc:
-            raise self.fail(exc.key, exc.problem) from None
-        return replace(sweep, parameters=domain.parameters, domain=domain)
+            sweep.check()
+        except MapError as exc:
+            raise self.located(sweep, exc, entity_key, motion_keys) from None
+        return sweep
+
+    def located(
+        self, sweep: Sweep, error: MapError, entity_key: str, motion_keys: list[str]
+    ) -> SpecError:
+        """The error of a map that failed its numeric check, naming the first part (the
+        entity, then each motion in order) that is itself bad at the failing parameters."""
+        phi = sweep.domain.substitution if sweep.domain is not None else {}
+        point = list(sweep.entity.position)
+        parts = [(f"{entity_key}[{i}]", "the point", [c]) for i, c in enumerate(point)]
+        if entity_key == "entity.variables":
+            parts = [(entity_key, "the point", point)]
+        for key, motion in zip(motion_keys, sweep.motions):
+            rotation, translation = motion.rigid()
+            parts.append((key, "the motion", [*rotation, *translation]))
+        for key, what, exprs in parts:
+            exprs = [sp.sympify(e).xreplace(phi) for e in exprs]
+            with np.errstate(all="ignore"):
+                values = vectorise(exprs, sweep.symbols)(error.q[None])[0]
+            if not (np.abs(values) <= MAX_MAGNITUDE).all():
+                return self.fail(key, f"{what} {error.problem} at {error.at}")
+        return self.fail(
+            "motions" if motion_keys else entity_key,
+            f"the composed map x(q) {error.problem} at {error.at}",
+        )
 
     def bounded(self, table: dict[str, list[Scalar]], section: str) -> list[Parameter]:
         """Parameters (or implicit variables) from ``name = [lower, upper]`` entries."""
@@ -330,22 +428,25 @@ class _Builder:
         return axis
 
     def check_rotation(self, motion: MatrixMotion, key: str) -> None:
-        """R must be orthogonal with det +1; checked numerically at sample parameters."""
+        """R must be orthogonal with det +1; checked numerically at sample parameters (as
+        arrays: NumPy's NaN where R is undefined, not Python's complex powers)."""
         rotation = sp.Matrix(motion.rotation)
-        symbols = sorted(rotation.free_symbols, key=str)
-        fn = lambdify(symbols, rotation)
+        symbols = tuple(sorted(rotation.free_symbols, key=str))
         bounds = {p.symbol: p.bounds for p in self.parameters_}
         rng = np.random.default_rng(0)
-        for _ in range(8):
-            values = [rng.uniform(*bounds[s]) for s in symbols]
-            r = np.array(fn(*values), dtype=float)
-            error = np.abs(r.T @ r - np.eye(3)).max()
-            if error > 1e-9 or np.linalg.det(r) < 0:
-                raise self.fail(
-                    key,
-                    f"not a rotation (|R^T R - I| = {error:.2g}, det = {np.linalg.det(r):.3g}) "
-                    f"at {dict(zip(map(str, symbols), np.round(values, 4)))}",
-                )
+        values = np.array([[rng.uniform(*bounds[s]) for s in symbols] for _ in range(8)])
+        with np.errstate(all="ignore"):
+            r = vectorise(list(rotation), symbols)(values.reshape(8, len(symbols)))
+            r = r.reshape(8, 3, 3)
+            error = np.abs(np.swapaxes(r, 1, 2) @ r - np.eye(3)).max(axis=(1, 2))
+            det = np.linalg.det(np.nan_to_num(r, nan=0.0, posinf=0.0, neginf=0.0))
+        bad = ~((error <= 1e-9) & (det > 0))
+        if bad.any():
+            k = int(np.argmax(bad))
+            at = ", ".join(f"{s} = {v:.4g}" for s, v in zip(symbols, values.reshape(8, -1)[k]))
+            raise self.fail(
+                key, f"not a rotation (|R^T R - I| = {error[k]:.2g}, det = {det[k]:.3g}) at {at}"
+            )
 
     def robot(self, raw: RawRobot):
         joints = []

@@ -10,11 +10,25 @@ import numpy as np
 import sympy as sp
 
 from swept.errors import SpecError
+from swept.expr import MAX_MAGNITUDE
 from swept.lambdified import vectorise
 from swept.model.domain import Domain
 from swept.model.entity import ImplicitEntity, ParametricEntity
 from swept.model.motions import Motion
 from swept.model.parameter import Parameter
+
+
+class MapError(SpecError):
+    """x(q) is undefined, infinite or too large at the parameters ``q`` (a numeric sample)."""
+
+    def __init__(self, sweep: Sweep, q: np.ndarray, problem: str):
+        self.q = np.asarray(q, dtype=float)
+        self.problem = problem
+        parameters, values = sweep.parameters, self.q
+        if sweep.domain is not None:  # the user's parameters, not the box's
+            parameters, values = sweep.domain.original, sweep.domain.original_values(self.q)
+        self.at = ", ".join(f"{p.name} = {v:.6g}" for p, v in zip(parameters, values))
+        super().__init__(f"{sweep.source}: the map x(q) {problem} at {self.at}")
 
 
 @dataclass(frozen=True)
@@ -70,14 +84,20 @@ class Sweep:
 
     @cached_property
     def point(self) -> sp.Matrix:
-        """x(q) as a 3x1 SymPy matrix, motions composed in order (then phi, if any)."""
-        x = self.entity.position
+        """x(q) as a 3x1 SymPy matrix, motions composed in order (then phi, if any).
+
+        Expanded after every motion: each step then multiplies sums no longer than the
+        result's, where one expansion at the end (of a tree that triples with each motion)
+        took minutes for twenty rotations. The expanded form is canonical, so the map is
+        the same either way.
+        """
+        x = self.entity.position.applyfunc(sp.expand)
         for motion in self.motions:
             rotation, translation = motion.rigid()
-            x = rotation * x + translation
+            x = (rotation * x + translation).applyfunc(sp.expand)
         if self.domain is not None:
-            x = x.xreplace(self.domain.substitution)
-        return x.applyfunc(sp.expand)
+            x = x.xreplace(self.domain.substitution).applyfunc(sp.expand)
+        return x
 
     @cached_property
     def jacobian(self) -> sp.Matrix:
@@ -139,6 +159,28 @@ class Sweep:
         """``count`` uniform random parameter vectors in Q."""
         rng = np.random.default_rng(seed)
         return rng.uniform(self.lower, self.upper, size=(count, len(self.parameters)))
+
+    def check(self, count: int = 20_000) -> None:
+        """Raise :class:`MapError` unless x is real and finite at ``count`` random points of
+        Q, finite (or only undefined, as a limit 0 * log 0 can be) at its corners, and within
+        :data:`~swept.expr.MAX_MAGNITUDE` wherever sampled."""
+        corners = np.array(np.meshgrid(*[p.bounds for p in self.parameters]))
+        corners = corners.reshape(len(self.parameters), -1).T
+        q = np.concatenate([self.sample(count), corners])
+        with np.errstate(all="ignore"):
+            points = self.evaluate(q)
+        interior = np.arange(len(q)) < count
+        bad = np.isinf(points).any(1) | (interior & np.isnan(points).any(1))
+        huge = np.nan_to_num(np.abs(points), posinf=0.0).max(1) > MAX_MAGNITUDE
+        for rows, problem in (
+            (bad & np.isnan(points).any(1), "is not a real number"),
+            (bad, "is infinite"),
+            (huge, f"is beyond {MAX_MAGNITUDE:g} in magnitude"),
+        ):
+            if rows.any():
+                raise MapError(self, q[int(np.argmax(rows))], problem)
+        if not np.isfinite(points).all(1).any():
+            raise MapError(self, q[-1], "is undefined at every corner")
 
     def __str__(self) -> str:
         params = ", ".join(str(p) for p in self.parameters)

@@ -6,10 +6,10 @@ import json
 from pathlib import Path
 
 from swept.errors import SpecError
-from swept.output.atomic import write_bytes_atomic, write_text_atomic
+from swept.output.atomic import atomic_directory, write_bytes_atomic, write_text_atomic
 from swept.sde.analysis import MotionAnalysis, analyze_motion
 from swept.sde.inverse import load_markers
-from swept.sde.keyframes import QUATERNION_ORDER, load_keyframes
+from swept.sde.keyframes import read_keyframes
 from swept.sde.plot import motion_png
 from swept.spec import load
 
@@ -22,8 +22,9 @@ def motion_analysis(spec: str | None, keyframes: str | None, markers: str | None
     if spec is not None:
         return analyze_motion(load(spec))
     if keyframes is not None:
-        analysis = analyze_motion(load_keyframes(keyframes))
-        extra = {"source": {"keyframes": str(keyframes), "quaternion_order": QUATERNION_ORDER}}
+        table = read_keyframes(keyframes)
+        analysis = analyze_motion(table.motion())
+        extra = {"source": {"keyframes": str(keyframes), "columns": list(table.columns)}}
     else:
         fit = load_markers(markers)
         analysis = analyze_motion(fit.motion)
@@ -44,13 +45,17 @@ def motion_analysis(spec: str | None, keyframes: str | None, markers: str | None
 def run_motion_command(
     spec: str | None, keyframes: str | None, markers: str | None, out: Path
 ) -> tuple[str, list[Path]]:
-    """Analyse, write out/report.json and out/motion.png atomically; (summary, paths)."""
+    """Analyse, then write the folder ``out`` with report.json and motion.png as one atomic
+    folder (both new or both old, as ``swept run``'s); (summary, paths)."""
     analysis = motion_analysis(spec, keyframes, markers)
     entry = analysis.whole or analysis.entries[0]
-    out = Path(out)
-    report = write_text_atomic(out / "report.json", json.dumps(analysis.report, indent=2) + "\n")
     title = f"{analysis.name}: {entry.kind}"
     if entry.sweep_type is not None:
         title += f", type {entry.sweep_type.type}"
-    picture = write_bytes_atomic(out / "motion.png", motion_png(entry, analysis.points, title))
-    return str(analysis), [report, picture]
+    picture = motion_png(entry, analysis.points, title)
+    report = json.dumps(analysis.report, indent=2) + "\n"
+    out = Path(out)
+    with atomic_directory(out, kind="motion") as work:
+        write_bytes_atomic(work / "motion.png", picture)
+        write_text_atomic(work / "report.json", report)
+    return str(analysis), [out / "report.json", out / "motion.png"]
