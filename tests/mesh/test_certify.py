@@ -1,5 +1,7 @@
 """The membership test's check of a solid: right solids pass, wrong ones say why."""
 
+from dataclasses import replace
+
 import numpy as np
 import pytest
 import trimesh
@@ -59,3 +61,15 @@ def test_an_uncertified_solid_says_so_in_its_notes(torus):
     assert not solid.certified
     assert any(n.startswith("NOT CERTIFIED:") for n in solid.notes)
     assert np.isfinite(solid.volume_bound)
+
+
+def test_a_band_wide_enough_to_hide_the_solid_does_not_certify_it(torus):
+    """With no faces and a band (here 1/2 of the diagonal) covering all of x(Q), every
+    disagreement is inside the band: the volumes must still agree (a spec run at
+    --tolerance 0.2 once came out 'volume 0, certified' for a solid of volume 2)."""
+    band = torus.sweep.diagonal / 6  # BAND = 3 tolerances: half the diagonal
+    empty = replace(torus.solid, mesh=trimesh.Trimesh(), volume=0.0)
+    solid = certify(torus.sweep, empty, band, strata=torus.strata_mesh)
+    assert solid.check.disagree == 0  # the band excuses every point ...
+    assert not solid.certified and "standard errors from" in solid.check.reason  # ... not V
+    assert solid.check.estimate == pytest.approx(CASES["torus"].volume, rel=0.05)

@@ -13,7 +13,10 @@ points y of a box around x(Q):
 - the volume: the plain estimate ``box * mean(inside)`` with its binomial standard error,
   and the paired one ``V_mesh + box * mean(inside - mesh_inside)``, whose error is that of
   the few points where the two differ, ``box * sqrt(k + 1) / n`` for k of n differing
-  (a conservative one: one phantom disagreement stands in for those not yet seen).
+  (a conservative one: one phantom disagreement stands in for those not yet seen); the
+  solid's (extrapolated) volume must lie within ``AGREE`` of those errors of it
+  (disagreements all inside the band can still add up: a tolerance so coarse that the
+  band covers the solid).
 
 A True of the membership test is certified (a q was found); a wrong False, its only
 possible error, counts here as a disagreement, never as agreement.
@@ -37,6 +40,7 @@ if TYPE_CHECKING:
 POINTS = 8000  # default number of check points
 BAND = 3.0  # chordal band half-width, in tolerances
 SIGMAS = 3.0  # width of the paired estimate's interval in volume_error
+AGREE = 5.0  # the mesh volume must lie within this many standard errors of the estimate
 
 
 @dataclass(frozen=True)
@@ -86,6 +90,13 @@ def certify(
     band around the ``strata`` (its candidate surfaces), not around its empty mesh."""
     surface = strata if strata is not None and not len(solid.mesh.faces) else None
     check = check_solid(sweep, solid.mesh, tolerance, points, surface=surface)
+    off = abs(solid.volume - check.estimate)
+    if off > AGREE * check.estimate_stderr:
+        gap = (
+            f"the volume {solid.volume:.6g} is {off / check.estimate_stderr:.0f} standard "
+            f"errors from the membership test's estimate {check.estimate:.6g}"
+        )
+        check = replace(check, reason="; ".join(r for r in (check.reason, gap) if r))
     notes = solid.notes
     if not check.certified:
         notes += (f"NOT CERTIFIED: {check.reason}",)

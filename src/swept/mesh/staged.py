@@ -62,8 +62,10 @@ def staged_solid(
     strata = list(analysis.strata)
     patches = [tessellate(s, tolerance, resolution) for s in strata]
     pair = union_pair(stages.inner, analysis, patches, tolerance, refinement)
-    notes = list(analysis.notes) + list(pair.notes)
     thin = tolerance / refinement
+    if not len(extrapolated(pair, thin).mesh.faces):  # thinner than the tolerance
+        raise Unbuilt("the first stage's solid came out empty")
+    notes = list(analysis.notes) + list(pair.notes)
     for k, stage in enumerate(stages.outer):
         after = stages.sweep_after(k + 1)
         shares = boundary_shares(extrapolated(pair, thin), strata, patches, tolerance)

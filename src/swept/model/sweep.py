@@ -97,7 +97,8 @@ class Sweep:
             x = (rotation * x + translation).applyfunc(sp.expand)
         if self.domain is not None:
             x = x.xreplace(self.domain.substitution).applyfunc(sp.expand)
-        return x
+        ranges = {p.symbol: float(max(abs(p.lower), abs(p.upper))) for p in self.parameters}
+        return x.applyfunc(lambda c: _without_negligible_terms(c, ranges))
 
     @cached_property
     def jacobian(self) -> sp.Matrix:
@@ -145,7 +146,7 @@ class Sweep:
                     bounds=list(zip(self.lower, self.upper)),
                     method="L-BFGS-B",
                 )
-            value = max(-float(polished.fun), float(points[best] @ w))  # nan never wins
+            value = float(np.fmax(points[best] @ w, -polished.fun))  # nan never wins
             bounds[side, k] = value if side else -value
         bounds.flags.writeable = False
         return bounds
@@ -203,3 +204,43 @@ class Sweep:
             f"<b>Sweep {self.name}</b> <i>{self.description}</i><br>{point}"
             f"<table><tr><th>parameter</th><th>lower</th><th>upper</th></tr>{rows}</table>"
         )
+
+
+NEGLIGIBLE = 1e-17  # of a coordinate's size bound: below double precision's resolution
+
+
+def _without_negligible_terms(expr: sp.Expr, ranges: dict[sp.Symbol, float]) -> sp.Expr:
+    """``expr`` less the terms of its sum whose size on Q is below ``NEGLIGIBLE`` of the
+    whole's bound: no float evaluation of x can see them, and their exact coefficients
+    (1e-300 as a rational of 300 digits) made SymPy's factoring of the minors run for
+    minutes past every time limit (a single big-integer power does not return to Python).
+
+    A term's bound is |coefficient| times max |q| ** k over Q for each parameter power,
+    1 for sin and cos; a term with any other factor is always kept.
+    """
+    terms = sp.Add.make_args(expr)
+    if len(terms) < 2:
+        return expr
+    sizes = [_term_bound(t, ranges) for t in terms]
+    total = sum(sizes)
+    if not np.isfinite(total) or total == 0:
+        return expr
+    kept = [t for t, size in zip(terms, sizes) if size >= NEGLIGIBLE * total]
+    return expr if len(kept) == len(terms) else sp.Add(*kept)
+
+
+def _term_bound(term: sp.Expr, ranges: dict[sp.Symbol, float]) -> float:
+    """An upper bound of |term| over Q (inf where a factor is not bounded here)."""
+    coefficient, rest = term.as_coeff_Mul()
+    bound = abs(float(coefficient))
+    for factor in sp.Mul.make_args(rest):
+        base, exponent = factor.as_base_exp()
+        if isinstance(base, (sp.sin, sp.cos)) and exponent.is_positive:
+            continue
+        if base in ranges and exponent.is_Integer and exponent > 0:
+            bound *= ranges[base] ** int(exponent)
+        elif base.is_number and base.is_real and exponent.is_number:
+            bound *= abs(float(factor))
+        else:
+            return float("inf")
+    return bound
