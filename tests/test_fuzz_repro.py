@@ -73,22 +73,10 @@ def test_bad_spec_is_one_line_naming_file_key_problem(name):
     assert "\n" not in message
 
 
-# The RRPRR at --tolerance 0.1: its staged build's first stage is thinner than the
-# chordal tolerance, and the union of all 132 pieces of Q's faces takes minutes (issue 10):
-# such a run may stop at its time limit, with one line and nothing written.
-HEAVY = {"tiny-d-rrprr", "overflow-int-to-float-robot"}
-
-
 @pytest.mark.parametrize("name", VALID)
-def test_valid_spec_runs_to_exit_0(tmp_path, capsys, name):
+def test_valid_spec_runs_to_exit_0(tmp_path, name):
     args = ["run", str(REPRO / f"{name}.toml"), "--out", str(tmp_path / "o"), "--no-view"]
-    status = main([*args, "--tolerance", "0.1", "--budget", "0.5", "--time-limit", "60"])
-    if name in HEAVY and status == 2:
-        lines = capsys.readouterr().err.splitlines()
-        assert len(lines) == 1 and "stopped at the time limit" in lines[0]
-        assert not (tmp_path / "o").exists()
-        return
-    assert status == 0
+    assert main([*args, "--tolerance", "0.1", "--budget", "0.5"]) == 0
     report = json.loads((tmp_path / "o" / "report.json").read_text())
     assert report["strata"]
 

@@ -39,6 +39,7 @@ class Unbuilt(Exception):
 
 
 MAX_TRIANGLES = 1_500_000
+MAX_PIECES = 100  # pieces one union takes: manifold3d's time grows with their overlaps
 SNAP = 1e-10  # relative to the bounding-box diagonal
 FLAT = 1e-9  # |det| / (|x_a| |x_b| |x_c|) below this everywhere: a region of no volume
 MAX_SPLITS = 6  # bisections of a region towards one-to-one parts (up to 64 parts)
@@ -168,6 +169,11 @@ def union_pair(
     if not boxes:
         notes.append("the image has no interior (every region is flat): zero volume")
         return Pair(trimesh.Trimesh(), trimesh.Trimesh(), tuple(notes))
+    if len(boxes) > MAX_PIECES:  # one C++ call for minutes, which no time limit stops
+        raise Unbuilt(
+            f"the union would take {len(boxes)} pieces, over the limit of {MAX_PIECES}; "
+            "no solid built"
+        )
     fine_counts = [_even(counts_for(box, spacing)) for box in boxes]
     triangles = sum(_triangles(counts) for counts in fine_counts)
     if triangles > max_triangles:
