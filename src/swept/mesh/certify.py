@@ -40,7 +40,7 @@ if TYPE_CHECKING:
 POINTS = 8000  # default number of check points
 BAND = 3.0  # chordal band half-width, in tolerances
 SIGMAS = 3.0  # width of the paired estimate's interval in volume_error
-AGREE = 5.0  # the mesh volume must lie within this many standard errors of the estimate
+AGREE = 5.0  # the solid's volume must lie within this many standard errors of the estimate
 
 
 @dataclass(frozen=True)

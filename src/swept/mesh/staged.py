@@ -63,12 +63,13 @@ def staged_solid(
     patches = [tessellate(s, tolerance, resolution) for s in strata]
     pair = union_pair(stages.inner, analysis, patches, tolerance, refinement)
     thin = tolerance / refinement
-    if not len(extrapolated(pair, thin).mesh.faces):  # thinner than the tolerance
+    solid = extrapolated(pair, thin)
+    if not len(solid.mesh.faces):  # thinner than the tolerance
         raise Unbuilt("the first stage's solid came out empty")
     notes = list(analysis.notes) + list(pair.notes)
     for k, stage in enumerate(stages.outer):
         after = stages.sweep_after(k + 1)
-        shares = boundary_shares(extrapolated(pair, thin), strata, patches, tolerance)
+        shares = boundary_shares(solid, strata, patches, tolerance)
         kept = [s for s in strata if shares[s.id] > 0]
         fine, coarse = [], []
         for value in (stage.parameter.lower, stage.parameter.upper):
@@ -94,6 +95,7 @@ def staged_solid(
         strata = [replace(s, id=f"S{i + 1}") for i, s in enumerate(distinct(swept, sweep.diagonal))]
         if k + 1 < len(stages.outer):
             patches = [tessellate(s, tolerance, resolution) for s in strata]
+            solid = extrapolated(pair, thin)
     notes.append(
         f"built in stages: a solid of {', '.join(p.name for p in stages.inner.parameters)}, "
         f"then swept by {', '.join(s.parameter.name for s in stages.outer)} in turn"
