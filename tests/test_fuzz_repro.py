@@ -17,6 +17,7 @@ import pytest
 import swept
 from swept.cli import main
 from swept.errors import SpecError
+from swept.singular.analysis import analyze
 
 REPRO = Path(__file__).parent / "fuzz_repro"
 
@@ -52,6 +53,7 @@ VALID = [
     "zoo-on-face-atan2-log",
     "tiny-d-rrprr",
     "overflow-int-to-float-robot",
+    "found-atan2-nan-on-face",
 ]
 
 
@@ -59,6 +61,16 @@ def test_every_reproducer_is_covered():
     specs = {p.stem for p in REPRO.glob("*.toml")}
     geometry = {"cut-ball-shifted-x", "found-polification-constant-minor"}
     assert specs == set(BAD) | set(VALID) | geometry | {"many-dh-rows"}
+
+
+def test_a_stratum_where_the_map_is_undefined_takes_its_limit_from_inside():
+    """atan2(u, atan2(u, u)) is NaN in SymPy at u = 0 (atan2(0, NaN) raises); the face u = 0
+    is where it tends to from u > 0."""
+    sweep = swept.load(REPRO / "found-atan2-nan-on-face.toml")
+    u = sweep.symbols[0]
+    strata = analyze(sweep).strata
+    (face,) = [s for s in strata if s.fixed == {u: 0}]
+    assert [str(c) for c in face.point] == ["0", "v", "w"]
 
 
 @pytest.mark.parametrize("name", sorted(BAD))

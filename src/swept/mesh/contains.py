@@ -161,12 +161,12 @@ def axis_symmetry(sweep: Sweep) -> AxisSymmetry | None:
     if len(symbols) != 1 or angle.free_symbols != {symbols[0]} or origin.free_symbols:
         return None
     theta = symbols[0]
-    before = sp.Matrix(sweep.entity_point)
-    for motion in sweep.motions[:-1]:
-        rotation, translation = motion.rigid()
-        before = rotation * before + translation
+    # theta must move nothing before the last motion (checked on the factors: composing
+    # them unexpanded builds a tree whose free symbols took minutes for 24 rotations)
+    earlier = [sp.Matrix(sweep.entity_point)]
+    earlier += [m for motion in sweep.motions[:-1] for m in motion.rigid()]
     slope = sp.diff(angle, theta)
-    if theta in before.free_symbols or slope.free_symbols or slope == 0:
+    if any(theta in m.free_symbols for m in earlier) or slope.free_symbols or slope == 0:
         return None
     index = sweep.symbols.index(theta)
     lo, hi = sweep.parameters[index].bounds

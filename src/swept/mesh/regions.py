@@ -80,6 +80,18 @@ class Region:
         return q, thickness
 
 
+def _continued(inverse: Callable) -> Callable:
+    """``inverse`` (arccos, arcsin) at its argument clipped to [-1, 1]."""
+    return lambda t: inverse(np.clip(t, -1.0, 1.0))
+
+
+# A fold p = b +- acos(a(u, v)) exists only where |a| <= 1; beyond, the two branches are
+# continued by their values at the edge (where they meet, modulo 2 pi), so that the slab
+# walls stay continuous and no layer changes sides across the edge (a NaN wall sent to the
+# box's end made one layer of the cut ball take both signs of det x_q).
+CONTINUED = {"arccos": _continued(np.arccos), "arcsin": _continued(np.arcsin)}
+
+
 def _graph(fn: Callable, arguments: list[np.ndarray], count: int) -> np.ndarray:
     """A lambdified graph's values at the points, as floats (NaN where undefined)."""
     with np.errstate(all="ignore"):
@@ -126,7 +138,7 @@ def regions(sweep: Sweep, folds: tuple[Fold, ...], unfolded=()) -> Cover:
         ]
         ((slab_axis, curves),) = graphs.items() if graphs else ((2, []),)
         others = [face.free[k] for k in range(3) if k != slab_axis]
-        functions = tuple(lambdify(others, g) for g in curves)
+        functions = tuple(lambdify(others, g, modules=[CONTINUED, "numpy"]) for g in curves)
         for i in range(len(breaks[0]) - 1):
             for j in range(len(breaks[1]) - 1):
                 for k in range(len(breaks[2]) - 1):

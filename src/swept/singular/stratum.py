@@ -11,6 +11,9 @@ import sympy as sp
 
 from swept.lambdified import lambdify
 from swept.model.sweep import Sweep
+from swept.singular.budget import OutOfTime, time_limit
+
+LIMIT_SECONDS = 5.0  # for the one-sided limit where x is undefined on the stratum itself
 
 Kind = Literal["face", "interior", "mixed"]
 
@@ -47,7 +50,8 @@ class Stratum:
     @cached_property
     def point(self) -> tuple[sp.Expr, sp.Expr, sp.Expr]:
         """x on the stratum, in closed form in the free parameters."""
-        return tuple(sp.expand(c) for c in self.sweep.point.xreplace(self.fixed))
+        ends = dict(zip(self.sweep.symbols, zip(self.sweep.lower, self.sweep.upper)))
+        return tuple(_restricted(c, self.fixed, ends) for c in self.sweep.point)
 
     @cached_property
     def _layout(self) -> tuple[list[int], np.ndarray, list[int]]:
@@ -119,3 +123,35 @@ class Stratum:
         free = ", ".join(map(str, self.free))
         form = "closed form" if self.closed_form else "numeric"
         return f"{self.id} [{self.kind}] {fixed}; free {free} ({form})"
+
+
+def _restricted(
+    expr: sp.Expr, fixed: dict[sp.Symbol, sp.Expr], ends: dict[sp.Symbol, tuple[float, float]]
+) -> sp.Expr:
+    """``expr`` with ``fixed`` substituted; its limit where it is undefined there.
+
+    A map such as atan2(u, atan2(u, u)) is defined for u > 0 but not at u = 0, where
+    SymPy's atan2(0, 0) is NaN (and atan2(0, NaN) raises); its limit from inside Q is the
+    value the stratum's surface takes (from above at the lower end of a parameter's
+    range, from below at the upper end). Without a limit in time the substitution is kept
+    unevaluated: NumPy evaluates it as its mesh was (atan2(0, 0) = 0).
+    """
+    try:
+        value = expr.xreplace(fixed)
+        if not value.has(sp.nan, sp.zoo):
+            return sp.expand(value)
+    except (TypeError, ValueError):
+        pass
+    try:
+        with time_limit(LIMIT_SECONDS):
+            value = expr
+            for q, v in fixed.items():
+                at = float(v) if v.is_number else None
+                side = "+" if at == ends[q][0] else "-" if at == ends[q][1] else "+-"
+                value = sp.limit(value, q, v, side)
+            if value.is_finite is not False and not value.has(sp.nan, sp.zoo, sp.Limit):
+                return sp.expand(value)
+    except (OutOfTime, NotImplementedError, TypeError, ValueError):
+        pass
+    with sp.evaluate(False):
+        return expr.xreplace(fixed)
