@@ -75,7 +75,7 @@ def test_bad_out_is_exit_2_before_any_work(tmp_path, out, problem):
     started = time.perf_counter()
     done = swept(["run", "paper-robot-rrprr", "--out", out, "--no-view"], tmp_path)
     one_line_exit_2(done, problem)
-    assert time.perf_counter() - started < 30  # refused before the long solve
+    assert time.perf_counter() - started < 10  # refused before the long solve
     assert sorted(p.name for p in tmp_path.iterdir()) == ["afile"]
 
 

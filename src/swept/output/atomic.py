@@ -106,6 +106,9 @@ def check_target(target: str | os.PathLike[str]) -> Path:
         raise OutputError(f"{target}: is a symbolic link; swept writes a real folder")
     if final.exists() and not final.is_dir():
         raise OutputError(f"{target}: exists and is not a folder")
+    ancestor = next(p for p in final.parents if p.exists())
+    if not ancestor.is_dir():
+        raise OutputError(f"{target}: cannot create its parent folder ({ancestor} is a file)")
     if final.is_dir() and marker(final) is None and _has_entries(final):
         raise OutputError(
             f"{target}: exists and is not a swept output (no {MARKER} in it); swept replaces "
