@@ -87,13 +87,6 @@ def test_report_has_the_boundary_section(solved):
     assert {s["on_boundary"] for s in report["strata"]} <= {"all", "part", "none"}
 
 
-def test_folds_not_cut_along_give_no_solid_and_say_so(solved):
-    """The RRPRR robot: 146 cut regions, too many for the union yet; the note says so."""
-    result = swept.solve(swept.load(examples.path("paper-robot-rrprr")))
-    assert result.solid is None
-    assert any("no solid built" in note for note in result.notes)
-
-
 def test_degenerate_sweep_has_zero_volume():
     """All motion along one line: the image of a segment swept along itself has no interior."""
     sweep = swept.load(DIRECTORY / "segment.toml")

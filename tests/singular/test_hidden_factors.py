@@ -4,9 +4,10 @@ import numpy as np
 import pytest
 import sympy as sp
 
-from swept import load
+from swept import examples, load
+from swept.model import ParametricEntity, Sweep
 from swept.singular import analyze
-from swept.singular.polyform import PolyForm
+from swept.singular.polyform import PolyForm, on_constant_circles
 
 PUMA = """
 name = "puma"
@@ -102,3 +103,36 @@ def test_a_lost_factor_is_found_by_newton_and_left_to_numbers(monkeypatch):
     assert any("lie on no closed-form fold" in note for note in analysis.notes)
     assert any(not s.closed_form for s in analysis.strata)
     assert analysis.unfolded  # the solid is not built on folds it does not have
+
+
+def test_constant_angles_cancel_on_their_circle():
+    """sin^3 a + sin a cos^2 a - sin a is 0 for a constant a (pi/18): exactly."""
+    x = sp.Symbol("x")
+    k, s = sp.cos(sp.pi / 18), sp.sin(sp.pi / 18)
+    assert on_constant_circles(sp.expand(x * (s**3 + s * k**2 - s))) == 0
+    assert on_constant_circles(sp.expand(x * k**3 + x * s**2 * k + s**2)) == x * k + s**2
+
+
+def test_a_stratum_of_the_rrprr_swept_by_its_base_joint_stays_closed_form():
+    """The stage of the paper's arm that sweeps the stratum d = 1.27, q2 = -170 deg by q1:
+    its point carries cos(pi/18) and sin(pi/18), and the minor's factor looked quadratic
+    (sin^2 + cos^2 - 1 not seen to vanish), so it was left to numbers and the staged build
+    refused the arm."""
+    arm = load(examples.path("paper-robot-rrprr"))
+    by_name = {p.name: p for p in arm.parameters}
+    a, b = sp.symbols("q4 q5", real=True)
+    k, s = sp.cos(sp.pi / 18), sp.sin(sp.pi / 18)
+    point = (
+        -sp.sin(a) * sp.sin(b) * k / 5 - s * sp.cos(b) / 5 - sp.Rational(127, 100) * s,
+        -s * sp.sin(a) * sp.sin(b) / 5 + k * sp.cos(b) / 5 + sp.Rational(127, 100) * k,
+        -sp.sin(b) * sp.cos(a) / 5 + sp.Rational(1337, 10000),
+    )
+    stage = Sweep(
+        name="stage",
+        parameters=(by_name["q4"], by_name["q5"], by_name["q1"]),
+        entity=ParametricEntity(point),
+        motions=arm.motions[-1:],
+    )
+    analysis = analyze(stage)
+    assert not analysis.notes and not analysis.unfolded
+    assert all(stratum.closed_form for stratum in analysis.strata)

@@ -188,7 +188,11 @@ def _poles(sweep: Sweep, fold: Fold) -> list[tuple[sp.Symbol, float]]:
     )
     crossings = np.flatnonzero(np.sign(values[:-1]) * np.sign(values[1:]) < 0)
     fn = lambdify(symbol, denominator, modules="math")
-    return [(symbol, brentq(fn, t[i], t[i + 1], xtol=1e-14)) for i in crossings]
+    roots = [brentq(fn, t[i], t[i + 1], xtol=1e-14) for i in crossings]
+    # a sample on the pole itself (sin q = 0 at the middle of a symmetric range) has
+    # sign 0, and the products beside it are 0, not negative
+    roots += [float(t[i]) for i in np.flatnonzero(values[1:-1] == 0) + 1]
+    return [(symbol, root) for root in sorted(roots)]
 
 
 def box_surface(region: Region, counts: tuple[int, int, int]) -> tuple[np.ndarray, np.ndarray]:

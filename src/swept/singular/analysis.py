@@ -26,7 +26,7 @@ from swept.singular.budget import OutOfTime, time_limit
 from swept.singular.completeness import rank_drop_points, unexplained
 from swept.singular.equations import stratum_equations
 from swept.singular.numeric import determinant_zero_set
-from swept.singular.polyform import PolyForm
+from swept.singular.polyform import PolyForm, on_constant_circles
 from swept.singular.roots import Unresolved, solve_factor
 from swept.singular.stratum import Kind, Stratum
 
@@ -271,7 +271,7 @@ class _Analyzer:
         """Factors again after substituting values: a factor may split at a special value."""
         out: list[sp.Expr] = []
         for f in factors:
-            f = sp.expand(f)
+            f = on_constant_circles(sp.expand(f))
             if f == 0:
                 return [f]  # a factor vanishing here: so does the minor, on all of it
             out += [g for g in self.form.factors(f) if g not in out]

@@ -126,7 +126,7 @@ class PolyForm:
     def reduce(self, poly_expr: sp.Expr) -> sp.Expr:
         """The numerator of ``poly_expr``, reduced modulo c^2 + s^2 - 1 (0 if it vanishes)."""
         numerator, _ = sp.fraction(sp.together(sp.expand(poly_expr)))
-        numerator = sp.expand(numerator)
+        numerator = on_constant_circles(sp.expand(numerator))
         if numerator != 0 and self.ideal and numerator.is_polynomial(*self.generators):
             numerator = sp.reduced(numerator, self.ideal, *self.generators)[1]
         return numerator
@@ -171,6 +171,28 @@ class PolyForm:
 
     def parameters_in(self, expr: sp.Expr) -> set[sp.Symbol]:
         return {self.parameter_of[g] for g in expr.free_symbols if g in self.parameter_of}
+
+
+def on_constant_circles(expr: sp.Expr) -> sp.Expr:
+    """``expr`` (expanded) with cos(a)^2 = 1 - sin(a)^2 for every constant angle a.
+
+    Constants such as cos(pi/18) and sin(pi/18) (a joint limit of 170 degrees put into a
+    stratum) are independent atoms to SymPy, so a coefficient sin^3 + sin cos^2 - sin is
+    not seen to vanish: a factor linear in (c_q, s_q) then looked quadratic and the RRPRR
+    arm's stage lost its closed form. The reduction is exact.
+    """
+    angles = {a.args[0] for a in expr.atoms(sp.cos) if not a.free_symbols}
+    angles &= {a.args[0] for a in expr.atoms(sp.sin) if not a.free_symbols}
+    for angle in angles:
+        c, s = sp.Dummy("c"), sp.Dummy("s")
+        poly = sp.Poly(expr.xreplace({sp.cos(angle): c}), c)
+        expr = sp.expand(
+            sum(
+                k * c ** (n % 2) * (1 - s**2) ** (n // 2)
+                for (n,), k in poly.terms()
+            ).xreplace({s: sp.sin(angle)}).xreplace({c: sp.cos(angle)})
+        )
+    return expr
 
 
 def _trig_factors(exprs: list[sp.Expr], q: sp.Symbol) -> list[sp.Expr]:
