@@ -5,6 +5,7 @@ import sympy as sp
 
 from swept import load
 from swept.mesh.regions import regions
+from swept.mesh.solid import _is_empty
 from swept.singular.analysis import Fold, faces
 
 SLAB = """
@@ -29,3 +30,26 @@ def test_a_rational_fold_is_cut_at_its_pole_even_on_a_sample():
     cover = regions(sweep, (fold,))
     assert any(np.isclose(r.upper[1], 0.0) for r in cover.regions)
     assert any(np.isclose(r.lower[1], 0.0) for r in cover.regions)
+
+
+def test_a_layer_whose_walls_all_lie_on_one_face_is_empty():
+    """d = q + 0.3 stays under d's lower bound for q < 0: the layer below it has no
+    thickness on the box q in [-pi/2, 0] (its det, taken on that face, could have either
+    sign: an elbow arm's empty layers were refused as folded), but has on [0, pi/2]."""
+    sweep = load(SLAB)
+    d, q, _ = sweep.symbols
+    (face,) = faces(sweep.parameters, 3)
+    cover = regions(sweep, (Fold(face, q, sp.Integer(0)), Fold(face, d, q + sp.Rational(3, 10))))
+    below = {r.upper[1] > 0: r for r in cover.regions if r.layer == 0}
+    assert _is_empty(below[False]) and not _is_empty(below[True])
+
+
+def test_a_fold_through_an_atan2_branch_cut_is_cut_where_it_jumps():
+    """d = 0.8 + atan2(t - 1/2, -1) / 10 jumps by 2 pi / 10 at t = 1/2 (y = 0, x < 0):
+    the layers above and below it would trade places there, so the face is cut at t = 1/2."""
+    sweep = load(SLAB)
+    d, _, t = sweep.symbols
+    (face,) = faces(sweep.parameters, 3)
+    fold = Fold(face, d, sp.Rational(4, 5) + sp.atan2(t - sp.Rational(1, 2), -1) / 10)
+    cover = regions(sweep, (fold,))
+    assert sorted({(r.lower[2], r.upper[2]) for r in cover.regions}) == [(0, 0.5), (0.5, 1)]

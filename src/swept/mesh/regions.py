@@ -123,7 +123,7 @@ def regions(sweep: Sweep, folds: tuple[Fold, ...], unfolded=()) -> Cover:
                 cuts[k].add(float(fold.value))
             elif _enters(sweep, face, fold):
                 graphs.setdefault(k, []).append(fold.value)
-                for symbol, value in _poles(sweep, fold):
+                for symbol, value in _jumps(sweep, fold):
                     cuts[face.free.index(symbol)].add(value)
         if len(graphs) > 1:
             uncut.append(f"folds of {face.fixed or 'Q'} are curved along several parameters")
@@ -173,25 +173,39 @@ def _enters(sweep: Sweep, face, fold: Fold, count: int = 4096) -> bool:
     return bool(np.any((g > lo) & (g < hi)))
 
 
-def _poles(sweep: Sweep, fold: Fold) -> list[tuple[sp.Symbol, float]]:
-    """Where a rational graph p = N/D goes through infinity (D = 0, in one parameter):
-    "below the graph" changes sides there, so the face is cut there too."""
-    denominator = sp.denom(sp.together(fold.value))
-    if len(denominator.free_symbols) != 1:
+def _jumps(sweep: Sweep, fold: Fold) -> list[tuple[sp.Symbol, float]]:
+    """Where a graph p = g(a, b) jumps along one parameter, so the face is cut there too:
+    "below the graph" changes sides at a pole of a rational g = N / D (D = 0), and the
+    layers between a family of folds g + k pi are renumbered where an atan2(y, x) in g
+    crosses its branch cut (y = 0 with x < 0) and jumps by 2 pi."""
+    out = _roots(sweep, sp.denom(sp.together(fold.value)))
+    for atan in fold.value.atoms(sp.atan2):
+        y, x = atan.args
+        out += _roots(sweep, y, where=x)
+    return out
+
+
+def _roots(
+    sweep: Sweep, expr: sp.Expr, where: sp.Expr | None = None
+) -> list[tuple[sp.Symbol, float]]:
+    """The zeros of ``expr`` where it depends on one parameter (and ``where`` < 0 there,
+    if given), by sign changes on 4001 samples and Brent's method."""
+    symbols = expr.free_symbols | (where.free_symbols if where is not None else set())
+    if len(symbols) != 1 or not expr.free_symbols:
         return []
-    (symbol,) = denominator.free_symbols
+    (symbol,) = symbols
     lo, hi = sweep.parameters[sweep.symbols.index(symbol)].bounds
     t = np.linspace(lo, hi, 4001)
-    values = np.broadcast_to(
-        np.asarray(lambdify(symbol, denominator)(t), dtype=float),
-        t.shape,
-    )
+    values = _graph(lambdify(symbol, expr), [t], len(t))
+    fn = lambdify(symbol, expr, modules="math")
     crossings = np.flatnonzero(np.sign(values[:-1]) * np.sign(values[1:]) < 0)
-    fn = lambdify(symbol, denominator, modules="math")
     roots = [brentq(fn, t[i], t[i + 1], xtol=1e-14) for i in crossings]
-    # a sample on the pole itself (sin q = 0 at the middle of a symmetric range) has
+    # a sample on the zero itself (sin q = 0 at the middle of a symmetric range) has
     # sign 0, and the products beside it are 0, not negative
     roots += [float(t[i]) for i in np.flatnonzero(values[1:-1] == 0) + 1]
+    if where is not None:
+        side = lambdify(symbol, where)
+        roots = [r for r in roots if _graph(side, [np.array([r])], 1)[0] < 0]
     return [(symbol, root) for root in sorted(roots)]
 
 

@@ -162,7 +162,9 @@ def union_pair(
     notes = [f"fold not cut along {u}; the solid there may be incomplete" for u in cover.uncut]
     boxes = [
         piece
-        for region in _distinct(sweep, [r for r in cover.regions if not _is_flat(sweep, r)])
+        for region in _distinct(
+            sweep, [r for r in cover.regions if not _is_empty(r) and not _is_flat(sweep, r)]
+        )
         for part in _halves(sweep, region)
         for piece in _one_to_one(sweep, part)
     ]
@@ -388,6 +390,16 @@ def _probe(sweep: Sweep, region: Region, count: int = 64, seed: int = 0) -> np.n
     span = max(region.upper[region.slab_axis] - region.lower[region.slab_axis], 1e-300)
     solid = region.thickness(unit) > 1e-9 * span
     return region.points(unit[solid] if solid.any() else unit)
+
+
+def _is_empty(region: Region, count: int = 4096) -> bool:
+    """A slab of no thickness anywhere: a layer between graphs that all lie clipped to the
+    same face of its box (its det x_q, on that face, can take both signs)."""
+    if not region.graphs:
+        return False
+    unit = np.random.default_rng(4).uniform(0, 1, (count, 3))
+    span = max(region.upper[region.slab_axis] - region.lower[region.slab_axis], 1e-300)
+    return not bool((region.thickness(unit) > 1e-9 * span).any())
 
 
 def _dets(sweep: Sweep, region: Region, count: int = 256, seed: int = 2) -> np.ndarray:
