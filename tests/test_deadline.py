@@ -58,3 +58,17 @@ def test_a_finished_block_is_never_interrupted_later():
     with deadline(0.1):
         pass
     time.sleep(0.3)  # a late TimeLimit would raise here
+
+
+def test_an_inner_symbolic_budget_leaves_the_outer_one_running():
+    """A face's budget around a minor's own: leaving the inner one must not switch the
+    outer off (factoring after it ran for minutes in a tilted-axis property test)."""
+    started = time.monotonic()
+    with pytest.raises(OutOfTime), time_limit(0.3):
+        with time_limit(5):
+            pass
+        spin()
+    assert time.monotonic() - started < 2
+    with pytest.raises(OutOfTime), time_limit(0.2), time_limit(30):  # inner within outer
+        spin()
+    assert time.monotonic() - started < 3

@@ -32,3 +32,13 @@ def test_a_small_term_that_floats_see_is_kept():
     sweep = swept.load(SPEC.format(c="1e-12"))
     coefficients = {a for c in sweep.point for a in c.atoms(sp.Rational)}
     assert sp.Rational(1, 10**12) in coefficients
+
+
+def test_an_axis_component_no_float_can_see_is_zero():
+    """A subnormal 2.2e-311 beside 0.65 (a hypothesis draw): as an exact rational it put
+    a 2000-digit number into every rotation entry, and the analysis took 108 s."""
+    from swept.model.motions import unit
+
+    n = unit((sp.Rational(-2.225073858507e-311), sp.Rational(0.042), sp.Rational(0.65)))
+    assert n[0] == 0
+    assert abs(float(n.norm()) - 1) < 1e-15

@@ -21,8 +21,18 @@ class Motion(Protocol):
     def rigid(self) -> tuple[sp.Matrix, sp.Matrix]: ...
 
 
+NEGLIGIBLE = 1e-17  # an axis component below this fraction of the largest counts as 0
+
+
 def unit(axis: Vector) -> sp.Matrix:
+    """The axis over its length. A numeric component below NEGLIGIBLE of the largest is 0:
+    no float evaluation sees it, and an exact 2.2e-311 (a subnormal float in a spec) put
+    a 2000-digit rational into every entry of the rotation, and SymPy's factoring of the
+    rank conditions then ran for minutes (a tilted-axis property test)."""
     n = sp.Matrix(axis)
+    sizes = [abs(float(c)) if c.is_number else None for c in n]
+    if None not in sizes and max(sizes) > 0:
+        n = n.applyfunc(lambda c: 0 if abs(float(c)) < NEGLIGIBLE * max(sizes) else c)
     return n / sp.sqrt(sum(c**2 for c in n))
 
 

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import signal
 import threading
+import time
 from collections.abc import Iterator
 from contextlib import contextmanager
 
@@ -16,6 +17,9 @@ class OutOfTime(Exception):
 def time_limit(seconds: float) -> Iterator[None]:
     """Raise :class:`OutOfTime` inside the block after ``seconds`` (main thread, POSIX).
 
+    Limits nest: an inner one never outlasts the outer, and on leaving it the outer's
+    timer runs on with what is left of it (an inner limit that switched the timer off on
+    exit left the rest of a face's analysis unbounded: factoring ran for minutes).
     Elsewhere (other threads, no SIGALRM) the block runs unbounded: the limit is a
     guard against hangs, not part of the result.
     """
@@ -31,10 +35,15 @@ def time_limit(seconds: float) -> Iterator[None]:
     def expire(signum, frame):
         raise OutOfTime(f"symbolic budget of {seconds:g} s spent")
 
+    outer, _ = signal.getitimer(signal.ITIMER_REAL)
+    started = time.monotonic()
     previous = signal.signal(signal.SIGALRM, expire)
-    signal.setitimer(signal.ITIMER_REAL, seconds)
+    signal.setitimer(signal.ITIMER_REAL, min(seconds, outer) if outer > 0 else seconds)
     try:
         yield
     finally:
         signal.setitimer(signal.ITIMER_REAL, 0)
         signal.signal(signal.SIGALRM, previous)
+        if outer > 0:  # the outer limit's rest; at once if it ran out meanwhile
+            left = outer - (time.monotonic() - started)
+            signal.setitimer(signal.ITIMER_REAL, max(left, 1e-6))
