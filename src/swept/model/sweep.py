@@ -240,7 +240,7 @@ def _term_bound(term: sp.Expr, ranges: dict[sp.Symbol, float]) -> float:
         if base in ranges and exponent.is_Integer and exponent > 0:
             bound *= ranges[base] ** int(exponent)
         elif base.is_number and base.is_real and exponent.is_number:
-            bound *= abs(float(factor))
+            bound *= abs(complex(factor))  # (-1) ** (1/2) is a number, not a real one
         else:
             return float("inf")
     return bound
