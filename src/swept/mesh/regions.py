@@ -203,9 +203,9 @@ def _roots(
     # a sample on the zero itself (sin q = 0 at the middle of a symmetric range) has
     # sign 0, and the products beside it are 0, not negative
     roots += [float(t[i]) for i in np.flatnonzero(values[1:-1] == 0) + 1]
-    if where is not None:
-        side = lambdify(symbol, where)
-        roots = [r for r in roots if _graph(side, [np.array([r])], 1)[0] < 0]
+    if where is not None and roots:
+        side = _graph(lambdify(symbol, where), [np.array(roots)], len(roots))
+        roots = [r for r, below in zip(roots, side < 0) if below]
     return [(symbol, root) for root in sorted(roots)]
 
 

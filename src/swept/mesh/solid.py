@@ -387,9 +387,14 @@ def _probe(sweep: Sweep, region: Region, count: int = 64, seed: int = 0) -> np.n
     """Random full parameter vectors inside the region, where it has thickness (a slab
     clipped to its box's face has none there)."""
     unit = np.random.default_rng(seed).uniform(0, 1, (count, 3))
-    span = max(region.upper[region.slab_axis] - region.lower[region.slab_axis], 1e-300)
-    solid = region.thickness(unit) > 1e-9 * span
+    solid = _thick(region, unit)
     return region.points(unit[solid] if solid.any() else unit)
+
+
+def _thick(region: Region, unit: np.ndarray) -> np.ndarray:
+    """Where the region has thickness at points of the unit cube (beyond rounding)."""
+    span = max(region.upper[region.slab_axis] - region.lower[region.slab_axis], 1e-300)
+    return region.thickness(unit) > 1e-9 * span
 
 
 def _is_empty(region: Region, count: int = 4096) -> bool:
@@ -397,9 +402,7 @@ def _is_empty(region: Region, count: int = 4096) -> bool:
     same face of its box (its det x_q, on that face, can take both signs)."""
     if not region.graphs:
         return False
-    unit = np.random.default_rng(4).uniform(0, 1, (count, 3))
-    span = max(region.upper[region.slab_axis] - region.lower[region.slab_axis], 1e-300)
-    return not bool((region.thickness(unit) > 1e-9 * span).any())
+    return not _thick(region, np.random.default_rng(4).uniform(0, 1, (count, 3))).any()
 
 
 def _dets(sweep: Sweep, region: Region, count: int = 256, seed: int = 2) -> np.ndarray:

@@ -21,7 +21,7 @@ class Motion(Protocol):
     def rigid(self) -> tuple[sp.Matrix, sp.Matrix]: ...
 
 
-NEGLIGIBLE = 1e-17  # an axis component below this fraction of the largest counts as 0
+NEGLIGIBLE = 1e-17  # of a size that floats resolve: below double precision, exactly 0
 
 
 def unit(axis: Vector) -> sp.Matrix:

@@ -14,7 +14,7 @@ from swept.expr import MAX_MAGNITUDE
 from swept.lambdified import vectorise
 from swept.model.domain import Domain
 from swept.model.entity import ImplicitEntity, ParametricEntity
-from swept.model.motions import Motion
+from swept.model.motions import NEGLIGIBLE, Motion
 from swept.model.parameter import Parameter
 
 
@@ -204,9 +204,6 @@ class Sweep:
             f"<b>Sweep {self.name}</b> <i>{self.description}</i><br>{point}"
             f"<table><tr><th>parameter</th><th>lower</th><th>upper</th></tr>{rows}</table>"
         )
-
-
-NEGLIGIBLE = 1e-17  # of a coordinate's size bound: below double precision's resolution
 
 
 def _without_negligible_terms(expr: sp.Expr, ranges: dict[sp.Symbol, float]) -> sp.Expr:

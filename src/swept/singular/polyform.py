@@ -187,10 +187,9 @@ def on_constant_circles(expr: sp.Expr) -> sp.Expr:
         c, s = sp.Dummy("c"), sp.Dummy("s")
         poly = sp.Poly(expr.xreplace({sp.cos(angle): c}), c)
         expr = sp.expand(
-            sum(
-                k * c ** (n % 2) * (1 - s**2) ** (n // 2)
-                for (n,), k in poly.terms()
-            ).xreplace({s: sp.sin(angle)}).xreplace({c: sp.cos(angle)})
+            sum(k * c ** (n % 2) * (1 - s**2) ** (n // 2) for (n,), k in poly.terms())
+            .xreplace({s: sp.sin(angle)})
+            .xreplace({c: sp.cos(angle)})
         )
     return expr
 
