@@ -219,7 +219,7 @@ class _Converter:
         real, imaginary = value.evalf(30).as_real_imag()
         if not (real.is_Number and imaginary.is_Number):
             raise self.fail(f"{_short(text)} cannot be evaluated to a number")
-        if abs(imaginary) > 1e-20 * max(1, abs(real)):
+        if imaginary and abs(imaginary) > 1e-20 * abs(real):  # relative: sqrt(-1e-200) too
             raise self.fail(f"{_short(text)} is not a real number (it is {value.evalf(6)})")
         if abs(real) > MAX_MAGNITUDE:
             raise self.fail(f"{_short(text)} is larger than {MAX_MAGNITUDE:g} in magnitude")

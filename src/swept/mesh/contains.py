@@ -256,7 +256,8 @@ class Membership:
         if m == 0:
             return Descent(q, distance, settled)
         key = self.key(y)
-        gaps, near = self.tree.query(key)
+        # bounded: a far point of a flat image would otherwise search most of the tree
+        gaps, near = self.tree.query(key, distance_upper_bound=self.cover + tolerance)
         best = Descent(q, distance, settled)
         rows = np.flatnonzero(gaps <= self.cover + tolerance)
         self.restart(best, y, rows, self.nodes[near[rows], None], tolerance, FIRST_ITERATIONS)
