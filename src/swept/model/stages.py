@@ -15,7 +15,8 @@ from dataclasses import dataclass, replace
 
 import sympy as sp
 
-from swept.model.motions import Motion
+from swept.model.domain import Domain
+from swept.model.motions import Motion, Translation
 from swept.model.parameter import Parameter
 from swept.model.sweep import Sweep
 
@@ -43,13 +44,16 @@ class Stages:
 
 
 def serial_stages(sweep: Sweep) -> Stages | None:
-    """The stages of ``sweep``, or None where it is not serial that way: a constrained
-    domain, motions sharing a parameter, or a motion of several parameters after the
-    first three."""
-    if sweep.domain is not None:
+    """The stages of ``sweep``, or None where it is not serial that way: a domain that
+    constrains motion parameters, motions sharing a parameter, or a motion of several
+    parameters after the first three (a translation by a sum of one-parameter terms is
+    the translations by each in turn: they commute)."""
+    entity = set().union(*(c.free_symbols for c in sweep.entity_point)) & set(sweep.symbols)
+    if sweep.domain is not None and not _of_entity(sweep.domain, entity):
         return None
+    motions = tuple(m for motion in sweep.motions for m in _split(motion, sweep.symbols))
+    sweep = replace(sweep, motions=motions)
     owned = [_parameters(sweep, m.rigid()) for m in sweep.motions]
-    entity = sweep.entity.position.free_symbols & set(sweep.symbols)
     if sum(len(s) for s in owned) + len(entity) != len(sweep.symbols) or any(
         a & b for i, a in enumerate([entity, *owned]) for b in [entity, *owned][i + 1 :]
     ):
@@ -66,6 +70,7 @@ def serial_stages(sweep: Sweep) -> Stages | None:
         sweep,
         motions=sweep.motions[:split],
         parameters=tuple(p for p in sweep.parameters if p.symbol in inner_symbols),
+        domain=None if sweep.domain is None else _restricted(sweep.domain, inner_symbols),
     )
     outer, pending = [], []
     for motion, symbols in zip(sweep.motions[split:], owned[split:]):
@@ -86,3 +91,45 @@ def serial_stages(sweep: Sweep) -> Stages | None:
 def _parameters(sweep: Sweep, rigid: tuple[sp.Matrix, sp.Matrix]) -> set[sp.Symbol]:
     rotation, translation = rigid
     return (rotation.free_symbols | translation.free_symbols) & set(sweep.symbols)
+
+
+def _split(motion: Motion, symbols: tuple[sp.Symbol, ...]) -> tuple[Motion, ...]:
+    """A translation by a sum of terms of one parameter each as one translation per
+    parameter (the constant part with the first); any other motion as it is."""
+    if not isinstance(motion, Translation):
+        return (motion,)
+    parts: dict[sp.Symbol | None, list[sp.Expr]] = {}
+    for axis, component in enumerate(motion.offset):
+        for term in sp.Add.make_args(sp.expand(component)):
+            used = term.free_symbols & set(symbols)
+            if len(used) > 1:
+                return (motion,)
+            key = next(iter(used), None)
+            parts.setdefault(key, [sp.Integer(0)] * 3)[axis] += term
+    moving = [k for k in symbols if k in parts]
+    if len(moving) < 2:
+        return (motion,)
+    constant = parts.get(None, [sp.Integer(0)] * 3)
+    first = [a + b for a, b in zip(parts[moving[0]], constant)]
+    return tuple(Translation(tuple(first if k == moving[0] else parts[k])) for k in moving)
+
+
+def _of_entity(domain: Domain, entity: set[sp.Symbol]) -> bool:
+    """Whether the domain constrains and reparametrises the entity's parameters alone."""
+    used = set().union(*(c.f.free_symbols for c in domain.constraints))
+    used |= set().union(*(v.free_symbols for v in domain.substitution.values()))
+    originals = {p.symbol for p in domain.original}
+    box = {p.symbol for p in domain.parameters}
+    moved = (originals | box) - entity - set(domain.substitution)
+    return not (used & moved)
+
+
+def _restricted(domain: Domain, symbols: set[sp.Symbol]) -> Domain:
+    """The domain over the entity's parameters only (the inner stage's)."""
+    keep = set(domain.substitution) | symbols
+    return replace(
+        domain,
+        original=tuple(p for p in domain.original if p.symbol in keep),
+        parameters=tuple(p for p in domain.parameters if p.symbol in symbols),
+        limits={k: v for k, v in domain.limits.items() if k in symbols},
+    )

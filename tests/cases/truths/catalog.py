@@ -37,6 +37,7 @@ from math import pi, sqrt
 from pathlib import Path
 
 from cases.truths.models import (
+    BallOverParallelogram,
     BallOverTriangle,
     BallRevolved,
     Box,
@@ -472,6 +473,20 @@ ENTRIES: tuple[Entry, ...] = (
         "closed",
         "closed form: Steiner formula of the triangle's Minkowski sum with a ball",
         bbox=((-0.25, -0.25, -0.25), (2.25, 1.25, 0.25)),
+        voids=0,
+    ),
+    Entry(
+        BallOverParallelogram(
+            "implicit_ball_over_parallelogram",
+            names=("x", "y", "z", "s", "t"),
+            bounds=((-0.3, 0.3), (-0.3, 0.3), (-0.3, 0.3), (0, 1), (0, 1)),
+            r=0.3,
+            d1=(1.0, 0.0, 0.5),
+            d2=(0.5, 1.0, -0.25),
+        ),
+        "closed",
+        "closed form: Steiner formula of the parallelogram's Minkowski sum with a ball",
+        bbox=((-0.3, -0.3, -0.55), (1.8, 1.3, 0.8)),
         voids=0,
     ),
     Entry(
