@@ -52,8 +52,9 @@ def main(names: list[str]) -> None:
         check = times.get("check", 0.0)
         of_run = check / times["swept run"]
         of_stages = check / sum(times.get(c, 0.0) for c in STAGES)
-        paper = PAPER_SECONDS.get(name)
-        ratio = f"   {paper / times['singular']:.1f}x" if paper else ""
+        paper, symbolic = PAPER_SECONDS.get(name), times.get("singular")
+        # a staged build (the RRPRR) has no symbolic stage of its own to compare with
+        ratio = f"   {paper / symbolic:.1f}x" if paper and symbolic else ""
         print(f"{name:26s}{row}   {of_run:9.0%}  {of_stages:12.0%}{ratio}", flush=True)
 
 
