@@ -8,7 +8,7 @@ import trimesh
 
 import swept
 from cases import CASES
-from swept.mesh.certify import certify, check_solid
+from swept.mesh.certify import _poisson_upper, certify, check_solid
 
 
 @pytest.fixture(scope="module")
@@ -73,3 +73,13 @@ def test_a_band_wide_enough_to_hide_the_solid_does_not_certify_it(torus):
     assert solid.check.disagree == 0  # the band excuses every point ...
     assert not solid.certified and "standard errors from" in solid.check.reason  # ... not V
     assert solid.check.estimate == pytest.approx(CASES["torus"].volume, rel=0.05)
+
+
+def test_the_paired_error_counts_the_disagreements_as_poisson_upper_limits():
+    """A count k of disagreements stands for a Poisson mean up to lambda with P(X <= k) =
+    2.5 % there (a coarse screw saw 1 where 7 were due; sqrt(k + 1) then failed it)."""
+    from scipy.stats import poisson
+
+    for k in (0, 1, 7, 40):
+        assert poisson.cdf(k, _poisson_upper(k)) == pytest.approx(0.025, rel=1e-9)
+    assert _poisson_upper(0) == pytest.approx(-np.log(0.025))

@@ -12,8 +12,11 @@ points y of a box around x(Q):
   surface may put a point on different sides;
 - the volume: the plain estimate ``box * mean(inside)`` with its binomial standard error,
   and the paired one ``V_mesh + box * mean(inside - mesh_inside)``, whose error is that of
-  the few points where the two differ, ``box * sqrt(k + 1) / n`` for k of n differing
-  (a conservative one: one phantom disagreement stands in for those not yet seen); the
+  the few points where the two differ, ``box * sqrt(lambda) / n`` for k of n differing,
+  lambda the 97.5 % upper confidence limit of the Poisson mean of k (a count of 1 where
+  7 were due, in the chordal band of a coarse screw, made k itself 2.2 times too small an
+  error and failed a right solid; lambda is 3.7 for k = 0, 5.6 for k = 1, k + 2 sqrt(k)
+  for large k); the
   solid's (extrapolated) volume must lie within ``AGREE`` of those errors of it
   (disagreements all inside the band can still add up: a tolerance so coarse that the
   band covers the solid).
@@ -29,6 +32,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 import trimesh
+from scipy.special import gammaincinv
 
 from swept.mesh.proximity import within
 from swept.mesh.winding import winding_numbers
@@ -152,7 +156,7 @@ def check_solid(
         mc_volume=box * p,
         mc_stderr=box * float(np.sqrt(p * (1 - p) / n)),
         estimate=estimate,
-        estimate_stderr=box * float(np.sqrt(len(differ) + 1)) / n,
+        estimate_stderr=box * float(np.sqrt(_poisson_upper(len(differ)))) / n,
         disagree=len(far),
         band=len(differ) - len(far),
         reason="; ".join(reasons),
@@ -165,6 +169,11 @@ def _jittered(count: int, seed: int) -> np.ndarray:
     m = max(1, round(count ** (1 / 3)))
     cells = np.stack(np.meshgrid(*[np.arange(m)] * 3, indexing="ij"), -1).reshape(-1, 3)
     return (cells + np.random.default_rng(seed).uniform(size=cells.shape)) / m
+
+
+def _poisson_upper(count: int, level: float = 0.975) -> float:
+    """The upper ``level`` confidence limit of a Poisson mean, ``count`` observed."""
+    return float(gammaincinv(count + 1, level))  # chi2.ppf(level, 2 count + 2) / 2
 
 
 def _values(winding: np.ndarray) -> str:
