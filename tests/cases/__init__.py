@@ -267,6 +267,27 @@ def triangle_revolved() -> Case:
     )
 
 
+def ball_zonotope() -> Case:
+    """Ball of radius r over the parallelepiped Z of g1, g2, g3 (Minkowski sum): Steiner's
+    polynomial V = V(Z) + S(Z) r + M(Z) r^2 + 4 pi r^3 / 3, V(Z) = |det(g1, g2, g3)|,
+    S(Z) = 2 sum_{i<j} |g_i x g_j|, M(Z) = pi sum |g_i|; the area is dV/dr."""
+    c = constants("ball_zonotope")
+    r = c["r"]
+    g = np.array([[c[f"g{i}{axis}"] for axis in "xyz"] for i in (1, 2, 3)])
+    pairs = [(0, 1), (0, 2), (1, 2)]
+    volume_z = abs(float(np.linalg.det(g)))
+    require(volume_z > 0, "ball_zonotope", "g1, g2, g3 independent")
+    surface = 2 * sum(float(np.linalg.norm(np.cross(g[i], g[j]))) for i, j in pairs)
+    mean = pi * float(np.linalg.norm(g, axis=1).sum())
+    lo, hi = np.minimum(g, 0).sum(0) - r, np.maximum(g, 0).sum(0) + r
+    return Case(
+        "ball_zonotope",
+        volume=volume_z + surface * r + mean * r**2 + 4 / 3 * pi * r**3,
+        area=surface + 2 * mean * r + 4 * pi * r**2,
+        bbox=(tuple(map(float, lo)), tuple(map(float, hi))),
+    )
+
+
 CASES: dict[str, Case] = {
     case.name: case
     for case in (
@@ -287,5 +308,6 @@ CASES: dict[str, Case] = {
         implicit_cylinder(),
         half_ball_screw(),
         triangle_revolved(),
+        ball_zonotope(),
     )
 }

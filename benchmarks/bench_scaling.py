@@ -1,0 +1,86 @@
+"""Cost against the number of parameters N: a ball carried by N - 3 translations in turn.
+
+The solid is the Minkowski sum of the ball (radius r) and the zonotope Z of the
+translation vectors g_i, whose volume is Steiner's polynomial in closed form:
+``V = V(Z) + S(Z) r + M(Z) r^2 + 4 pi r^3 / 3`` with ``V(Z) = sum |det(g_i, g_j, g_k)|``,
+``S(Z) = 2 sum |g_i x g_j|`` and ``M(Z) = pi sum |g_i|`` (over i < j < k, i < j, i). From
+N = 5 the solid is built in stages (issue 10: the cost should grow with N, not 2^N).
+Printed per N: seconds of ``swept.solve``, the ratio to the previous N, volume against
+the closed form, whether certified. Baseline: the N = 4 run of the same process.
+
+    python benchmarks/bench_scaling.py [--max-n 7]
+"""
+
+from __future__ import annotations
+
+import argparse
+import itertools
+import time
+
+import numpy as np
+
+import swept
+
+RADIUS = 0.3
+GENERATORS = [(1.0, 0.0, 0.0), (0.3, 0.9, 0.0), (0.2, -0.3, 0.8), (-0.5, 0.4, 0.5)]
+
+
+def spec(n: int) -> str:
+    """The ball and its first n - 3 translations, one motion (and parameter) each."""
+    lines = [
+        f'name = "ball-zonotope-{n}"',
+        "[parameters]",
+        f"rho = [0, {RADIUS}]",
+        'theta = [0, "pi"]',
+        'phi = [0, "2*pi"]',
+    ]
+    lines += [f"t{i} = [0, 1]" for i in range(n - 3)]
+    lines += [
+        "[entity]",
+        'type = "parametric"',
+        'point = ["rho*sin(theta)*cos(phi)", "rho*sin(theta)*sin(phi)", "rho*cos(theta)"]',
+    ]
+    for i, g in enumerate(GENERATORS[: n - 3]):
+        offset = ", ".join(f'"{c}*t{i}"' for c in g)
+        lines += ["[[motions]]", 'type = "translation"', f"offset = [{offset}]"]
+    return "\n".join(lines)
+
+
+def truth(n: int) -> float:
+    g = np.array(GENERATORS[: n - 3]).reshape(-1, 3)
+    volume = sum(abs(np.linalg.det(g[list(c)])) for c in itertools.combinations(range(len(g)), 3))
+    surface = 2 * sum(
+        np.linalg.norm(np.cross(g[i], g[j])) for i, j in itertools.combinations(range(len(g)), 2)
+    )
+    mean = np.pi * sum(np.linalg.norm(v) for v in g)
+    return volume + surface * RADIUS + mean * RADIUS**2 + 4 * np.pi * RADIUS**3 / 3
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--max-n", type=int, default=7)
+    args = parser.parse_args()
+    print(
+        f"{'N':>2} {'seconds':>8} {'x prev':>7} {'volume':>10} {'truth':>10} {'off':>9} certified"
+    )
+    previous = None
+    for n in range(4, args.max_n + 1):
+        start = time.perf_counter()
+        result = swept.solve(swept.load(spec(n)))
+        seconds = time.perf_counter() - start
+        exact = truth(n)
+        ratio = f"{seconds / previous:7.1f}" if previous else f"{'':7}"
+        if result.volume is None:
+            print(f"{n:2d} {seconds:8.1f} {ratio} no solid: {result.notes[-1]}")
+        else:
+            off = (result.volume - exact) / exact
+            print(
+                f"{n:2d} {seconds:8.1f} {ratio} {result.volume:10.6g} {exact:10.6g} "
+                f"{off:+9.3%} {result.certified}",
+                flush=True,
+            )
+        previous = seconds
+
+
+if __name__ == "__main__":
+    main()
