@@ -26,6 +26,7 @@ BAD = {
     "complex-exponent": "entity.point[0]: sqrt(-1) is not a real number",
     "complex-point": "entity.point[0]: sqrt(-1) is not a real number",
     "exp-tower": "entity.point[2]: the point is infinite at",
+    "found-underflow-acos": "entity.point[2]: exp(-9.303438424667505e+18) is not 0 but underflows",
     "found-tiny-imaginary-axis": "motions[0].axis[0]: sqrt(-(1e-200 / 0.5)) is not a real number",
     "found-complex-term-bound": "entity.point[0]: the point is not a real number at",
     "homoglyph-constant": "constants.\uff45: '\uff45' is not a valid name",

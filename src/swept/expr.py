@@ -10,8 +10,9 @@ fullwidth ``ｅ`` would silently become Euler's ``e``. ``^`` is refused, not rea
 Python gives it XOR's precedence, so ``2 + u^2`` would be ``(2 + u)^2``. Every constant part
 is checked as it is built, so no number grows past what floats can hold: it must be real
 and defined (not ``sqrt(-1)``, ``asin(2)``, ``log(0)``, ``0**-1``), at most
-:data:`MAX_MAGNITUDE` in size and with at most :data:`MAX_DIGITS` digits in its exact
-numerator and denominator (a tower ``9**64**64`` stops at its first step too big).
+:data:`MAX_MAGNITUDE` in size, 0 or not 0 as a float (``exp(-9e18)`` underflows), and
+with at most :data:`MAX_DIGITS` digits in its exact numerator and denominator (a tower ``9**64**64``
+stops at its first step too big).
 """
 
 from __future__ import annotations
@@ -223,6 +224,8 @@ class _Converter:
             raise self.fail(f"{_short(text)} is not a real number (it is {value.evalf(6)})")
         if abs(real) > MAX_MAGNITUDE:
             raise self.fail(f"{_short(text)} is larger than {MAX_MAGNITUDE:g} in magnitude")
+        if real and float(real) == 0.0:  # acos(cos(exp(-9e18))) took SymPy forever
+            raise self.fail(f"{_short(text)} is not 0 but underflows to 0 as a float")
         return value
 
     def build(self, node: ast.AST) -> sp.Expr:

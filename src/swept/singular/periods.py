@@ -13,6 +13,8 @@ from dataclasses import replace
 
 import sympy as sp
 
+from swept.model.domain import Domain, Limit
+from swept.model.parameter import Parameter
 from swept.model.sweep import Sweep
 from swept.singular.polyform import PolyForm
 
@@ -23,8 +25,7 @@ def one_period(sweep: Sweep) -> tuple[Sweep, tuple[str, ...]]:
     Periodicity is proved symbolically: in the polynomial form of x (swept.singular.polyform,
     c = cos(k q), s = sin(k q)) the angle theta = k q itself must not appear.
     """
-    if sweep.domain is not None:
-        return sweep, ()  # the box is the decomposition's, tied to the user's parameters
+    free = _unconstrained(sweep)
     form = PolyForm.of(list(sweep.point), sweep.symbols)
     polys = [form.to_poly(c) for c in sweep.point]
     appearing = set().union(*(p.free_symbols for p in polys))
@@ -32,6 +33,8 @@ def one_period(sweep: Sweep) -> tuple[Sweep, tuple[str, ...]]:
     notes = []
     for angle in form.angles:
         if angle.theta in appearing:
+            continue
+        if angle.parameter not in free:
             continue
         index = sweep.symbols.index(angle.parameter)
         p = parameters[index]
@@ -45,4 +48,36 @@ def one_period(sweep: Sweep) -> tuple[Sweep, tuple[str, ...]]:
         )
     if not notes:
         return sweep, ()
-    return replace(sweep, parameters=tuple(parameters)), tuple(notes)
+    domain = sweep.domain and _cut(sweep.domain, {p.symbol: p for p in parameters})
+    return replace(sweep, parameters=tuple(parameters), domain=domain), tuple(notes)
+
+
+def _unconstrained(sweep: Sweep) -> set[sp.Symbol]:
+    """The parameters whose range can be cut: with a domain (constraints, an implicit
+    entity) only those in no constraint and no part of its map phi, which are their own
+    box parameters."""
+    if sweep.domain is None:
+        return set(sweep.symbols)
+    domain = sweep.domain
+    tied = set(domain.substitution).union(*(v.free_symbols for v in domain.substitution.values()))
+    tied |= set().union(*(c.f.free_symbols for c in domain.constraints))
+    return set(sweep.symbols) - tied
+
+
+def _cut(domain: Domain, cut: dict[sp.Symbol, Parameter]) -> Domain:
+    """The domain with the cut parameters' new bounds (box, originals and upper limits)."""
+
+    def bounded(parameters):
+        return tuple(cut.get(p.symbol, p) for p in parameters)
+
+    limits = dict(domain.limits)
+    for symbol, p in cut.items():
+        if symbol in limits:
+            lower, _ = limits[symbol]
+            limits[symbol] = (lower, frozenset({Limit(f=symbol, value=p.upper)}))
+    return replace(
+        domain,
+        original=bounded(domain.original),
+        parameters=bounded(domain.parameters),
+        limits=limits,
+    )
