@@ -1,9 +1,8 @@
 """Cost against the number of parameters N: a ball carried by N - 3 translations in turn.
 
 The solid is the Minkowski sum of the ball (radius r) and the zonotope Z of the
-translation vectors g_i, whose volume is Steiner's polynomial in closed form:
-``V = V(Z) + S(Z) r + M(Z) r^2 + 4 pi r^3 / 3`` with ``V(Z) = sum |det(g_i, g_j, g_k)|``,
-``S(Z) = 2 sum |g_i x g_j|`` and ``M(Z) = pi sum |g_i|`` (over i < j < k, i < j, i). From
+translation vectors g_i, whose volume is Steiner's polynomial in closed form
+(tests/cases ``steiner_zonotope``, which the N = 6 truth there uses too). From
 N = 5 the solid is built in stages (issue 10: the cost should grow with N, not 2^N).
 Printed per N: seconds of ``swept.solve``, the ratio to the previous N, volume against
 the closed form, whether certified. Baseline: the N = 4 run of the same process.
@@ -14,12 +13,15 @@ the closed form, whether certified. Baseline: the N = 4 run of the same process.
 from __future__ import annotations
 
 import argparse
-import itertools
+import sys
 import time
-
-import numpy as np
+from pathlib import Path
 
 import swept
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))
+
+from cases import steiner_zonotope  # noqa: E402
 
 RADIUS = 0.3
 GENERATORS = [(1.0, 0.0, 0.0), (0.3, 0.9, 0.0), (0.2, -0.3, 0.8), (-0.5, 0.4, 0.5)]
@@ -47,13 +49,7 @@ def spec(n: int) -> str:
 
 
 def truth(n: int) -> float:
-    g = np.array(GENERATORS[: n - 3]).reshape(-1, 3)
-    volume = sum(abs(np.linalg.det(g[list(c)])) for c in itertools.combinations(range(len(g)), 3))
-    surface = 2 * sum(
-        np.linalg.norm(np.cross(g[i], g[j])) for i, j in itertools.combinations(range(len(g)), 2)
-    )
-    mean = np.pi * sum(np.linalg.norm(v) for v in g)
-    return volume + surface * RADIUS + mean * RADIUS**2 + 4 * np.pi * RADIUS**3 / 3
+    return steiner_zonotope(GENERATORS[: n - 3], RADIUS)[0]
 
 
 def main() -> None:

@@ -11,8 +11,8 @@ Python gives it XOR's precedence, so ``2 + u^2`` would be ``(2 + u)^2``. Every c
 is checked as it is built, so no number grows past what floats can hold: it must be real
 and defined (not ``sqrt(-1)``, ``asin(2)``, ``log(0)``, ``0**-1``), at most
 :data:`MAX_MAGNITUDE` in size, 0 or not 0 as a float (``exp(-9e18)`` underflows), and
-with at most :data:`MAX_DIGITS` digits in its exact numerator and denominator (a tower ``9**64**64``
-stops at its first step too big).
+with at most :data:`MAX_DIGITS` digits in its exact numerator and denominator (a tower
+``9**64**64`` stops at its first step too big).
 """
 
 from __future__ import annotations

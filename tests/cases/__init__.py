@@ -8,6 +8,7 @@ drift apart. Each formula states the range it holds on; a spec outside it fails 
 from __future__ import annotations
 
 from dataclasses import dataclass
+from itertools import combinations
 from math import pi, sin, sqrt, tan
 from pathlib import Path
 
@@ -267,23 +268,32 @@ def triangle_revolved() -> Case:
     )
 
 
+def steiner_zonotope(generators, r: float) -> tuple[float, float]:
+    """Volume and area of a ball of radius r plus the zonotope Z of the (k, 3) generators
+    g_i (Minkowski sum): Steiner's V = V(Z) + S(Z) r + M(Z) r^2 + 4 pi r^3 / 3 with
+    V(Z) = sum_{i<j<l} |det(g_i, g_j, g_l)|, S(Z) = 2 sum_{i<j} |g_i x g_j|,
+    M(Z) = pi sum |g_i|; the area is dV/dr."""
+    g = np.asarray(generators, dtype=float).reshape(-1, 3)
+    k = range(len(g))
+    volume_z = sum(abs(float(np.linalg.det(g[list(c)]))) for c in combinations(k, 3))
+    surface = 2 * sum(float(np.linalg.norm(np.cross(g[i], g[j]))) for i, j in combinations(k, 2))
+    mean = pi * float(np.linalg.norm(g, axis=1).sum())
+    volume = volume_z + surface * r + mean * r**2 + 4 / 3 * pi * r**3
+    return volume, surface + 2 * mean * r + 4 * pi * r**2
+
+
 def ball_zonotope() -> Case:
-    """Ball of radius r over the parallelepiped Z of g1, g2, g3 (Minkowski sum): Steiner's
-    polynomial V = V(Z) + S(Z) r + M(Z) r^2 + 4 pi r^3 / 3, V(Z) = |det(g1, g2, g3)|,
-    S(Z) = 2 sum_{i<j} |g_i x g_j|, M(Z) = pi sum |g_i|; the area is dV/dr."""
+    """Ball of radius r over the parallelepiped of g1, g2, g3 (:func:`steiner_zonotope`)."""
     c = constants("ball_zonotope")
     r = c["r"]
     g = np.array([[c[f"g{i}{axis}"] for axis in "xyz"] for i in (1, 2, 3)])
-    pairs = [(0, 1), (0, 2), (1, 2)]
-    volume_z = abs(float(np.linalg.det(g)))
-    require(volume_z > 0, "ball_zonotope", "g1, g2, g3 independent")
-    surface = 2 * sum(float(np.linalg.norm(np.cross(g[i], g[j]))) for i, j in pairs)
-    mean = pi * float(np.linalg.norm(g, axis=1).sum())
+    require(abs(np.linalg.det(g)) > 0, "ball_zonotope", "g1, g2, g3 independent")
+    volume, area = steiner_zonotope(g, r)
     lo, hi = np.minimum(g, 0).sum(0) - r, np.maximum(g, 0).sum(0) + r
     return Case(
         "ball_zonotope",
-        volume=volume_z + surface * r + mean * r**2 + 4 / 3 * pi * r**3,
-        area=surface + 2 * mean * r + 4 * pi * r**2,
+        volume=volume,
+        area=area,
         bbox=(tuple(map(float, lo)), tuple(map(float, hi))),
     )
 

@@ -2,8 +2,10 @@
 whose turns overlap, joints past a full turn. Each against its closed form."""
 
 from math import acos, pi, sqrt
+from pathlib import Path
 
 import pytest
+import sympy
 
 import swept
 from swept import examples
@@ -87,3 +89,17 @@ def test_only_a_periodic_parameter_is_cut():
     reduced, (note,) = one_period(swept.load(TORUS.format(turns=4)))
     assert reduced.parameters[2].bounds == pytest.approx((0, 2 * pi))
     assert "v spans" in note
+
+
+def test_under_a_domain_only_the_free_angle_is_cut_and_the_constraint_limits_stay():
+    """An implicit ball turned 9 pi / 4: v is cut to [0, 2 pi] with its own limit; the
+    box parameters of phi keep the constraint surfaces their faces lie on."""
+    spec = Path(__file__).parents[1] / "cases" / "found" / "implicit_ball_past_full_turn.toml"
+    sweep = swept.load(spec)
+    cut, notes = one_period(sweep)
+    v = sweep.symbols[-1]
+    assert len(notes) == 1 and cut.parameters[-1].upper == 2 * sympy.pi
+    assert cut.domain.parameters[-1].upper == cut.domain.original[-1].upper == 2 * sympy.pi
+    for symbol, (lower, upper) in sweep.domain.limits.items():
+        kept = cut.domain.limits[symbol]
+        assert kept[0] == lower and (kept[1] == upper) == (symbol != v)

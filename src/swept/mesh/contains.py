@@ -256,10 +256,10 @@ class Membership:
         if m == 0:
             return Descent(q, distance, settled)
         key = self.key(y)
-        # bounded: a far point of a flat image would otherwise search most of the tree
-        gaps, near = self.tree.query(key, distance_upper_bound=self.cover + tolerance)
+        reach = self.cover + tolerance  # bounded: a far point of a flat image would
+        gaps, near = self.tree.query(key, distance_upper_bound=reach)  # search most of it
         best = Descent(q, distance, settled)
-        rows = np.flatnonzero(gaps <= self.cover + tolerance)
+        rows = np.flatnonzero(gaps <= reach)
         self.restart(best, y, rows, self.nodes[near[rows], None], tolerance, FIRST_ITERATIONS)
         rows = rows[distance[rows] > tolerance]
         if rows.size:

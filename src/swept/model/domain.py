@@ -79,6 +79,14 @@ class Domain:
     implicit: bool = field(default=False, compare=False)
 
     @cached_property
+    def tied(self) -> set[sp.Symbol]:
+        """The symbols the domain constrains or reparametrises: the originals phi replaces,
+        the box parameters it uses and those in a constraint. The others are free: their
+        ranges are the user's (a motion's angle, which can be cut to one period)."""
+        tied = set(self.substitution).union(*(v.free_symbols for v in self.substitution.values()))
+        return tied.union(*(c.f.free_symbols for c in self.constraints))
+
+    @cached_property
     def _phi(self):
         originals = [p.symbol for p in self.original]
         exprs = [self.substitution.get(s, s) for s in originals]

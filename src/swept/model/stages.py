@@ -115,13 +115,9 @@ def _split(motion: Motion, symbols: tuple[sp.Symbol, ...]) -> tuple[Motion, ...]
 
 
 def _of_entity(domain: Domain, entity: set[sp.Symbol]) -> bool:
-    """Whether the domain constrains and reparametrises the entity's parameters alone."""
-    used = set().union(*(c.f.free_symbols for c in domain.constraints))
-    used |= set().union(*(v.free_symbols for v in domain.substitution.values()))
-    originals = {p.symbol for p in domain.original}
-    box = {p.symbol for p in domain.parameters}
-    moved = (originals | box) - entity - set(domain.substitution)
-    return not (used & moved)
+    """Whether the domain constrains and reparametrises the entity's parameters alone
+    (the originals phi replaces are the entity's; what they become must be too)."""
+    return not (domain.tied - set(domain.substitution) - entity)
 
 
 def _restricted(domain: Domain, symbols: set[sp.Symbol]) -> Domain:

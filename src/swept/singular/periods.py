@@ -48,7 +48,8 @@ def one_period(sweep: Sweep) -> tuple[Sweep, tuple[str, ...]]:
         )
     if not notes:
         return sweep, ()
-    domain = sweep.domain and _cut(sweep.domain, {p.symbol: p for p in parameters})
+    cut = {p.symbol: p for p, old in zip(parameters, sweep.parameters) if p is not old}
+    domain = sweep.domain and _cut(sweep.domain, cut)
     return replace(sweep, parameters=tuple(parameters), domain=domain), tuple(notes)
 
 
@@ -56,12 +57,7 @@ def _unconstrained(sweep: Sweep) -> set[sp.Symbol]:
     """The parameters whose range can be cut: with a domain (constraints, an implicit
     entity) only those in no constraint and no part of its map phi, which are their own
     box parameters."""
-    if sweep.domain is None:
-        return set(sweep.symbols)
-    domain = sweep.domain
-    tied = set(domain.substitution).union(*(v.free_symbols for v in domain.substitution.values()))
-    tied |= set().union(*(c.f.free_symbols for c in domain.constraints))
-    return set(sweep.symbols) - tied
+    return set(sweep.symbols) - (sweep.domain.tied if sweep.domain else set())
 
 
 def _cut(domain: Domain, cut: dict[sp.Symbol, Parameter]) -> Domain:
