@@ -18,9 +18,9 @@ import time
 import numpy as np
 import sympy as sp
 
-from swept.sde import T, integrate_frame, integrate_points, sweep_field, symbolic_motion
+from swept.sde import integrate_frame, integrate_points, sweep_field, symbolic_motion
 from swept.sde.flow import flow_error
-from swept.sde.motion import move
+from swept.sde.motion import T, move
 
 TOL = {"rtol": 1e-10, "atol": 1e-12}
 CHUNK = 100_000

@@ -153,7 +153,7 @@ def solve_and_save(
     method: str,
     strict: bool,
 ) -> None:
-    from swept.solve import solve
+    from swept.pipeline import solve
 
     sweep = load_spec(spec)
     target = output_folder(out_dir, sweep.name)
@@ -272,7 +272,7 @@ def motion(
 def analyse_motion(
     spec: str | None, keyframes: Path | None, markers: Path | None, out_dir: Path | None
 ) -> None:
-    from swept.sde.command import run_motion_command
+    from swept.output.motion import run_motion_command
     from swept.spec import is_name
 
     source = resolve_spec(spec) if spec is not None else None

@@ -20,6 +20,7 @@ import sympy as sp
 import tomllib
 from pydantic import BaseModel, ConfigDict, Field, ValidationError
 
+from swept import examples
 from swept.deadline import deadline
 from swept.errors import DomainError, SpecError
 from swept.expr import BUILTIN_NAMES, FUNCTIONS, MAX_MAGNITUDE, parse_expression, parse_inequality
@@ -159,8 +160,15 @@ def read(source: str | Path) -> tuple[str, str]:
 
 
 def load(source: str | Path) -> Sweep:
-    """Parse a spec (path or TOML text) into a validated :class:`Sweep`."""
-    text, label = read(source)
+    """Parse a spec into a validated :class:`Sweep`: ``source`` is a path, a built-in
+    example's name (``swept examples``) where no such file exists, or TOML text."""
+    if isinstance(source, str) and source in examples.names() and not Path(source).exists():
+        source = examples.path(source)
+    return loads(*read(source))
+
+
+def loads(text: str, label: str = "<spec>") -> Sweep:
+    """Parse spec TOML text into a validated :class:`Sweep`; ``label`` names it in errors."""
     if not text.strip():
         raise SpecError(f"{label}: the spec is empty")
     try:

@@ -7,7 +7,8 @@ import pytest
 import sympy as sp
 from scipy.spatial.transform import Rotation
 
-from swept.sde import T, callable_motion, symbolic_motion
+from swept.sde import callable_motion, symbolic_motion
+from swept.sde.motion import T
 from swept.sde.rotations import hat
 
 

@@ -11,7 +11,8 @@ from scipy.spatial.transform import Rotation
 
 import swept
 from swept.errors import SpecError
-from swept.sde import analyze_motion, markers_of, run_motion_command
+from swept.output.motion import run_motion_command
+from swept.sde import analyze_motion, markers_of
 
 EXAMPLES = Path(swept.__file__).parent / "examples"
 KEYS = {"autonomous", "B", "b", "kind"}

@@ -11,7 +11,7 @@ import trimesh
 
 import swept
 from cases import CASES
-from swept.sde import T, sweep_field, symbolic_motion
+from swept.sde import sweep_field, symbolic_motion
 from swept.sde.envelope import (
     ParametricSurface,
     envelope_solid,
@@ -21,6 +21,7 @@ from swept.sde.envelope import (
     surfaces_of_sweep,
     sweep_envelope,
 )
+from swept.sde.motion import T
 
 # achieved: capsule 7e-6, ball torus 7e-6, helix 8e-5 (relative, Richardson volume)
 EXACT = {"capsule": 5e-5, "ball_torus": 5e-5, "helix": 3e-4}

@@ -7,13 +7,13 @@ import sympy as sp
 from scipy.linalg import expm
 
 from swept.sde import (
-    T,
     autonomy_of,
     callable_motion,
     planar_time_change,
     sweep_field,
     symbolic_motion,
 )
+from swept.sde.motion import T
 
 TIMES = np.linspace(0, 1, 9)
 

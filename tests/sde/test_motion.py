@@ -10,7 +10,8 @@ import sympy as sp
 
 import swept
 from swept.errors import SpecError
-from swept.sde import T, callable_motion, composed_motion, spec_motions, symbolic_motion
+from swept.sde import callable_motion, composed_motion, spec_motions, symbolic_motion
+from swept.sde.motion import T
 
 SCREW_SPEC = """
 name = "screw-pair"

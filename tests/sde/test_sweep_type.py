@@ -9,7 +9,8 @@ import pytest
 import sympy as sp
 
 import swept
-from swept.sde import Arc, PlanarRegion, T, analyze_motion, sweep_field, sweep_type, symbolic_motion
+from swept.sde import Arc, PlanarRegion, analyze_motion, sweep_field, sweep_type, symbolic_motion
+from swept.sde.motion import T
 
 SEGMENT = Arc(np.array([[1.0, 0.0], [2.0, 0.0]]))
 

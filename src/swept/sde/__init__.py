@@ -9,7 +9,6 @@ grazing curves. ``analyze_motion(sweep)`` does it all for a spec.
 
 from swept.sde.analysis import MotionAnalysis, MotionEntry, analyze_motion, analyze_time_motion
 from swept.sde.autonomy import Autonomy, autonomy_of
-from swept.sde.command import run_motion_command
 from swept.sde.envelope import EnvelopeError, ParametricSurface, envelope_solid, sweep_envelope
 from swept.sde.field import SweepField, sweep_field
 from swept.sde.flow import Trajectories, integrate_frame, integrate_points, trajectories
@@ -29,7 +28,6 @@ from swept.sde.keyframes import (
     read_keyframes,
 )
 from swept.sde.motion import (
-    T,
     TimeMotion,
     callable_motion,
     composed_motion,
@@ -63,7 +61,6 @@ __all__ = [
     "ScrewForm",
     "SweepField",
     "SweepType",
-    "T",
     "TimeChange",
     "TimeMotion",
     "Trajectories",
@@ -85,7 +82,6 @@ __all__ = [
     "planar_time_change",
     "rebased",
     "region_of_entity",
-    "run_motion_command",
     "screw_form",
     "spec_motions",
     "sweep_field",

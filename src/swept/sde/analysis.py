@@ -94,7 +94,7 @@ class MotionAnalysis:
 
     @cached_property
     def report(self) -> dict:
-        from swept.sde.report import analysis_report
+        from swept.output.motion_report import analysis_report
 
         return analysis_report(self)
 

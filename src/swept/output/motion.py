@@ -7,10 +7,10 @@ from pathlib import Path
 
 from swept.errors import SpecError
 from swept.output.atomic import atomic_directory, write_bytes_atomic, write_text_atomic
+from swept.output.motion_picture import motion_png
 from swept.sde.analysis import MotionAnalysis, analyze_motion
 from swept.sde.inverse import load_markers
 from swept.sde.keyframes import read_keyframes
-from swept.sde.plot import motion_png
 from swept.spec import load
 
 

@@ -4,17 +4,11 @@ from __future__ import annotations
 
 import io
 
+import numpy as np
+
 from swept.mplconfig import private_config
-
-private_config()
-import matplotlib  # noqa: E402
-
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-
-from swept.sde.flow import trajectories  # noqa: E402
-from swept.sde.normal_form import ScrewForm  # noqa: E402
+from swept.sde.flow import trajectories
+from swept.sde.normal_form import ScrewForm
 
 SECTIONS = (0.0, 0.25, 0.5, 0.75, 1.0)
 TRACKS = 24
@@ -37,7 +31,13 @@ def _axis_segment(screw: ScrewForm, lo: np.ndarray, hi: np.ndarray) -> np.ndarra
 
 
 def motion_png(entry, points: np.ndarray | None, title: str) -> bytes:
-    """PNG bytes of the picture for one analysed motion (a MotionEntry)."""
+    """PNG bytes of the picture for one analysed motion (a MotionEntry), drawn on an Agg
+    canvas of its own: the user's matplotlib backend is left as it is."""
+    private_config()
+    from matplotlib import colormaps
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.figure import Figure
+
     motion = entry.motion
     dim = motion.dim
     points = default_points(dim) if points is None else np.asarray(points, dtype=float)
@@ -47,11 +47,12 @@ def motion_png(entry, points: np.ndarray | None, title: str) -> bytes:
     sections = motion.apply(points, np.array(SECTIONS))
     everything = np.concatenate([paths.reshape(-1, dim), sections.reshape(-1, dim)])
     lo, hi = everything.min(axis=0), everything.max(axis=0)
-    fig = plt.figure(figsize=(7, 6), dpi=110)
+    fig = Figure(figsize=(7, 6), dpi=110)
+    FigureCanvasAgg(fig)
     ax = fig.add_subplot(projection="3d" if dim == 3 else None)
     for k in range(paths.shape[1]):
         ax.plot(*paths[:, k].T, color="0.55", lw=0.7)
-    colours = plt.cm.viridis(np.linspace(0, 1, len(SECTIONS)))
+    colours = colormaps["viridis"](np.linspace(0, 1, len(SECTIONS)))
     for t, section, colour in zip(SECTIONS, sections, colours, strict=True):
         ax.scatter(*section.T, s=4, color=colour, label=f"sigma_t(M), t = {t:g}")
     screws = [entry.screw] if entry.screw is not None else [s for _, s in entry.instantaneous]
@@ -70,5 +71,4 @@ def motion_png(entry, points: np.ndarray | None, title: str) -> bytes:
     ax.legend(fontsize=7, loc="upper left")
     buffer = io.BytesIO()
     fig.savefig(buffer, format="png")
-    plt.close(fig)
     return buffer.getvalue()

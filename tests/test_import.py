@@ -1,0 +1,49 @@
+"""A cheap ``import swept`` and ``swept --help`` (no SymPy, SciPy, trimesh or manifold3d
+until a name needs them), a library ``swept.sde`` (no spec parser, the user's matplotlib
+backend untouched), and the public names at the top."""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+
+import pytest
+
+import swept
+
+HEAVY = ("sympy", "numpy", "scipy", "trimesh", "manifold3d", "skimage", "plotly", "matplotlib")
+
+
+def imported_after(code: str) -> set[str]:
+    """Top-level modules loaded by ``code`` in a fresh interpreter."""
+    probe = f"{code}\nimport sys\nprint(' '.join(sorted({{m.split('.')[0] for m in sys.modules}})))"
+    run = subprocess.run([sys.executable, "-c", probe], capture_output=True, text=True, check=True)
+    return set(run.stdout.split())
+
+
+@pytest.mark.parametrize("code", ["import swept", "import swept.cli"])
+def test_the_package_and_the_command_load_nothing_heavy(code):
+    assert imported_after(code).isdisjoint(HEAVY)
+
+
+def test_the_motion_library_is_not_a_command():
+    code = "import matplotlib\nmatplotlib.use('svg')\nimport swept.sde\n"
+    code += "assert matplotlib.get_backend() == 'svg'\n"
+    code += "import sys\nassert 'swept.spec' not in sys.modules"
+    subprocess.run([sys.executable, "-c", code], check=True)
+
+
+def test_the_public_names_resolve():
+    for name in swept.__all__:
+        assert getattr(swept, name) is not None
+    assert callable(swept.solve) and callable(swept.load) and callable(swept.loads)
+    with pytest.raises(AttributeError, match="no attribute 'nothing'"):
+        swept.nothing  # noqa: B018
+
+
+def test_load_takes_an_example_name_and_loads_takes_text():
+    by_name = swept.load("capsule")
+    text = (swept.examples.path("capsule")).read_text(encoding="utf-8")
+    assert swept.loads(text) == by_name
+    with pytest.raises(swept.SpecError, match="<text>: the spec is empty"):
+        swept.loads("  ", label="<text>")
