@@ -46,7 +46,7 @@ def main(names: list[str]) -> None:
         + "".join(f"{c:>10s}" for c in columns)
         + "   check/run  check/stages   paper/ours (symbolic)"
     )
-    for name in names or examples.names():
+    for name in names or examples.names("sweep"):
         times = run(name)
         row = "".join(f"{times.get(c, 0.0):10.3f}" for c in columns)
         check = times.get("check", 0.0)

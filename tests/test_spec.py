@@ -42,7 +42,7 @@ def test_design_torus_example_parses():
     assert np.allclose(sweep.evaluate(q)[0], expected)
 
 
-@pytest.mark.parametrize("name", examples.names())
+@pytest.mark.parametrize("name", examples.names("sweep"))
 def test_every_builtin_example_loads(name):
     sweep = swept.load(examples.path(name))
     assert len(sweep.parameters) >= 3

@@ -8,6 +8,7 @@ certified, 130 when interrupted (Ctrl-C), 1 on an internal failure.
 from __future__ import annotations
 
 import math
+import os
 import sys
 import warnings
 from collections.abc import Iterator
@@ -34,6 +35,7 @@ MAX_RESOLUTION = 1000
 MAX_BUDGET = 3600.0  # seconds per face
 TIME_LIMIT = 600.0  # seconds per command, by default
 MAX_TIME = 7 * 86400.0
+MAX_WORKERS = 256
 MAX_COORDINATE = 1e100  # as swept.expr.MAX_MAGNITUDE: beyond it squares overflow
 
 
@@ -126,8 +128,12 @@ def run_sweep(
     method: str = "jacobian",
     time_limit: float = TIME_LIMIT,
     strict: bool = False,
+    workers: int | None = None,
+    scheduler: str | None = None,
 ) -> None:
     """Check the options, then load, solve and save within ``time_limit`` seconds."""
+    if workers is not None and not 1 <= workers <= MAX_WORKERS:
+        raise BadArguments(f"--workers: must be between 1 and {MAX_WORKERS}, got {workers}")
     if resolution is not None and not 2 <= resolution <= MAX_RESOLUTION:
         raise BadArguments(
             f"--resolution: must be between 2 and {MAX_RESOLUTION}, got {resolution}"
@@ -139,7 +145,19 @@ def run_sweep(
     positive(budget, "--budget", MAX_BUDGET)
     names = parse_formats(formats)
     with time_limited(time_limit, spec):
-        solve_and_save(spec, out_dir, names, resolution, tolerance, budget, view, method, strict)
+        solve_and_save(
+            spec,
+            out_dir,
+            names,
+            resolution,
+            tolerance,
+            budget,
+            view,
+            method,
+            strict,
+            workers,
+            scheduler,
+        )
 
 
 def solve_and_save(
@@ -152,6 +170,8 @@ def solve_and_save(
     view: bool,
     method: str,
     strict: bool,
+    workers: int | None = None,
+    scheduler: str | None = None,
 ) -> None:
     from swept.pipeline import solve
 
@@ -179,6 +199,8 @@ def solve_and_save(
             budget=budget,
             progress=progress,
             method=method,
+            workers=workers,
+            scheduler=scheduler,
         )
         bar.add_task("writing output", total=None)
         paths = result.save(target, names, view)
@@ -187,8 +209,7 @@ def solve_and_save(
         out.print(f"note: {note}", highlight=False)
     out.print(f"wrote {', '.join(p.name for p in paths)} to {target}", highlight=False)
     if strict and not result.certified:
-        check = result.solid.check if result.solid is not None else None
-        reason = (check.reason if check else "") or "no certified solid was built"
+        reason = (result.check.reason if result.check else "") or "no certified solid was built"
         raise NotCertified(f"{target}: not certified: {reason}")
 
 
@@ -224,8 +245,19 @@ def run(
     strict: Annotated[
         bool, typer.Option("--strict", help="Exit 3 unless the solid is certified.")
     ] = False,
+    workers: Annotated[
+        int | None,
+        typer.Option("--workers", help="Machining: unite the moves on a LocalCluster of N."),
+    ] = None,
+    scheduler: Annotated[
+        str | None,
+        typer.Option(
+            "--scheduler", help="Machining: a dask scheduler address (or SWEPT_SCHEDULER)."
+        ),
+    ] = None,
 ) -> None:
-    """Compute the strata of a sweep and write report, meshes and views."""
+    """Compute the strata of a sweep (or what a G-code program removes) and write report,
+    meshes and views."""
     run_sweep(
         spec,
         out_dir,
@@ -237,6 +269,8 @@ def run(
         method,
         time_limit,
         strict,
+        workers,
+        scheduler or os.environ.get("SWEPT_SCHEDULER"),
     )
 
 
@@ -308,7 +342,8 @@ def contains(
     ] = None,
     time_limit: TimeLimitOption = TIME_LIMIT,
 ) -> None:
-    """Whether points lie in the swept solid: one line per point, inside or outside."""
+    """Whether points lie in the swept solid (for G-code, the region the tool passes
+    through): one line per point, inside or outside."""
     with time_limited(time_limit, spec):
         membership_lines(spec, coordinates, points, tolerance)
 
@@ -318,6 +353,8 @@ def membership_lines(
 ) -> None:
     import numpy as np
 
+    from swept.machining.job import Machining
+    from swept.machining.removal import inside_program
     from swept.mesh.contains import contains as membership
 
     if (coordinates is None) == (points is None):
@@ -329,9 +366,14 @@ def membership_lines(
     else:
         xyz = read_points(points)
     sweep = load_spec(spec)
-    if tolerance is not None:
-        positive(tolerance, "--tolerance", sweep.diagonal)
-    inside = membership(sweep, xyz, tolerance)
+    if isinstance(sweep, Machining):  # exact: the union of the moves' regions
+        if tolerance is not None:
+            raise BadArguments("--tolerance: a machining job's membership is exact; leave it out")
+        inside = inside_program(xyz, sweep.cutter, sweep.program.segments)
+    else:
+        if tolerance is not None:
+            positive(tolerance, "--tolerance", sweep.diagonal)
+        inside = membership(sweep, xyz, tolerance)
     for point, flag in zip(xyz, inside):
         out.print(
             f"{point[0]:.9g} {point[1]:.9g} {point[2]:.9g} {'inside' if flag else 'outside'}",

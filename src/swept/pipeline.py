@@ -11,7 +11,9 @@ from pathlib import Path
 import numpy as np
 import trimesh
 
-from swept.mesh.certify import certify
+from swept.machining.job import Machining
+from swept.machining.removal import Removal, machine
+from swept.mesh.certify import Check, certify
 from swept.mesh.classify import boundary_shares, on_boundary
 from swept.mesh.patch import Patch
 from swept.mesh.solid import Solid, Unbuilt, assemble
@@ -75,6 +77,11 @@ class Result:
         """Whether the solid passed the membership test's check (swept.mesh.certify)."""
         return self.solid is not None and self.solid.certified
 
+    @property
+    def check(self) -> Check | None:
+        """The membership test's check of the solid (None without a solid)."""
+        return self.solid.check if self.solid is not None else None
+
     @cached_property
     def report(self) -> dict:
         """The dict of report.json (DESIGN.md)."""
@@ -133,7 +140,9 @@ def solve(
     solid: bool = True,
     refinement: float = 1.5,
     method: str = "jacobian",
-) -> Result:
+    workers: int | None = None,
+    scheduler: str | None = None,
+) -> Result | Removal:
     """Strata of ``sweep`` in closed form where possible, meshed, and the solid they bound.
 
     ``tolerance`` is the chordal error relative to the diagonal of x(Q)'s bounding box;
@@ -143,10 +152,14 @@ def solve(
     times finer than the strata's (the mesh's volume error falls as its square; the
     reported volume is extrapolated from two grids). ``method="envelope"`` builds the
     solid from the grazing curves of the entity's boundary instead (swept.sde.envelope;
-    one-parameter motions of a solid entity).
+    one-parameter motions of a solid entity). A :class:`Machining` job (a cutter along
+    G-code) goes to :func:`swept.machining.removal.machine`, its ``tolerance`` relative to
+    the cutter's diameter, its unions on dask with ``workers`` or a ``scheduler``.
     """
     if method not in ("jacobian", "envelope"):
         raise ValueError(f"method must be 'jacobian' or 'envelope', not {method!r}")
+    if isinstance(sweep, Machining):
+        return machine(sweep, tolerance, progress, workers, scheduler)
     timings: dict[str, float] = {}
     start = time.perf_counter()
     sweep, period_notes = one_period(sweep)

@@ -25,6 +25,9 @@ from swept.deadline import deadline
 from swept.errors import DomainError, SpecError
 from swept.expr import BUILTIN_NAMES, FUNCTIONS, MAX_MAGNITUDE, parse_expression, parse_inequality
 from swept.lambdified import vectorise
+from swept.machining.cutter import Cutter
+from swept.machining.gcode import read_gcode
+from swept.machining.job import Machining, Stock
 from swept.model import (
     Constraint,
     DHJoint,
@@ -39,6 +42,7 @@ from swept.model import (
     decompose,
 )
 from swept.model.clip import clipping_bounds
+from swept.model.solid_file import read_solid_mesh
 from swept.model.sweep import MapError
 
 Scalar = float | int | str
@@ -107,8 +111,30 @@ class RawRobot(_Raw):
     tool: Triple = [0, 0, 0]
 
 
+class RawCutter(_Raw):
+    type: Literal["cutter"]
+    shape: Literal["flat", "ball", "bull", "taper"]
+    diameter: Scalar
+    length: Scalar
+    corner_radius: Scalar = 0
+    angle: Scalar = 0
+
+
+class RawGcode(_Raw):
+    type: Literal["gcode"]
+    file: str
+    strict: bool = True
+    start: Triple | None = None
+
+
+class RawStock(_Raw):
+    box: Annotated[list[Triple], Field(min_length=2, max_length=2)] | None = None
+    file: str | None = None
+    scale: Scalar = 1
+
+
 RawMotion = Annotated[
-    RawRotation | RawTranslation | RawScrew | RawMatrix, Field(discriminator="type")
+    RawRotation | RawTranslation | RawScrew | RawMatrix | RawGcode, Field(discriminator="type")
 ]
 
 
@@ -128,9 +154,12 @@ class RawSpec(_Raw):
     constants: dict[str, Scalar] = {}
     parameters: dict[str, Bounds] = {}
     constraints: list[ConstraintEntry] = []
-    entity: Annotated[RawParametric | RawImplicit, Field(discriminator="type")] | None = None
+    entity: (
+        Annotated[RawParametric | RawImplicit | RawCutter, Field(discriminator="type")] | None
+    ) = None
     motions: list[RawMotion] = []
     robot: RawRobot | None = None
+    stock: RawStock | None = None
 
 
 def read(source: str | Path) -> tuple[str, str]:
@@ -159,7 +188,7 @@ def read(source: str | Path) -> tuple[str, str]:
     return source, "<spec>"
 
 
-def load(source: str | Path) -> Sweep:
+def load(source: str | Path) -> Sweep | Machining:
     """Parse a spec into a validated :class:`Sweep`: ``source`` is a path, a built-in
     example's name (``swept examples``) where no such file exists, or TOML text."""
     if isinstance(source, str) and source in examples.names() and not Path(source).exists():
@@ -167,8 +196,10 @@ def load(source: str | Path) -> Sweep:
     return loads(*read(source))
 
 
-def loads(text: str, label: str = "<spec>") -> Sweep:
-    """Parse spec TOML text into a validated :class:`Sweep`; ``label`` names it in errors."""
+def loads(text: str, label: str = "<spec>") -> Sweep | Machining:
+    """Parse spec TOML text into a validated :class:`Sweep` (a :class:`Machining` job for a
+    cutter moved by G-code); ``label`` names it in errors (and, as a path, the folder that
+    the files a spec names are relative to)."""
     if not text.strip():
         raise SpecError(f"{label}: the spec is empty")
     try:
@@ -187,7 +218,7 @@ def loads(text: str, label: str = "<spec>") -> Sweep:
         return _Builder(raw, label).build()
 
 
-_TAGS = {"parametric", "implicit", "rotation", "translation", "screw", "matrix"}
+_TAGS = {"parametric", "implicit", "cutter", "rotation", "translation", "screw", "matrix", "gcode"}
 _SCALARS = {"float", "int", "str"}
 
 
@@ -256,7 +287,7 @@ class _Builder:
             raise self.fail(key, f"{value!r} is not finite")
         return result
 
-    def build(self) -> Sweep:
+    def build(self) -> Sweep | Machining:
         raw = self.raw
         if not is_name(raw.name):
             raise self.fail(
@@ -269,6 +300,12 @@ class _Builder:
             key = f"constants.{name}"
             self.claim(name, key)
             constants[name] = self.names[name] = self.constant(value, key)
+        if (
+            isinstance(raw.entity, RawCutter)
+            or raw.stock is not None
+            or any(isinstance(m, RawGcode) for m in raw.motions)
+        ):
+            return self.machining()
         if (raw.entity is None) == (raw.robot is None):
             raise self.fail("entity", "give exactly one of [entity] or [robot]")
         implicit = isinstance(raw.entity, RawImplicit)
@@ -346,6 +383,81 @@ class _Builder:
         except MapError as exc:
             raise self.located(sweep, exc, entity_key, motion_keys) from None
         return sweep
+
+    def machining(self) -> Machining:
+        """A cutter moved by one G-code program, through an optional stock."""
+        raw = self.raw
+        if not isinstance(raw.entity, RawCutter):
+            raise self.fail("entity", 'a G-code program or a stock needs type = "cutter"')
+        for key, given in (("parameters", raw.parameters), ("constraints", raw.constraints)):
+            if given:
+                raise self.fail(key, "a machining job takes its motion from the G-code alone")
+        if raw.robot is not None:
+            raise self.fail("robot", "a machining job moves a cutter, not a robot")
+        if len(raw.motions) != 1 or not isinstance(raw.motions[0], RawGcode):
+            raise self.fail("motions", 'a cutter moves by exactly one type = "gcode" motion')
+        entity, motion = raw.entity, raw.motions[0]
+        sizes = {
+            key: float(self.constant(getattr(entity, key), f"entity.{key}"))
+            for key in ("diameter", "length", "corner_radius", "angle")
+        }
+        try:
+            cutter = Cutter(entity.shape, **sizes)
+        except SpecError as exc:  # its keys are cutter.*, the spec's entity.*
+            raise SpecError(f"{self.label}: entity{str(exc).removeprefix('cutter')}") from None
+        start = None
+        if motion.start is not None:
+            start = tuple(
+                float(self.constant(v, f"motions[0].start[{i}]"))
+                for i, v in enumerate(motion.start)
+            )
+        try:
+            program = read_gcode(self.relative(motion.file), strict=motion.strict, start=start)
+        except SpecError as exc:
+            raise self.fail("motions[0].file", str(exc)) from None
+        for warning in program.warnings:
+            warnings.warn(f"{self.label}: motions[0].file: {warning}", stacklevel=2)
+        turning = [s.line for s in program.segments if s.rotary_start != s.rotary_end]
+        if turning:
+            raise self.fail(
+                "motions[0].file",
+                f"{motion.file}: line {turning[0]}: rotary axes (A, B, C) that turn are not "
+                "supported yet (3-axis programs only)",
+            )
+        return Machining(
+            name=raw.name,
+            cutter=cutter,
+            program=program,
+            stock=self.stock(raw.stock) if raw.stock is not None else None,
+            description=raw.description,
+            source=self.label,
+        )
+
+    def relative(self, name: str) -> Path:
+        """A file the spec names, relative to the spec file's folder."""
+        base = Path(self.label).parent if Path(self.label).is_file() else Path(".")
+        return base / name
+
+    def stock(self, raw: RawStock) -> Stock:
+        if (raw.box is None) == (raw.file is None):
+            raise self.fail(
+                "stock", "give exactly one of box = [[x0, y0, z0], [x1, y1, z1]] or file"
+            )
+        if raw.box is not None:
+            lower, upper = (
+                tuple(float(self.constant(v, f"stock.box[{j}][{i}]")) for i, v in enumerate(c))
+                for j, c in enumerate(raw.box)
+            )
+            if not all(a < b for a, b in zip(lower, upper)):
+                raise self.fail(
+                    "stock.box", f"the lower corner {lower} must be below {upper} on every axis"
+                )
+            return Stock(lower=lower, upper=upper)
+        scale = float(self.constant(raw.scale, "stock.scale"))
+        if not scale > 0:
+            raise self.fail("stock.scale", f"must be positive, got {scale:g}")
+        mesh = read_solid_mesh(self.relative(raw.file), f"{self.label}: stock.file", scale)
+        return Stock(solid=mesh, source=raw.file)
 
     def located(
         self, sweep: Sweep, error: MapError, entity_key: str, motion_keys: list[str]

@@ -8,7 +8,7 @@ from swept import examples
 from swept.mesh.tessellate import chordal_errors, grid_patch, tessellate
 
 
-@pytest.mark.parametrize("name", examples.names())
+@pytest.mark.parametrize("name", examples.names("sweep"))
 def test_vertices_satisfy_the_closed_form(solve_example, name):
     """Each vertex equals the stratum's closed-form point at its parameters, to 1e-9."""
     r = solve_example(name)

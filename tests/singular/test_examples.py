@@ -90,7 +90,7 @@ def test_arm_3r(solve_example):
     assert free_names(elbow) == ["q1", "q2"]
 
 
-@pytest.mark.parametrize("name", examples.names())
+@pytest.mark.parametrize("name", examples.names("sweep"))
 def test_rank_cross_check(solve_example, name):
     """On every claimed singular set the numeric Jacobian drops rank; just off it, not."""
     for stratum in solve_example(name).strata:
@@ -103,7 +103,7 @@ def test_rank_cross_check(solve_example, name):
             assert check.off > 1e-6, stratum
 
 
-@pytest.mark.parametrize("name", examples.names())
+@pytest.mark.parametrize("name", examples.names("sweep"))
 def test_samples_of_the_solid_lie_in_the_strata_bounding_box(solve_example, name):
     r = solve_example(name)
     vertices = np.concatenate([p.vertices for p in r.patches])
@@ -113,7 +113,7 @@ def test_samples_of_the_solid_lie_in_the_strata_bounding_box(solve_example, name
     assert (points >= lo - slack).all() and (points <= hi + slack).all()
 
 
-@pytest.mark.parametrize("name", examples.names())
+@pytest.mark.parametrize("name", examples.names("sweep"))
 def test_strata_are_surfaces(solve_example, name):
     for patch in solve_example(name).patches:
         assert len(patch.faces) > 0 and patch.area > 0

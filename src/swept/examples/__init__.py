@@ -10,9 +10,20 @@ import tomllib
 DEFAULT = "paper-rotated-surface"
 
 
-def names() -> list[str]:
-    """Names of the built-in examples, sorted."""
-    return sorted(p.name[: -len(".toml")] for p in _folder().iterdir() if p.name.endswith(".toml"))
+def names(kind: str | None = None) -> list[str]:
+    """Names of the built-in examples, sorted; ``kind`` "sweep" or "machining" (a cutter
+    along G-code) keeps those of that kind only."""
+    every = sorted(p.name[: -len(".toml")] for p in _folder().iterdir() if p.name.endswith(".toml"))
+    if kind is None:
+        return every
+    return [name for name in every if (_entity_type(name) == "cutter") == (kind == "machining")]
+
+
+def _entity_type(name: str) -> str | None:
+    spec = path(name)
+    data = tomllib.loads(spec.read_text(encoding="utf-8")) if spec else {}
+    entity = data.get("entity")
+    return entity.get("type") if isinstance(entity, dict) else None
 
 
 def path(name: str) -> Path | None:

@@ -27,6 +27,7 @@ possible error, counts here as a disagreement, never as agreement.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass, replace
 from typing import TYPE_CHECKING
 
@@ -124,10 +125,30 @@ def check_solid(
     band = BAND * tolerance
     lower = np.minimum(sweep.bounds[0], mesh.bounds[0] if len(mesh.faces) else np.inf) - band
     upper = np.maximum(sweep.bounds[1], mesh.bounds[1] if len(mesh.faces) else -np.inf) + band
-    box = float(np.prod(upper - lower))
+    return check_mesh(
+        membership(sweep).contains, mesh, (lower, upper), tolerance, points, seed, surface
+    )
+
+
+def check_mesh(
+    inside_of: Callable[[np.ndarray], np.ndarray],
+    mesh: trimesh.Trimesh,
+    box: tuple[np.ndarray, np.ndarray],
+    tolerance: float,
+    points: int = POINTS,
+    seed: int = 0,
+    surface: trimesh.Trimesh | None = None,
+    region: str = "x(Q)",
+) -> Check:
+    """The check of ``mesh`` against an independent membership ``inside_of`` ((n, 3) points
+    -> (n,) bool) of ``region`` at stratified random points of ``box`` (lower, upper
+    corners), which must hold the solid; ``tolerance`` is the mesh's chordal one."""
+    band = BAND * tolerance
+    lower, upper = (np.asarray(c, dtype=float) for c in box)
+    size = float(np.prod(upper - lower))
     y = lower + (upper - lower) * _jittered(points, seed)
     n = len(y)
-    inside = membership(sweep).contains(y)
+    inside = np.asarray(inside_of(y), dtype=bool)
     winding = winding_numbers(mesh.vertices, mesh.faces, y)
     mesh_inside = winding > 0.5
     reasons = []
@@ -143,20 +164,20 @@ def check_solid(
         missing = int(inside[far].sum())
         reasons.append(
             f"{len(far)} of {n} check points disagree with the membership test beyond the "
-            f"chordal band ({missing} in x(Q) but outside the mesh, {len(far) - missing} "
-            "inside the mesh but not found in x(Q))"
+            f"chordal band ({missing} in {region} but outside the mesh, "
+            f"{len(far) - missing} inside the mesh but not found in {region})"
         )
     p = float(inside.mean())
     volume = float(mesh.volume) if len(mesh.faces) else 0.0
     if volume < 0:
         reasons.append(f"the mesh's volume is negative ({volume:.6g})")
-    estimate = volume + box * float(np.mean(inside.astype(float) - mesh_inside))
+    estimate = volume + size * float(np.mean(inside.astype(float) - mesh_inside))
     return Check(
         points=n,
-        mc_volume=box * p,
-        mc_stderr=box * float(np.sqrt(p * (1 - p) / n)),
+        mc_volume=size * p,
+        mc_stderr=size * float(np.sqrt(p * (1 - p) / n)),
         estimate=estimate,
-        estimate_stderr=box * float(np.sqrt(_poisson_upper(len(differ)))) / n,
+        estimate_stderr=size * float(np.sqrt(_poisson_upper(len(differ)))) / n,
         disagree=len(far),
         band=len(differ) - len(far),
         reason="; ".join(reasons),

@@ -6,6 +6,7 @@ import json
 from pathlib import Path
 
 from swept.errors import SpecError
+from swept.machining.job import Machining
 from swept.output.atomic import atomic_directory, write_bytes_atomic, write_text_atomic
 from swept.output.motion_picture import motion_png
 from swept.sde.analysis import MotionAnalysis, analyze_motion
@@ -20,7 +21,13 @@ def motion_analysis(spec: str | None, keyframes: str | None, markers: str | None
     if len(given) != 1:
         raise SpecError("swept motion: give exactly one of SPEC, --keyframes FILE, --markers FILE")
     if spec is not None:
-        return analyze_motion(load(spec))
+        sweep = load(spec)
+        if isinstance(sweep, Machining):
+            raise SpecError(
+                f"{spec}: a machining job: swept motion analyses a sweep's motions, not G-code "
+                "(swept run gives its removal)"
+            )
+        return analyze_motion(sweep)
     if keyframes is not None:
         table = read_keyframes(keyframes)
         analysis = analyze_motion(table.motion())

@@ -43,10 +43,24 @@ def hover_text(piece: Piece) -> str:
     return "<br>".join(lines)
 
 
-def _mesh_trace(vertices: np.ndarray, faces: np.ndarray, **style: object) -> go.Mesh3d:
-    """A Mesh3d of float32 vertices and int32 faces (plotly stores them as compact base64)."""
+def mesh_trace(
+    vertices: np.ndarray, faces: np.ndarray, face_rgb: np.ndarray | None = None, **style: object
+) -> go.Mesh3d:
+    """A Mesh3d of float32 vertices and int32 faces (plotly stores them as compact base64).
+
+    ``face_rgb`` ((n, 3) in [0, 1], shaded by the caller) colours each face as given, with
+    plotly's lighting off: its per-vertex normals darken long thin triangles (a machined
+    part's floor) where faces meet at sharp edges.
+    """
     v = np.asarray(vertices, dtype=np.float32)
     f = np.asarray(faces, dtype=np.int32)
+    if face_rgb is not None:
+        rgb = np.round(255 * np.clip(face_rgb, 0, 1)).astype(int)
+        style |= {"facecolor": [f"rgb({r},{g},{b})" for r, g, b in rgb], "flatshading": True}
+        lighting = {"ambient": 1.0, "diffuse": 0.0, "specular": 0.0, "fresnel": 0.0}
+    else:
+        style |= {"flatshading": False}
+        lighting = _LIGHTING
     return go.Mesh3d(
         x=v[:, 0],
         y=v[:, 1],
@@ -54,8 +68,7 @@ def _mesh_trace(vertices: np.ndarray, faces: np.ndarray, **style: object) -> go.
         i=f[:, 0],
         j=f[:, 1],
         k=f[:, 2],
-        flatshading=False,
-        lighting=_LIGHTING,
+        lighting=lighting,
         lightposition=_LIGHT_POSITION,
         **style,
     )
@@ -76,7 +89,7 @@ def view_figure(
     for piece in view_pieces(strata, patches, max_triangles, on_boundary):
         kind = piece.stratum.kind
         traces.append(
-            _mesh_trace(
+            mesh_trace(
                 piece.vertices,
                 piece.faces,
                 name=f"{piece.stratum.id} ({kind}{', internal' if piece.internal else ''})",
@@ -93,7 +106,7 @@ def view_figure(
     if solid is not None:
         vertices, faces = decimate(solid.vertices, solid.faces, max_triangles)
         traces.append(
-            _mesh_trace(
+            mesh_trace(
                 vertices,
                 faces,
                 name="solid",

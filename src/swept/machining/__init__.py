@@ -1,0 +1,1 @@
+"""Machining: cutters swept along G-code programs."""

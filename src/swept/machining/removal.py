@@ -1,0 +1,347 @@
+"""What a program removes: the exact sweep of every move, united, cut from the stock.
+
+Each move's region is exact (:mod:`swept.machining.segment_sweep`: a hull for a line, a
+revolved meridian region for an arc about the tool axis, chords within the tolerance
+otherwise), meshed inscribed within the chordal tolerance. The moves are united as a tree:
+chunks of consecutive moves united at once (manifold3d's batch union), then the chunks'
+solids united in groups, so no boolean ever sees the whole program; with ``workers`` or a
+``scheduler`` the chunks and groups are dask tasks (:mod:`swept.machining.distributed`).
+Rapid moves are part of the sweep (the tool is there), and a rapid that meets material
+still present at its time is a collision. The removed volume is checked at run time
+against the exact membership of the moves (:func:`inside_program`) at random points of the
+stock, a computation that shares nothing with the meshes.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass, field
+from functools import cached_property, lru_cache
+from pathlib import Path
+
+import manifold3d
+import numpy as np
+import trimesh
+
+from swept.machining.cutter import Cutter, to_trimesh
+from swept.machining.gcode import Segment
+from swept.machining.job import Machining
+from swept.machining.segment_sweep import arc_sweep, in_arc_sweep, in_line_sweep
+from swept.mesh.certify import Check, check_mesh
+
+CHUNK = 64  # consecutive moves united in one task
+GROUP = 8  # solids united at once above the chunks
+BY_SEGMENT = 20  # rows of removed_by_segment
+DISTRIBUTED_FROM = 5000  # moves from which the unions run on dask by default
+POINTS = 20_000  # the check's random points (the membership of moves is cheap)
+Progress = Callable[[str, int, int], None]
+Arrays = tuple[np.ndarray, np.ndarray]  # (vertices, faces): what crosses process borders
+
+
+@lru_cache(maxsize=8)
+def _cutter_solid(cutter: Cutter, tolerance: float) -> manifold3d.Manifold:
+    return cutter.manifold(tolerance)
+
+
+def _manifold(mesh: trimesh.Trimesh) -> manifold3d.Manifold:
+    return manifold3d.Manifold(
+        manifold3d.Mesh64(
+            vert_properties=np.array(mesh.vertices, dtype=np.float64, order="C"),
+            tri_verts=np.array(mesh.faces, dtype=np.uint64, order="C"),  # writable copies
+        )
+    )
+
+
+def move_solid(cutter: Cutter, move: Segment, tolerance: float) -> manifold3d.Manifold:
+    """The region ``move`` sweeps, meshed inscribed within ``tolerance`` (mm)."""
+    body = _cutter_solid(cutter, tolerance)
+    if move.kind != "arc":
+        copies = [body.translate(move.start), body.translate(move.end)]
+        return manifold3d.Manifold.batch_hull(copies)
+    mesh, _ = arc_sweep(
+        cutter, move.centre, move.normal, move.start, move.angle, move.advance, tolerance
+    )
+    return _manifold(mesh)
+
+
+def _arrays(solid: manifold3d.Manifold) -> Arrays:
+    out = solid.to_mesh64()
+    return (
+        np.asarray(out.vert_properties, dtype=np.float64)[:, :3].copy(),
+        np.asarray(out.tri_verts, dtype=np.uint64).copy(),
+    )
+
+
+def _from_arrays(arrays: Arrays) -> manifold3d.Manifold:
+    vertices, faces = arrays
+    return manifold3d.Manifold(
+        manifold3d.Mesh64(
+            vert_properties=np.array(vertices, dtype=np.float64, order="C"),
+            tri_verts=np.array(faces, dtype=np.uint64, order="C"),
+        )
+    )
+
+
+def chunk_solid(cutter: Cutter, moves: Sequence[Segment], tolerance: float) -> Arrays:
+    """The union of the regions of ``moves`` (one task of the tree)."""
+    solids = [move_solid(cutter, m, tolerance) for m in moves]
+    return _arrays(manifold3d.Manifold.batch_boolean(solids, manifold3d.OpType.Add))
+
+
+def unite(parts: Sequence[Arrays]) -> Arrays:
+    """The union of solids (one task of the tree above the chunks)."""
+    solids = [_from_arrays(p) for p in parts]
+    return _arrays(manifold3d.Manifold.batch_boolean(solids, manifold3d.OpType.Add))
+
+
+def chunks(moves: Sequence[Segment], size: int = CHUNK) -> list[Sequence[Segment]]:
+    return [moves[i : i + size] for i in range(0, len(moves), size)]
+
+
+def united_locally(
+    cutter: Cutter, moves: Sequence[Segment], tolerance: float, progress: Progress | None
+) -> Arrays:
+    """The tree of unions in this process."""
+    pieces = []
+    parts = chunks(moves)
+    for i, part in enumerate(parts):
+        pieces.append(chunk_solid(cutter, part, tolerance))
+        if progress:
+            progress("moves", i, len(parts))
+    while len(pieces) > 1:
+        pieces = [unite(pieces[i : i + GROUP]) for i in range(0, len(pieces), GROUP)]
+    return pieces[0]
+
+
+def inside_move(points: np.ndarray, cutter: Cutter, move: Segment) -> np.ndarray:
+    """(n, 3) -> (n,) bool: exactly, whether the move's region holds each point."""
+    if move.kind != "arc":
+        return in_line_sweep(points, cutter, move.start, move.end)
+    return in_arc_sweep(
+        points, cutter, move.centre, move.normal, move.start, move.angle, move.advance
+    )
+
+
+def move_bounds(cutter: Cutter, move: Segment) -> np.ndarray:
+    """(2, 3) a box holding the move's region: its path's box grown by the cutter's."""
+    u = np.linspace(0.0, 1.0, 65)
+    path = move.point(u) if move.kind == "arc" else np.array([move.start, move.end])
+    slack = move.radius * (1 - math.cos(move.angle / 128)) if move.kind == "arc" else 0.0
+    lower = path.min(axis=0) - slack - [cutter.R, cutter.R, 0.0]
+    upper = path.max(axis=0) + slack + [cutter.R, cutter.R, cutter.length]
+    return np.array([lower, upper])
+
+
+def inside_program(points: np.ndarray, cutter: Cutter, moves: Sequence[Segment]) -> np.ndarray:
+    """(n, 3) -> (n,) bool: whether any move's region holds each point (each move tests only
+    the points in its box, found by a sort on x)."""
+    points = np.asarray(points, dtype=float).reshape(-1, 3)
+    inside = np.zeros(len(points), dtype=bool)
+    order = np.argsort(points[:, 0])
+    xs = points[order, 0]
+    for move in moves:
+        lower, upper = move_bounds(cutter, move)
+        a = np.searchsorted(xs, lower[0], side="left")
+        b = np.searchsorted(xs, upper[0], side="right")
+        candidates = order[a:b]
+        if not len(candidates):
+            continue
+        box = points[candidates]
+        near = candidates[np.all((box >= lower) & (box <= upper), axis=1)]
+        near = near[~inside[near]]
+        if len(near):
+            inside[near] = inside_move(points[near], cutter, move)
+    return inside
+
+
+@dataclass(frozen=True)
+class Collision:
+    """A rapid move through material still there when it runs."""
+
+    line: int
+    volume: float  # mm^3 of material it meets
+
+    def describe(self) -> dict:
+        return {"line": self.line, "volume": self.volume}
+
+
+@dataclass(frozen=True, eq=False)
+class Removal:
+    """What :func:`machine` found."""
+
+    job: Machining
+    tolerance: float  # mm, chordal
+    swept: trimesh.Trimesh  # the region every move sweeps
+    removed: trimesh.Trimesh | None  # stock & swept
+    part: trimesh.Trimesh | None  # stock - swept
+    by_segment: tuple[tuple[int, float], ...]  # (line, volume removed first by that move)
+    collisions: tuple[Collision, ...]
+    check: Check
+    timings: dict[str, float] = field(default_factory=dict)
+    notes: tuple[str, ...] = ()
+
+    @property
+    def volume(self) -> float:
+        """The removed volume (mm^3): the swept region's where there is no stock."""
+        return float((self.removed if self.removed is not None else self.swept).volume)
+
+    @property
+    def volume_error(self) -> float:
+        """How far the exact volume can be (the membership check's bound)."""
+        return self.check.bound(self.volume)
+
+    @property
+    def certified(self) -> bool:
+        return self.check.certified
+
+    @cached_property
+    def report(self) -> dict:
+        """The dict of report.json (docs/report.md: machining jobs)."""
+        from swept.output.machining import machining_report
+
+        return machining_report(self)
+
+    def save(
+        self, directory: str | Path | None = None, formats=("stl",), view: bool = True
+    ) -> list[Path]:
+        """Write part, removed and swept meshes, view.html, view.png and report.json."""
+        from swept.output.machining import save_removal
+
+        target = Path(directory) if directory else Path("swept-out") / self.job.name
+        return save_removal(target, self, formats, view)
+
+    def __str__(self) -> str:
+        from swept.output.machining import machining_summary
+
+        return machining_summary(self.report)
+
+
+def machine(
+    job: Machining,
+    tolerance: float = 1e-3,
+    progress: Progress | None = None,
+    workers: int | None = None,
+    scheduler: str | None = None,
+    points: int = POINTS,
+) -> Removal:
+    """The swept region, removed material and part of ``job``, checked.
+
+    ``tolerance`` is the chordal error relative to the cutter's diameter (a volume error
+    of about its 1.3-fold share of each wall; the size of the part does not make a small
+    cutter coarse). With ``workers`` (a LocalCluster of that many) or a dask
+    ``scheduler`` address the unions run as dask tasks.
+    """
+    timings: dict[str, float] = {}
+    start = time.perf_counter()
+    cutter, moves = job.cutter, job.program.segments
+    reach = np.array([move_bounds(cutter, m) for m in moves])
+    extent = np.array([reach[:, 0].min(axis=0), reach[:, 1].max(axis=0)])
+    absolute = tolerance * cutter.diameter
+    if workers is not None or scheduler is not None or len(moves) >= DISTRIBUTED_FROM:
+        from swept.machining.distributed import united_on_dask
+
+        arrays = united_on_dask(cutter, moves, absolute, progress, workers, scheduler)
+    else:
+        arrays = united_locally(cutter, moves, absolute, progress)
+    swept = _from_arrays(arrays)
+    timings["moves"] = time.perf_counter() - start
+    start = time.perf_counter()
+    removed = part = None
+    by_segment: tuple[tuple[int, float], ...] = ()
+    collisions: tuple[Collision, ...] = ()
+    notes: tuple[str, ...] = ()
+    if job.stock is not None:
+        stock = _manifold(job.stock.mesh)
+        removed, part = to_trimesh(stock ^ swept), to_trimesh(stock - swept)
+        by_segment = _first_removals(cutter, moves, stock, absolute)
+        collisions = _collisions(cutter, moves, reach, stock, absolute)
+        if removed.volume == 0:
+            notes += ("the program does not meet the stock: nothing is removed",)
+    timings["stock"] = time.perf_counter() - start
+    start = time.perf_counter()
+    checked = removed if removed is not None else to_trimesh(swept)
+    if job.stock is not None:
+        stock_of = job.stock
+
+        def inside(p: np.ndarray) -> np.ndarray:
+            within = stock_of.contains(p)
+            within[within] = inside_program(p[within], cutter, moves)
+            return within
+
+        region = "the stock's swept part"
+        bounds = job.stock.bounds
+        limits = np.array([np.maximum(bounds[0], extent[0]), np.minimum(bounds[1], extent[1])])
+        limits[1] = np.maximum(limits[1], limits[0])
+    else:
+
+        def inside(p: np.ndarray) -> np.ndarray:
+            return inside_program(p, cutter, moves)
+
+        region, limits = "the swept region", extent
+    band = 3 * absolute
+    check = check_mesh(
+        inside, checked, (limits[0] - band, limits[1] + band), absolute, points, region=region
+    )
+    timings["check"] = time.perf_counter() - start
+    if not check.certified:
+        notes += (f"NOT CERTIFIED: {check.reason}",)
+    return Removal(
+        job,
+        absolute,
+        to_trimesh(swept),
+        removed,
+        part,
+        by_segment,
+        collisions,
+        check,
+        timings,
+        notes,
+    )
+
+
+def _first_removals(
+    cutter: Cutter, moves: Sequence[Segment], stock: manifold3d.Manifold, tolerance: float
+) -> tuple[tuple[int, float], ...]:
+    """(line, volume) of the stock each of the first moves removes that none before did."""
+    rows = []
+    so_far = manifold3d.Manifold()
+    removed = 0.0
+    for move in moves[:BY_SEGMENT]:
+        so_far = so_far + move_solid(cutter, move, tolerance)
+        now = (stock ^ so_far).volume()
+        rows.append((move.line, max(0.0, now - removed)))
+        removed = max(removed, now)
+    return tuple(rows)
+
+
+def _collisions(
+    cutter: Cutter,
+    moves: Sequence[Segment],
+    reach: np.ndarray,
+    stock: manifold3d.Manifold,
+    tolerance: float,
+) -> tuple[Collision, ...]:
+    """Rapids that meet material: stock the rapid's region holds beyond what the moves
+    before it (those whose boxes meet its box) have cut, above a layer of one tolerance
+    over the cutter's section (what the inscribed meshes of two moves can disagree by)."""
+    found = []
+    threshold = tolerance * math.pi * cutter.R**2
+    for i, move in enumerate(moves):
+        if move.kind != "rapid":
+            continue
+        region = move_solid(cutter, move, tolerance) ^ stock
+        if region.volume() <= threshold:
+            continue
+        lower, upper = reach[i]
+        meets = np.all(reach[:i, 0] <= upper, axis=1) & np.all(reach[:i, 1] >= lower, axis=1)
+        before = np.flatnonzero(meets)
+        if len(before):
+            cut = manifold3d.Manifold.batch_boolean(
+                [move_solid(cutter, moves[j], tolerance) for j in before], manifold3d.OpType.Add
+            )
+            region = region - cut
+        if region.volume() > threshold:
+            found.append(Collision(move.line, float(region.volume())))
+    return tuple(found)

@@ -1,0 +1,103 @@
+"""What a program removes, against closed forms: a slot, an arc, a helix, a careless rapid;
+the same union on a LocalCluster of two dask workers."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from swept.machining.cutter import Cutter
+from swept.machining.gcode import parse_gcode
+from swept.machining.job import Machining, Stock
+from swept.machining.removal import inside_program, machine
+from swept.machining.segment_sweep import planar_arc_sweep_volume
+
+FLAT = Cutter("flat", 6.0, 20.0)
+BALL = Cutter("ball", 6.0, 20.0)
+SLOT = "G0 X0 Y0 Z5\nG1 Z-2\nG1 X30\nG0 Z5\n"  # plunge, cut, retract
+SLOT_VOLUME = (30 * 6 + math.pi * 9) * 2  # the stadium's area times the depth
+
+
+def job(text: str, cutter: Cutter = FLAT, stock: Stock | None = None) -> Machining:
+    return Machining("test", cutter, parse_gcode(text, start=(0.0, 0.0, 5.0)), stock)
+
+
+STOCK = Stock((-10.0, -10.0, -5.0), (40.0, 10.0, 0.0))
+
+
+def test_a_flat_slot_removes_its_stadium():
+    removal = machine(job(SLOT, stock=STOCK), tolerance=1e-5)
+    assert removal.certified
+    assert abs(removal.volume - SLOT_VOLUME) <= 1e-5 * SLOT_VOLUME  # inscribed: -4e-6
+    assert removal.volume <= SLOT_VOLUME  # every mesh is inscribed in its exact region
+    assert abs(removal.volume - SLOT_VOLUME) <= removal.volume_error
+    assert removal.part.is_watertight and removal.removed.is_watertight
+    assert removal.part.volume + removal.volume == pytest.approx(STOCK.mesh.volume, rel=1e-9)
+    (plunge, cut, retract) = removal.by_segment
+    assert [plunge[0], cut[0], retract[0]] == [2, 3, 4]
+    assert plunge[1] == pytest.approx(math.pi * 9 * 2, rel=1e-4)  # the disc, 2 deep
+    assert cut[1] == pytest.approx(30 * 6 * 2, rel=1e-4)  # the rest of the stadium
+    assert retract[1] == pytest.approx(0, abs=1e-6)
+    assert removal.collisions == ()
+
+
+def test_a_ball_mill_along_a_quarter_arc_sweeps_its_closed_form():
+    text = "G0 X10 Y0 Z0\nG3 X0 Y10 I-10 J0\n"  # about the origin, radius 10, counter-clockwise
+    program = parse_gcode(text, start=(10.0, 0.0, 0.0))
+    removal = machine(Machining("arc", BALL, program), tolerance=1e-4)
+    exact = planar_arc_sweep_volume(BALL, (0, 0, 0), (10, 0, 0), math.pi / 2)
+    assert removal.certified
+    assert removal.volume == pytest.approx(exact, rel=3e-4)
+    assert removal.volume <= exact
+    assert abs(removal.volume - exact) <= removal.volume_error
+
+
+def test_a_helix_is_certified_against_the_membership_of_its_move():
+    text = "G2 X8 Y0 Z-3 I-8 J0\n"  # one full clockwise turn about (0, 0), 3 mm down
+    program = parse_gcode(text, start=(8.0, 0.0, 0.0))
+    (move,) = program.segments
+    assert move.angle == pytest.approx(2 * math.pi) and move.advance == pytest.approx(3.0)
+    removal = machine(Machining("helix", BALL, program), tolerance=3e-3)
+    assert removal.certified and removal.swept.is_watertight
+    assert abs(removal.volume - removal.check.estimate) <= removal.volume_error
+
+
+def test_a_rapid_into_the_stock_is_a_collision_and_a_retract_is_not():
+    text = SLOT + "G0 X-5 Y-5\nG0 Z-1\nG0 Z5\n"
+    removal = machine(job(text, stock=STOCK), tolerance=1e-4)
+    (collision,) = removal.collisions
+    assert collision.line == 6  # the plunge to Z-1; the retracts of lines 4 and 7 cut nothing
+    assert collision.volume == pytest.approx(math.pi * 9 * 1, rel=1e-3)
+    assert removal.volume == pytest.approx(SLOT_VOLUME + math.pi * 9, rel=2e-4)
+
+
+def test_a_program_above_the_stock_removes_nothing():
+    removal = machine(job("G0 X0 Y0 Z5\nG1 X30\n", stock=STOCK), tolerance=1e-3)
+    assert removal.volume == 0 and removal.certified
+    assert any("nothing is removed" in note for note in removal.notes)
+
+
+def test_the_membership_of_a_program_is_the_union_of_its_moves():
+    program = parse_gcode(SLOT, start=(0.0, 0.0, 5.0))
+    points = np.array(
+        [[15, 2.9, -1.9], [15, 3.1, -1.9], [-2.9, 0, 0], [32.9, 0, 10], [15, 0, -2.1]]
+    )
+    assert inside_program(points, FLAT, program.segments).tolist() == [
+        True,
+        False,
+        True,
+        True,
+        False,
+    ]
+
+
+def test_the_unions_on_two_dask_workers_are_the_local_ones():
+    pytest.importorskip("dask.distributed")
+    text = "".join(f"G1 X{30 * (i % 2)} Y{i * 2}\nG1 Y{i * 2 + 2}\n" for i in range(70))
+    local = machine(job("G1 Z-2\n" + text, stock=STOCK), tolerance=1e-3)
+    spread = machine(job("G1 Z-2\n" + text, stock=STOCK), tolerance=1e-3, workers=2)
+    assert len(local.job.program.segments) > 128  # more than two chunks, so a tree
+    assert spread.volume == pytest.approx(local.volume, rel=1e-9)
+    assert spread.certified and local.certified
