@@ -10,6 +10,7 @@ from __future__ import annotations
 import math
 import os
 import sys
+import time
 import warnings
 from collections.abc import Iterator
 from contextlib import contextmanager
@@ -138,8 +139,10 @@ def run_sweep(
         raise BadArguments(
             f"--resolution: must be between 2 and {MAX_RESOLUTION}, got {resolution}"
         )
-    if method not in ("jacobian", "envelope"):
-        raise BadArguments(f"--method: 'jacobian' or 'envelope', not {method!r}")
+    from swept.pipeline import BUILDERS
+
+    if method not in BUILDERS:
+        raise BadArguments(f"--method: one of {', '.join(map(repr, BUILDERS))}, not {method!r}")
     if not 0 < tolerance < 1:
         raise BadArguments(f"--tolerance: must be between 0 and 1, got {tolerance}")
     positive(budget, "--budget", MAX_BUDGET)
@@ -231,7 +234,11 @@ TimeLimitOption = Annotated[
 
 @app.command()
 def run(
-    spec: Annotated[str, typer.Argument(help="Spec file (TOML) or built-in example name.")],
+    specs: Annotated[
+        list[str] | None,
+        typer.Argument(help="Spec files (TOML) or built-in example names.", show_default=False),
+    ] = None,
+    every: Annotated[bool, typer.Option("--all", help="Run every built-in example.")] = False,
     out_dir: OutOption = None,
     formats: FormatOption = "stl",
     resolution: ResolutionOption = None,
@@ -257,21 +264,65 @@ def run(
     ] = None,
 ) -> None:
     """Compute the strata of a sweep (or what a G-code program removes) and write report,
-    meshes and views."""
-    run_sweep(
-        spec,
-        out_dir,
-        formats,
-        resolution,
-        tolerance,
-        budget,
-        not no_view,
-        method,
-        time_limit,
-        strict,
-        workers,
-        scheduler or os.environ.get("SWEPT_SCHEDULER"),
-    )
+    meshes and views. Several specs (or --all) go each into its own folder under --out
+    (default swept-out), and a table of their outcomes ends the output."""
+    names = examples.names() if every else list(specs or [])
+    if every and specs:
+        raise BadArguments("give spec files or --all, not both")
+    if not names:
+        raise BadArguments(
+            "Missing argument SPEC: give a spec file or built-in example name, or --all"
+        )
+
+    def one(spec: str, target: Path | None) -> None:
+        run_sweep(
+            spec,
+            target,
+            formats,
+            resolution,
+            tolerance,
+            budget,
+            not no_view,
+            method,
+            time_limit,
+            strict,
+            workers,
+            scheduler or os.environ.get("SWEPT_SCHEDULER"),
+        )
+
+    if len(names) == 1 and not every:
+        one(names[0], out_dir)
+    else:
+        run_several(names, out_dir or Path("swept-out"), one)
+
+
+def run_several(names: list[str], parent: Path, one) -> None:
+    """Run each spec into ``parent``/NAME (its stem for a file), on after a failure; the
+    table of outcomes at the end; the exit status is the worst run's."""
+    targets = [parent / (Path(spec).stem if spec.endswith(".toml") else spec) for spec in names]
+    if len(set(targets)) < len(targets):
+        twice = next(t for t in targets if targets.count(t) > 1)
+        raise BadArguments(f"two specs would both write {twice}: rename one")
+    rows, worst = [], 0
+    for spec, target in zip(names, targets):
+        start = time.perf_counter()
+        out.print(f"[bold]== {spec}[/bold]", highlight=False)
+        try:
+            one(spec, target)
+            status, outcome = 0, "ok"
+        except NotCertified as exc:
+            status, outcome = 3, f"not certified: {exc}"
+        except (SpecError, BadArguments, OutputError, TimeLimitError) as exc:
+            status, outcome = 2, f"error: {exc}"
+            err.print(f"swept: error: {' '.join(str(exc).split())}", highlight=False, markup=False)
+        worst = max(worst, status)
+        rows.append((spec, outcome, time.perf_counter() - start))
+    width = max(len(spec) for spec, _, _ in rows)
+    out.print("\n" + f"{'spec':<{width}}  {'seconds':>8}  outcome", highlight=False)
+    for spec, outcome, seconds in rows:
+        out.print(f"{spec:<{width}}  {seconds:8.1f}  {outcome}", highlight=False, markup=False)
+    if worst:
+        raise typer.Exit(worst)
 
 
 @app.command()
@@ -420,6 +471,16 @@ def checked_points(xyz, label: str):
             f"beyond {MAX_COORDINATE:g}"
         )
     return xyz
+
+
+@app.command("schema")
+def schema() -> None:
+    """Print the JSON Schema of report.json (sweeps and machining jobs)."""
+    import json
+
+    from swept.output.schema import json_schema
+
+    out.print_json(json.dumps(json_schema()))
 
 
 @app.command("examples")

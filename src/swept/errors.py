@@ -1,4 +1,17 @@
-"""Exception types: each names what went wrong in words a user can act on."""
+"""Exception types: each names what went wrong in words a user can act on.
+
+One hierarchy, rooted at :class:`SweptError` (its message is one line)::
+
+    SweptError
+    ├── SpecError (ValueError)       bad input: a spec, a file it names
+    │   └── MotionError              a keyframe/marker/table file, a motion that is no motion
+    ├── DomainError (ValueError)     constraints that give no usable domain
+    ├── ArgumentError (ValueError)   a value passed to the Python API
+    ├── BuildError                   a solid that cannot be built (a note, not a failure)
+    │   └── EnvelopeError            ... by the envelope method
+    ├── OutputError                  a path swept must not or cannot write
+    └── TimeLimitError               past the time limit
+"""
 
 
 def one_line(text: str) -> str:
@@ -25,6 +38,24 @@ class DomainError(SweptError, ValueError):
         super().__init__(f"{key}: {problem}")
         self.key = key
         self.problem = problem
+
+
+class ArgumentError(SweptError, ValueError):
+    """A value passed to the Python API that cannot be used (an array's shape, a method)."""
+
+
+class MotionError(SpecError):
+    """A motion that cannot be used: a keyframe, marker or table file that does not parse,
+    a matrix that is not a rotation, a motion of the wrong dimension."""
+
+
+class BuildError(SweptError):
+    """The solid cannot be built (yet) for this sweep; the message says why. ``solve``
+    turns it into a note and returns the strata without a solid."""
+
+
+class EnvelopeError(BuildError):
+    """The envelope method cannot build this sweep's solid (the message says why and where)."""
 
 
 class OutputError(SweptError):

@@ -11,17 +11,18 @@ from pathlib import Path
 import numpy as np
 import trimesh
 
+from swept.errors import ArgumentError, BuildError
 from swept.machining.job import Machining
 from swept.machining.removal import Removal, machine
 from swept.mesh.certify import Check, certify
 from swept.mesh.classify import boundary_shares, on_boundary
 from swept.mesh.patch import Patch
-from swept.mesh.solid import Solid, Unbuilt, assemble
+from swept.mesh.solid import Solid, assemble
 from swept.mesh.staged import staged_solid
 from swept.mesh.tessellate import tessellate
 from swept.model import Sweep
 from swept.model.stages import serial_stages
-from swept.singular.analysis import analyze
+from swept.singular.analysis import Analysis, analyze
 from swept.singular.periods import one_period
 from swept.singular.stratum import Stratum
 
@@ -156,8 +157,10 @@ def solve(
     G-code) goes to :func:`swept.machining.removal.machine`, its ``tolerance`` relative to
     the cutter's diameter, its unions on dask with ``workers`` or a ``scheduler``.
     """
-    if method not in ("jacobian", "envelope"):
-        raise ValueError(f"method must be 'jacobian' or 'envelope', not {method!r}")
+    if method not in BUILDERS:
+        raise ArgumentError(
+            f"method must be one of {', '.join(map(repr, BUILDERS))}, not {method!r}"
+        )
     if isinstance(sweep, Machining):
         return machine(sweep, tolerance, progress, workers, scheduler)
     timings: dict[str, float] = {}
@@ -170,7 +173,7 @@ def solve(
             progress("stages", 0, 1)
         try:
             built = staged_solid(sweep, stages, absolute, refinement, budget, resolution)
-        except Unbuilt as exc:
+        except BuildError as exc:
             period_notes += (f"{exc}; the solid is built from all of Q's faces instead",)
         else:
             timings["stages"] = time.perf_counter() - start
@@ -197,11 +200,8 @@ def solve(
     if progress:
         progress("solid", 0, 1)
     try:
-        if method == "envelope":
-            body = _envelope(sweep, tolerance)
-        else:
-            body = assemble(sweep, analysis, patches, absolute, refinement)
-    except Unbuilt as exc:
+        body = BUILDERS[method](sweep, analysis, patches, absolute, refinement)
+    except BuildError as exc:
         timings["classify"] = time.perf_counter() - start
         notes += (f"{exc}; strata.stl holds the candidate strata (no volume)",)
         return Result(sweep, analysis.strata, patches, notes, timings, absolute)
@@ -234,12 +234,21 @@ def _finished(
     return Result(sweep, strata, patches, notes + body.notes, timings, tolerance, body, shares)
 
 
-def _envelope(sweep: Sweep, tolerance: float) -> Solid:
-    """The envelope path's solid, its failures as :class:`Unbuilt`."""
-    from swept.errors import SweptError
-    from swept.sde.envelope import EnvelopeError, sweep_envelope
+def _envelope(
+    sweep: Sweep, analysis: Analysis, patches: tuple[Patch, ...], absolute: float, refinement: float
+) -> Solid:
+    """The envelope path's solid; a sweep it cannot take (EnvelopeError) or whose motion
+    the sweep differential equation cannot use (MotionError) is a :class:`BuildError`."""
+    from swept.errors import MotionError
+    from swept.sde.envelope import sweep_envelope
 
     try:
-        return sweep_envelope(sweep, tolerance=tolerance)
-    except (EnvelopeError, SweptError, ValueError) as exc:
-        raise Unbuilt(f"envelope method: {exc}") from None
+        return sweep_envelope(sweep, tolerance=absolute / sweep.diagonal)
+    except (BuildError, MotionError) as exc:
+        raise BuildError(f"envelope method: {exc}") from None
+
+
+Builder = Callable[[Sweep, Analysis, tuple[Patch, ...], float, float], Solid]
+BUILDERS: dict[str, Builder] = {"jacobian": assemble, "envelope": _envelope}
+"""The ways to build a solid from a sweep's analysis and its meshed strata (absolute
+chordal tolerance, refinement): by name, as ``solve(method=...)`` and ``--method`` take."""

@@ -69,7 +69,7 @@ def test_a_rapid_into_the_stock_is_a_collision_and_a_retract_is_not():
     removal = machine(job(text, stock=STOCK), tolerance=1e-4)
     (collision,) = removal.collisions
     assert collision.line == 6  # the plunge to Z-1; the retracts of lines 4 and 7 cut nothing
-    assert collision.volume == pytest.approx(math.pi * 9 * 1, rel=1e-3)
+    assert collision.volume == pytest.approx(math.pi * 9 * 1, rel=2e-2)  # from 4096 points
     assert removal.volume == pytest.approx(SLOT_VOLUME + math.pi * 9, rel=2e-4)
 
 

@@ -259,3 +259,23 @@ def test_the_planar_arc_boundary_to_a_micron():
             )
             inside = ss.in_arc_sweep(points, cutter, CENTRE, [0, 0, 1], start, phi, 0.0)
             assert np.all(inside == expected)
+
+
+@pytest.mark.parametrize("name", CUTTERS)
+@pytest.mark.parametrize(
+    "start, end",
+    [
+        ((0, 0, 0), (15, 0, 0)),
+        ((1, 2, 3), (9, -4, 3)),
+        ((0, 0, 0), (0, 0, -12)),
+        ((1, 1, 1), (1, 1, 5)),
+    ],
+)
+def test_level_moves_and_plunges_in_closed_form_are_the_union_of_their_copies(name, start, end):
+    """The closed forms of level moves and plunges against K at 2001 points of the move."""
+    cutter = CUTTERS[name]
+    p = np.random.default_rng(1).uniform(-6, 20, (20_000, 3))
+    copies = np.zeros(len(p), dtype=bool)
+    for t in np.linspace(0, 1, 2001):
+        copies |= cutter.contains(p - np.add(start, t * np.subtract(end, start)))
+    assert (ss.in_line_sweep(p, cutter, start, end) == copies).all()

@@ -93,7 +93,7 @@ def test_summary_mentions_counts_and_timings(strata, patches) -> None:
     assert summary.splitlines() == [
         "demo: 3 strata (1 face, 1 interior, 1 mixed)",
         "closed form: 2, numeric: 1",
-        "on boundary: 1 all, 1 none",
+        "1 stratum bounds the solid, 1 lies inside",
         "boundary: volume 59.2176, area 118.4, watertight, 1 component, 0 voids",
         "timings: singular 0.50 s, mesh 1.25 s, output 0.25 s (total 2.00 s)",
     ]

@@ -15,6 +15,7 @@ stock, a computation that shares nothing with the meshes.
 from __future__ import annotations
 
 import math
+import os
 import time
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
@@ -27,15 +28,16 @@ import trimesh
 
 from swept.machining.cutter import Cutter, to_trimesh
 from swept.machining.gcode import Segment
-from swept.machining.job import Machining
+from swept.machining.job import Machining, Stock
 from swept.machining.segment_sweep import arc_sweep, in_arc_sweep, in_line_sweep
-from swept.mesh.certify import Check, check_mesh
+from swept.mesh.certify import Check, check_mesh, jittered
 
 CHUNK = 64  # consecutive moves united in one task
 GROUP = 8  # solids united at once above the chunks
 BY_SEGMENT = 20  # rows of removed_by_segment
 DISTRIBUTED_FROM = 5000  # moves from which the unions run on dask by default
 POINTS = 20_000  # the check's random points (the membership of moves is cheap)
+COLLISION_POINTS = 4096  # per rapid that meets the stock
 Progress = Callable[[str, int, int], None]
 Arrays = tuple[np.ndarray, np.ndarray]  # (vertices, faces): what crosses process borders
 
@@ -161,7 +163,7 @@ class Collision:
     """A rapid move through material still there when it runs."""
 
     line: int
-    volume: float  # mm^3 of material it meets
+    volume: float  # mm^3 of material it meets, estimated from COLLISION_POINTS points
 
     def describe(self) -> dict:
         return {"line": self.line, "volume": self.volume}
@@ -230,8 +232,11 @@ def machine(
 
     ``tolerance`` is the chordal error relative to the cutter's diameter (a volume error
     of about its 1.3-fold share of each wall; the size of the part does not make a small
-    cutter coarse). With ``workers`` (a LocalCluster of that many) or a dask
-    ``scheduler`` address the unions run as dask tasks.
+    cutter coarse). ``workers`` above 1 (a LocalCluster of that many) or a dask
+    ``scheduler`` address run the unions as dask tasks; 1 runs them in this process; by
+    default a program of ``DISTRIBUTED_FROM`` moves or more gets a LocalCluster of one
+    worker per core (a script that starts one must guard its code with
+    ``if __name__ == "__main__":``, as multiprocessing requires).
     """
     timings: dict[str, float] = {}
     start = time.perf_counter()
@@ -239,7 +244,9 @@ def machine(
     reach = np.array([move_bounds(cutter, m) for m in moves])
     extent = np.array([reach[:, 0].min(axis=0), reach[:, 1].max(axis=0)])
     absolute = tolerance * cutter.diameter
-    if workers is not None or scheduler is not None or len(moves) >= DISTRIBUTED_FROM:
+    if workers is None and scheduler is None and len(moves) >= DISTRIBUTED_FROM:
+        workers = os.cpu_count() or 1
+    if scheduler is not None or (workers or 1) > 1:
         from swept.machining.distributed import united_on_dask
 
         arrays = united_on_dask(cutter, moves, absolute, progress, workers, scheduler)
@@ -256,7 +263,7 @@ def machine(
         stock = _manifold(job.stock.mesh)
         removed, part = to_trimesh(stock ^ swept), to_trimesh(stock - swept)
         by_segment = _first_removals(cutter, moves, stock, absolute)
-        collisions = _collisions(cutter, moves, reach, stock, absolute)
+        collisions = _collisions(cutter, moves, reach, job.stock, absolute)
         if removed.volume == 0:
             notes += ("the program does not meet the stock: nothing is removed",)
     timings["stock"] = time.perf_counter() - start
@@ -320,28 +327,34 @@ def _collisions(
     cutter: Cutter,
     moves: Sequence[Segment],
     reach: np.ndarray,
-    stock: manifold3d.Manifold,
+    stock: Stock,
     tolerance: float,
+    points: int = COLLISION_POINTS,
 ) -> tuple[Collision, ...]:
-    """Rapids that meet material: stock the rapid's region holds beyond what the moves
-    before it (those whose boxes meet its box) have cut, above a layer of one tolerance
-    over the cutter's section (what the inscribed meshes of two moves can disagree by)."""
+    """Rapids that meet material: stock in a rapid's region that no move before it has
+    cut, found by the exact memberships at stratified points of the box of that stock
+    (the moves before it whose boxes meet that box only), its volume estimated from
+    them. Exact on both sides, a retract along a column already cut finds nothing there;
+    below a layer of one tolerance over the cutter's section a graze is not reported."""
     found = []
     threshold = tolerance * math.pi * cutter.R**2
     for i, move in enumerate(moves):
         if move.kind != "rapid":
             continue
-        region = move_solid(cutter, move, tolerance) ^ stock
-        if region.volume() <= threshold:
+        lower = np.maximum(reach[i, 0], stock.bounds[0])
+        upper = np.minimum(reach[i, 1], stock.bounds[1])
+        if np.any(upper <= lower):
             continue
-        lower, upper = reach[i]
+        y = lower + (upper - lower) * jittered(points, seed=i)
+        share = float(np.prod(upper - lower)) / len(y)  # of the box, per point
+        y = y[stock.contains(y)]
+        y = y[inside_move(y, cutter, move)]
+        if not len(y):
+            continue
         meets = np.all(reach[:i, 0] <= upper, axis=1) & np.all(reach[:i, 1] >= lower, axis=1)
-        before = np.flatnonzero(meets)
-        if len(before):
-            cut = manifold3d.Manifold.batch_boolean(
-                [move_solid(cutter, moves[j], tolerance) for j in before], manifold3d.OpType.Add
-            )
-            region = region - cut
-        if region.volume() > threshold:
-            found.append(Collision(move.line, float(region.volume())))
+        earlier = [moves[j] for j in np.flatnonzero(meets)]
+        uncut = int((~inside_program(y, cutter, earlier)).sum())
+        volume = share * uncut
+        if volume > threshold:
+            found.append(Collision(move.line, volume))
     return tuple(found)

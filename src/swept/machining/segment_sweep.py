@@ -83,6 +83,8 @@ def in_line_sweep(points, cutter: Cutter, start, end) -> np.ndarray:
     d = _vector(end, "end") - s
     q0 = p - s
     L = cutter.length
+    if d[2] == 0 or not d[:2].any():
+        return _in_axis_line(q0, cutter, d)
     lo, hi = np.zeros(len(p)), np.ones(len(p))
     if d[2] != 0:
         a, b = (q0[:, 2] - L) / d[2], q0[:, 2] / d[2]
@@ -126,6 +128,26 @@ def in_line_sweep(points, cutter: Cutter, start, end) -> np.ndarray:
         best = np.minimum(np.minimum(fa, fb), np.minimum(f1, f2))
         inside[live[best <= 0]] = True
     return inside
+
+
+def _in_axis_line(q0: np.ndarray, cutter: Cutter, d: np.ndarray) -> np.ndarray:
+    """:func:`in_line_sweep` in closed form for the moves of 2.5-D machining. A level move
+    (d_z = 0) keeps the height h = q_z: inside iff 0 <= h <= length and the distance in xy
+    to the segment is <= r(h). A plunge or retract (d_xy = 0) keeps the distance rho in
+    xy and sweeps h over [q_z - max(d_z, 0), q_z - min(d_z, 0)]: r never falls with h
+    (every cutter widens from its tip), so inside iff that interval meets [0, length]
+    and rho <= r at its highest point in [0, length]."""
+    L = cutter.length
+    if d[2] == 0:
+        h = q0[:, 2]
+        span = float(d[:2] @ d[:2])
+        t = np.clip(q0[:, :2] @ d[:2] / span, 0.0, 1.0) if span > 0 else np.zeros(len(q0))
+        gap = np.hypot(*(q0[:, :2] - t[:, None] * d[:2]).T)
+        return (h >= 0) & (h <= L) & (gap <= cutter.radius(np.clip(h, 0.0, L)))
+    low, high = q0[:, 2] - max(d[2], 0.0), q0[:, 2] - min(d[2], 0.0)
+    top = np.clip(high, 0.0, L)
+    rho = np.hypot(q0[:, 0], q0[:, 1])
+    return (high >= 0) & (low <= L) & (rho <= cutter.radius(top))
 
 
 def _convex_floor(a, x1, x2, b, fa, f1, f2, fb) -> np.ndarray:

@@ -146,7 +146,7 @@ def check_mesh(
     band = BAND * tolerance
     lower, upper = (np.asarray(c, dtype=float) for c in box)
     size = float(np.prod(upper - lower))
-    y = lower + (upper - lower) * _jittered(points, seed)
+    y = lower + (upper - lower) * jittered(points, seed)
     n = len(y)
     inside = np.asarray(inside_of(y), dtype=bool)
     winding = winding_numbers(mesh.vertices, mesh.faces, y)
@@ -184,7 +184,7 @@ def check_mesh(
     )
 
 
-def _jittered(count: int, seed: int) -> np.ndarray:
+def jittered(count: int, seed: int) -> np.ndarray:
     """About ``count`` points of the unit cube, one uniform point in each cell of a grid
     (stratified: the share inside errs less than with independent points)."""
     m = max(1, round(count ** (1 / 3)))

@@ -62,6 +62,7 @@ import sympy as sp
 from scipy.optimize import least_squares
 from scipy.spatial import cKDTree
 
+from swept.errors import ArgumentError
 from swept.lambdified import lambdify
 from swept.model.motions import DHJoint, Rotation, unit
 from swept.model.sweep import Sweep
@@ -246,9 +247,9 @@ class Membership:
         """Best q found for each point, by the staged multi-start search of the module doc."""
         y = np.asarray(points, dtype=float)
         if y.ndim != 2 or y.shape[1] != 3:
-            raise ValueError(f"points must be an (M, 3) array, got shape {y.shape}")
+            raise ArgumentError(f"points must be an (M, 3) array, got shape {y.shape}")
         if not np.isfinite(y).all():
-            raise ValueError("points must be finite")
+            raise ArgumentError("points must be finite")
         m, n = len(y), len(self.nodes[0])
         q = np.zeros((m, n))
         distance = np.full(m, np.inf)

@@ -22,6 +22,7 @@ import trimesh
 from scipy.sparse import coo_matrix
 from scipy.sparse.csgraph import connected_components
 
+from swept.errors import BuildError
 from swept.mesh.certify import Check
 from swept.mesh.regions import (
     Region,
@@ -32,11 +33,6 @@ from swept.mesh.regions import (
 )
 from swept.mesh.winding import winding_numbers
 from swept.model import Sweep
-
-
-class Unbuilt(Exception):
-    """The solid cannot be built (yet) for this sweep; the message says why."""
-
 
 MAX_TRIANGLES = 1_500_000
 MAX_PIECES = 100  # pieces one union takes: manifold3d's time grows with their overlaps
@@ -156,7 +152,7 @@ def union_pair(
 ) -> Pair:
     """The unions of the images of the regions at the strata's spacing / ``refinement``
     and at twice that. A union of more than ``max_triangles`` input triangles is not
-    attempted (its time grows faster than its size): :class:`Unbuilt` says so."""
+    attempted (its time grows faster than its size): :class:`BuildError` says so."""
     cover = regions(sweep, analysis.folds, analysis.unfolded)
     spacing = parameter_spacing(sweep, analysis.strata, patches) / refinement
     notes = [f"fold not cut along {u}; the solid there may be incomplete" for u in cover.uncut]
@@ -172,21 +168,21 @@ def union_pair(
         notes.append("the image has no interior (every region is flat): zero volume")
         return Pair(trimesh.Trimesh(), trimesh.Trimesh(), tuple(notes))
     if len(boxes) > MAX_PIECES:  # one C++ call for minutes, which no time limit stops
-        raise Unbuilt(
+        raise BuildError(
             f"the union would take {len(boxes)} pieces, over the limit of {MAX_PIECES}; "
             "no solid built"
         )
     fine_counts = [_even(counts_for(box, spacing)) for box in boxes]
     triangles = sum(_triangles(counts) for counts in fine_counts)
     if triangles > max_triangles:
-        raise Unbuilt(
+        raise BuildError(
             f"the union would take {len(boxes)} pieces of {triangles} triangles in all, "
             f"over the limit of {max_triangles}; no solid built"
         )
     dets = [_dets(sweep, box) for box in boxes]
     folded = [d for d in dets if _folds(d)]
     if folded:
-        raise Unbuilt(
+        raise BuildError(
             f"{len(folded)} of {len(boxes)} parameter regions fold (det x_q changes sign "
             "along a curved rank-deficiency set they are not cut along); no solid built"
         )
@@ -235,7 +231,7 @@ def union_meshes(meshes: list[trimesh.Trimesh]) -> trimesh.Trimesh:
 
 
 def _check_cover(sweep: Sweep, mesh: trimesh.Trimesh, count: int = 400) -> None:
-    """Raise :class:`Unbuilt` where points x(q) of random q lie outside the union.
+    """Raise :class:`BuildError` where points x(q) of random q lie outside the union.
 
     With N >= 5 parameters the preimage of a point is a surface or more, and it can meet
     the box's boundary only on faces of one kind (a ball carried over a triangle of
@@ -246,7 +242,7 @@ def _check_cover(sweep: Sweep, mesh: trimesh.Trimesh, count: int = 400) -> None:
     points = points[np.isfinite(points).all(1)]
     outside = float(np.mean(winding_numbers(mesh.vertices, mesh.faces, points) < 0.5))
     if outside > COVER:
-        raise Unbuilt(
+        raise BuildError(
             f"{100 * outside:.1f} % of sampled points of x(Q) lie outside the union of the "
             "3-face images (with 5 or more parameters a point's preimage can miss every "
             "3-face); no solid built"

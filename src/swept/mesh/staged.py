@@ -22,10 +22,11 @@ import sympy as sp
 import trimesh
 from scipy.optimize import brentq
 
+from swept.errors import BuildError
 from swept.lambdified import lambdify
 from swept.mesh.classify import boundary_shares
 from swept.mesh.patch import Patch
-from swept.mesh.solid import Pair, Solid, Unbuilt, extrapolated, union_meshes, union_pair
+from swept.mesh.solid import Pair, Solid, extrapolated, union_meshes, union_pair
 from swept.mesh.tessellate import tessellate
 from swept.model import Parameter, ParametricEntity, Sweep
 from swept.model.stages import Stage, Stages
@@ -55,7 +56,7 @@ def staged_solid(
 ) -> Staged:
     """The solid of ``sweep`` by its ``stages``; ``tolerance`` is absolute (chordal).
 
-    Raises :class:`Unbuilt` where a stage cannot be built this way (a stratum solved as
+    Raises :class:`BuildError` where a stage cannot be built this way (a stratum solved as
     a function of both its free parameters, folds with no closed form).
     """
     analysis = analyze(stages.inner, budget, diagonal=sweep.diagonal)
@@ -65,7 +66,7 @@ def staged_solid(
     thin = tolerance / refinement
     solid = extrapolated(pair, thin)
     if not len(solid.mesh.faces):  # thinner than the tolerance
-        raise Unbuilt("the first stage's solid came out empty")
+        raise BuildError("the first stage's solid came out empty")
     notes = list(analysis.notes) + list(pair.notes)
     for k, stage in enumerate(stages.outer):
         after = stages.sweep_after(k + 1)
@@ -159,7 +160,7 @@ def _valid_boxes(stratum: Stratum) -> list[tuple[tuple[float, float], tuple[floa
 
     A value solved as a function of one free parameter bounds that one to intervals (its
     ends by root finding where it meets a bound, by bisection where it stops being
-    defined, as acos past 1); one of both free parameters is :class:`Unbuilt`.
+    defined, as acos past 1); one of both free parameters is :class:`BuildError`.
     """
     intervals = [[stratum.domain[0]], [stratum.domain[1]]]
     for q, value in stratum.fixed.items():
@@ -167,7 +168,7 @@ def _valid_boxes(stratum: Stratum) -> list[tuple[tuple[float, float], tuple[floa
         if not used:
             continue
         if len(used) > 1:
-            raise Unbuilt(
+            raise BuildError(
                 f"{q} = {value} depends on both free parameters of a stratum; "
                 "not swept stage by stage"
             )
@@ -227,7 +228,7 @@ def _intersect(a: list[tuple[float, float]], b: list[tuple[float, float]]):
 def _closed(analysis: Analysis, stratum: Stratum) -> None:
     """A stage needs closed-form folds: regions are cut along them."""
     if analysis.unfolded or any(not s.closed_form for s in analysis.strata):
-        raise Unbuilt(
+        raise BuildError(
             f"the sweep of {stratum.condition} has folds with no closed form; "
             "not swept stage by stage"
         )

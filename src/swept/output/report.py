@@ -100,6 +100,17 @@ def _tally(counter: Counter[str], order: Sequence[str]) -> str:
     return ", ".join(f"{counter[k]} {k}" for k in keys)
 
 
+def _boundary_words(labels: Counter[str]) -> str:
+    """ "5 strata bound the solid, 3 partly, 15 lie inside": which strata are its boundary."""
+    whole, part, inside = labels["all"], labels["part"], labels["none"]
+    words = [f"{_count(whole, 'stratum bounds', 'strata bound')} the solid"]
+    if part:
+        words.append(f"{part} partly")
+    if inside:
+        words.append(f"{inside} {'lies' if inside == 1 else 'lie'} inside")
+    return ", ".join(words)
+
+
 def format_summary(report: Mapping[str, Any]) -> str:
     """A few plain-text lines for the terminal: strata by kind, closed form vs numeric,
     boundary figures when present, and the time of each stage."""
@@ -112,7 +123,7 @@ def format_summary(report: Mapping[str, Any]) -> str:
         lines.append(f"closed form: {closed}, numeric: {len(strata) - closed}")
     labels = Counter(str(s["on_boundary"]) for s in strata if s.get("on_boundary"))
     if labels:
-        lines.append(f"on boundary: {_tally(labels, ['all', 'part', 'none'])}")
+        lines.append(_boundary_words(labels))
     boundary = report.get("boundary")
     if boundary:
         parts = [f"{k} {boundary[k]:.6g}" for k in ("volume", "area") if k in boundary]

@@ -33,7 +33,7 @@ from scipy.sparse import coo_matrix
 from scipy.sparse.csgraph import connected_components
 from scipy.spatial import cKDTree
 
-from swept.errors import SpecError
+from swept.errors import EnvelopeError
 from swept.lambdified import vectorise
 from swept.mesh.solid import Solid
 from swept.model import Sweep
@@ -45,10 +45,6 @@ CLAMP = 1e-3  # crossings stay this fraction of an edge away from its ends (no s
 RESTING = 1e-9  # |g| below this times the largest speed counts as zero
 TURN = np.pi / 3  # a piece turns the object at most this much ...
 TWIST = np.pi / 4  # ... and its body twist (Omega, b) turns at most this much
-
-
-class EnvelopeError(Exception):
-    """The envelope cannot be built for this motion (the message says why and where)."""
 
 
 @dataclass(frozen=True)
@@ -176,7 +172,7 @@ def surfaces_of_sweep(sweep: Sweep) -> tuple[ParametricSurface, ...]:
     entity = set().union(*(sp.sympify(c).free_symbols for c in sweep.entity_point))
     params = [p for p in sweep.parameters if p.symbol in entity]
     if len(params) != 3:
-        raise SpecError(f"{sweep.source}: the envelope needs a solid entity (3 parameters)")
+        raise EnvelopeError(f"{sweep.source}: the envelope needs a solid entity (3 parameters)")
     faces = []
     for p in params:
         rest = [q for q in params if q is not p]
@@ -195,7 +191,7 @@ def surfaces_of_sweep(sweep: Sweep) -> tuple[ParametricSurface, ...]:
         if not twins:
             keep.append(faces[i])
     if not keep:
-        raise SpecError(f"{sweep.source}: the entity's parameter box has no boundary faces")
+        raise EnvelopeError(f"{sweep.source}: the entity's parameter box has no boundary faces")
     return tuple(keep)
 
 
@@ -210,7 +206,7 @@ def motion_of_sweep(sweep: Sweep) -> TimeMotion:
         return composed
     motions = spec_motions(sweep)
     if len(motions) != 1:
-        raise SpecError(f"{sweep.source}: the envelope needs a sweep driven by one parameter")
+        raise EnvelopeError(f"{sweep.source}: the envelope needs a sweep driven by one parameter")
     return motions[0]
 
 

@@ -16,7 +16,7 @@ from dataclasses import dataclass
 import numpy as np
 import sympy as sp
 
-from swept.errors import SpecError
+from swept.errors import MotionError
 from swept.sde.motion import CHECK_TIMES, Curve, T, TimeMotion, time_curve
 
 
@@ -88,7 +88,7 @@ def sweep_field(motion: TimeMotion) -> SweepField:
     skew = float(np.abs(samples + _transpose(samples)).max())
     scale = 1.0 + float(np.abs(samples).max())
     if skew > max(1e-6, 100 * motion.tolerance) * scale:
-        raise SpecError(
+        raise MotionError(
             f"{motion.label}: not a rigid motion: B = A'A^T is not skew-symmetric "
             f"(|B + B^T| = {skew:.3g})"
         )

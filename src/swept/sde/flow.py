@@ -15,6 +15,7 @@ import numpy as np
 import scipy.sparse as sps
 from scipy.integrate import solve_ivp
 
+from swept.errors import ArgumentError, MotionError
 from swept.sde.field import SweepField
 from swept.sde.motion import move
 from swept.sde.rotations import nearest_rotation
@@ -58,7 +59,7 @@ def integrate_points(
     band (n - 1 either side) so its finite-difference Jacobian stays cheap.
     """
     if method not in METHODS:
-        raise ValueError(f"method must be one of {', '.join(METHODS)}, got {method!r}")
+        raise ArgumentError(f"method must be one of {', '.join(METHODS)}, got {method!r}")
     points = np.asarray(points, dtype=float)
     p, n = points.shape
     times = np.asarray(times, dtype=float)
@@ -76,7 +77,7 @@ def integrate_points(
         rhs, span, points.ravel(), method=method, t_eval=times, rtol=rtol, atol=atol, **options
     )
     if not sol.success:
-        raise RuntimeError(f"solve_ivp ({method}) failed: {sol.message}")
+        raise MotionError(f"solve_ivp ({method}) failed: {sol.message}")
     return sol.y.T.reshape(len(times), p, n), int(sol.nfev)
 
 

@@ -19,7 +19,7 @@ from pathlib import Path
 
 import numpy as np
 
-from swept.errors import SpecError
+from swept.errors import MotionError
 from swept.sde.field import sweep_field
 from swept.sde.keyframes import checked_times, keyframe_motion
 from swept.sde.motion import TimeMotion
@@ -64,12 +64,12 @@ def fit_markers(
     base, markers = np.asarray(base, dtype=float), np.asarray(markers, dtype=float)
     k, n = base.shape
     if n not in (2, 3) or markers.shape != (k, n - 1, n):
-        raise SpecError(f"{label}: need a base point and {n - 1} marker(s) per time in {n}-D")
+        raise MotionError(f"{label}: need a base point and {n - 1} marker(s) per time in {n}-D")
     arms = markers - base[:, None, :]
     lengths = np.linalg.norm(arms, axis=-1).mean(axis=0)
     scale = float(np.abs(base).max() + lengths.max())
     if lengths.min() <= 1e-9 * scale:
-        raise SpecError(f"{label}: marker {int(lengths.argmin()) + 1} sits on the base point")
+        raise MotionError(f"{label}: marker {int(lengths.argmin()) + 1} sits on the base point")
     angle = None
     if n == 3:
         cosine = np.einsum("ki,ki->k", arms[:, 0], arms[:, 1]) / np.prod(
@@ -77,7 +77,7 @@ def fit_markers(
         )
         angle = float(np.degrees(np.arccos(np.clip(np.median(cosine), -1.0, 1.0))))
         if abs(angle - 90.0) > angle_tol_deg:
-            raise SpecError(
+            raise MotionError(
                 f"{label}: markers not on orthogonal lines: the lines through the base point "
                 f"meet at {angle:.3f} degrees (median over {k} times), not 90"
             )

@@ -29,7 +29,7 @@ import numpy as np
 from scipy.interpolate import CubicSpline, make_interp_spline
 from scipy.spatial.transform import Rotation, RotationSpline, Slerp
 
-from swept.errors import SpecError
+from swept.errors import ArgumentError, MotionError
 from swept.expr import MAX_MAGNITUDE
 from swept.sde.motion import TimeMotion, check_rigid, rebased
 from swept.sde.rotations import embed_planar, hat, nearest_rotation
@@ -61,13 +61,13 @@ def checked_times(times: np.ndarray, label: str, what: str = "keyframes") -> np.
     """At least two strictly increasing finite times."""
     times = np.asarray(times, dtype=float).ravel()
     if len(times) < 2:
-        raise SpecError(f"{label}: {len(times)} {what}; at least two are needed")
+        raise MotionError(f"{label}: {len(times)} {what}; at least two are needed")
     if not np.isfinite(times).all():
-        raise SpecError(f"{label}: the times are not all finite")
+        raise MotionError(f"{label}: the times are not all finite")
     bad = np.flatnonzero(np.diff(times) <= 0)
     if bad.size:
         k = bad[0] + 1
-        raise SpecError(
+        raise MotionError(
             f"{label}: times not increasing: t = {times[k]:g} at row {k + 1} after {times[k - 1]:g}"
         )
     return times
@@ -84,7 +84,7 @@ def _projected(
     else:
         off, fix = f"{distance[k]:.3g} from SO(n)", "projected onto the nearest rotation"
     if distance[k] > ERROR_TOL:
-        raise SpecError(
+        raise MotionError(
             f"{label}: keyframe {k + 1} is not a rotation ({off}; more than {ERROR_TOL:g} off)"
         )
     if distance[k] > WARN_TOL:
@@ -95,25 +95,25 @@ def _projected(
 def _rotations(n, count, rotations, quaternions, angles, label) -> np.ndarray:
     given = [x is not None for x in (rotations, quaternions, angles)]
     if sum(given) != 1:
-        raise SpecError(f"{label}: give exactly one of rotations, quaternions or angles")
+        raise MotionError(f"{label}: give exactly one of rotations, quaternions or angles")
     if quaternions is not None:
         q = np.asarray(quaternions, dtype=float)
         if n != 3 or q.shape != (count, 4):
-            raise SpecError(f"{label}: quaternions need 3-D positions and shape ({count}, 4)")
+            raise MotionError(f"{label}: quaternions need 3-D positions and shape ({count}, 4)")
         norm = np.linalg.norm(q, axis=1)
         if (norm == 0).any():
-            raise SpecError(f"{label}: keyframe {int(np.argmin(norm)) + 1}: zero quaternion")
+            raise MotionError(f"{label}: keyframe {int(np.argmin(norm)) + 1}: zero quaternion")
         matrices = Rotation.from_quat(q / norm[:, None]).as_matrix()
         return _projected(matrices, np.abs(norm - 1.0), label, norm)
     if angles is not None:
         theta = np.asarray(angles, dtype=float)
         if n != 2 or theta.shape != (count,):
-            raise SpecError(f"{label}: angles need 2-D positions and shape ({count},)")
+            raise MotionError(f"{label}: angles need 2-D positions and shape ({count},)")
         c, s = np.cos(theta), np.sin(theta)
         return np.stack([np.stack([c, -s], -1), np.stack([s, c], -1)], -2)
     m = np.asarray(rotations, dtype=float)
     if m.shape != (count, n, n):
-        raise SpecError(f"{label}: rotations must have shape ({count}, {n}, {n}), got {m.shape}")
+        raise MotionError(f"{label}: rotations must have shape ({count}, {n}, {n}), got {m.shape}")
     return _projected(*nearest_rotation(m), label)
 
 
@@ -130,11 +130,11 @@ def keyframe_motion(
 ) -> TimeMotion:
     """The motion through the keyframes (xi_k, A_k) at times t_k, re-based to sigma_0 = id."""
     if interpolation not in INTERPOLATIONS:
-        raise ValueError(f"interpolation must be one of {INTERPOLATIONS}, got {interpolation!r}")
+        raise ArgumentError(f"interpolation must be one of {INTERPOLATIONS}, got {interpolation!r}")
     times = checked_times(times, label)
     positions = np.asarray(positions, dtype=float)
     if positions.ndim != 2 or positions.shape[0] != len(times) or positions.shape[1] not in (2, 3):
-        raise SpecError(f"{label}: positions must have shape ({len(times)}, 2 or 3)")
+        raise MotionError(f"{label}: positions must have shape ({len(times)}, 2 or 3)")
     n = positions.shape[1]
     matrices = _rotations(n, len(times), rotations, quaternions, angles, label)
     notes = []
@@ -235,7 +235,7 @@ def rotation_form(names: Sequence[str], label: str) -> tuple[int, str, tuple[str
                 f"unknown column {unknown[0]!r}" if unknown else f"missing column {missing[0]!r}"
             )
     if problem is not None:
-        raise SpecError(f"{label}: the header has {problem}; accepted headers: {HEADERS}")
+        raise MotionError(f"{label}: the header has {problem}; accepted headers: {HEADERS}")
     return n, *forms[0]
 
 
@@ -248,7 +248,7 @@ def read_keyframes(path: str | Path) -> KeyframeTable:
     bad = ~(np.abs(everything) <= MAX_MAGNITUDE)
     if bad.any():
         row, column = np.argwhere(bad)[0]
-        raise SpecError(
+        raise MotionError(
             f"{label}: data row {row + 1}, column {list(columns)[column]!r}: beyond "
             f"{MAX_MAGNITUDE:g} in magnitude"
         )

@@ -15,7 +15,7 @@ from dataclasses import dataclass, replace
 import numpy as np
 import sympy as sp
 
-from swept.errors import SpecError
+from swept.errors import MotionError
 from swept.lambdified import vectorise
 from swept.model import Sweep
 
@@ -130,7 +130,7 @@ def check_rigid(motion: TimeMotion) -> TimeMotion:
     bad = np.flatnonzero((error > RIGID_TOL) | (det < 0))
     if bad.size:
         k = bad[0]
-        raise SpecError(
+        raise MotionError(
             f"{motion.label}: not a rigid motion: |A^T A - I| = {error[k]:.3g}, "
             f"det A = {det[k]:.3g} at t = {CHECK_TIMES[k]:.3g}"
         )
@@ -192,11 +192,11 @@ def symbolic_motion(
     a = a.subs(t, T).applyfunc(sp.simplify)
     xi = xi.reshape(a.rows, 1).subs(t, T).applyfunc(sp.simplify)
     if a.rows != a.cols or a.rows not in (2, 3):
-        raise SpecError(f"{label}: A(t) must be 2x2 or 3x3, got {a.rows}x{a.cols}")
+        raise MotionError(f"{label}: A(t) must be 2x2 or 3x3, got {a.rows}x{a.cols}")
     extra = (a.free_symbols | xi.free_symbols) - {T}
     if extra:
         names = ", ".join(sorted(map(str, extra)))
-        raise SpecError(f"{label}: the motion depends on {names} besides t")
+        raise MotionError(f"{label}: the motion depends on {names} besides t")
     motion = TimeMotion(
         dim=a.rows,
         rotation=time_curve(a),
@@ -243,7 +243,7 @@ def callable_motion(
     a0, xi0 = a(np.zeros(1)), xi(np.zeros(1))
     dim = a0.shape[-1]
     if dim not in (2, 3) or a0.shape[-2:] != (dim, dim) or xi0.shape[-1] != dim:
-        raise SpecError(f"{label}: A(t) must be n x n and xi(t) of length n, n = 2 or 3")
+        raise MotionError(f"{label}: A(t) must be n x n and xi(t) of length n, n = 2 or 3")
     da = _stacked(rotation_rate, vectorized) if rotation_rate else _derivative(a)
     dxi = _stacked(velocity, vectorized) if velocity else _derivative(xi)
     exact = rotation_rate is not None and velocity is not None
@@ -256,7 +256,7 @@ def _motion_parameters(sweep: Sweep, rigid: tuple[sp.Matrix, sp.Matrix]) -> list
     tied = sweep.domain is not None and symbols & set(sweep.domain.substitution)
     if tied:
         names = ", ".join(sorted(map(str, tied)))
-        raise SpecError(
+        raise MotionError(
             f"{sweep.source}: constraints tie the motion parameter(s) {names} to others; "
             "the sweep differential equation needs a motion of its own parameters"
         )
@@ -271,7 +271,7 @@ def _time_motion(sweep: Sweep, motions: Sequence, label: str) -> TimeMotion:
     entity = set().union(*(c.free_symbols for c in sweep.entity_point))
     shared = sorted(str(p.name) for p in parameters if p.symbol in entity)
     if shared:
-        raise SpecError(
+        raise MotionError(
             f"{label}: parameter {', '.join(shared)} drives the entity too; "
             "a sweep moves a fixed object"
         )

@@ -20,6 +20,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from swept.errors import MotionError
 from swept.sde.field import SweepField
 from swept.sde.rotations import vee
 
@@ -120,7 +121,7 @@ def planar_time_change(
 ) -> TimeChange:
     """The change of time of B.3 for a planar motion: alpha' = B21, alpha from A = Rot(alpha)."""
     if field.dim != 2:
-        raise ValueError("the change of time of B.3 is for planar motions")
+        raise MotionError("the change of time of B.3 is for planar motions")
     tol = field.motion.tolerance if tol is None else tol
     grid = np.linspace(0.0, 1.0, count)
     a = field.motion.rotation(grid)

@@ -28,6 +28,7 @@ import numpy as np
 import sympy as sp
 from scipy.spatial import ConvexHull
 
+from swept.errors import ArgumentError
 from swept.lambdified import vectorise
 from swept.model import Sweep
 from swept.sde.field import SweepField
@@ -87,13 +88,13 @@ class PlanarRegion:
         centre = vertices.mean(axis=0)
         _, s, vt = np.linalg.svd(vertices - centre)
         if len(vertices) < 3 or s[1] <= tol * s[0]:
-            raise ValueError("a polygon needs three vertices not on one line")
+            raise ArgumentError("a polygon needs three vertices not on one line")
         if s[2] > tol * s[0]:
-            raise ValueError(f"the polygon is not planar (off its plane by {s[2]:.3g})")
+            raise ArgumentError(f"the polygon is not planar (off its plane by {s[2]:.3g})")
         flat = (vertices - centre) @ vt[:2].T
         hull = ConvexHull(flat)
         if len(hull.vertices) != len(_distinct(flat)):
-            raise ValueError("the polygon is not convex")
+            raise ArgumentError("the polygon is not convex")
         return cls(vertices[hull.vertices], np.cross(vt[0], vt[1]))
 
     @classmethod
@@ -454,7 +455,7 @@ def sweep_type(
     ``times`` is the grid of the injectivity test (97 for arcs, 161 for regions).
     """
     if region.dim != field.dim:
-        raise ValueError(f"a {field.dim}-D motion needs a {field.dim}-D Q")
+        raise ArgumentError(f"a {field.dim}-D motion needs a {field.dim}-D Q")
     if times is None:
         times = ARC_TIMES if isinstance(region, Arc) else TIMES
     grid = np.linspace(0.0, 1.0, times)

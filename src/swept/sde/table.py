@@ -13,7 +13,7 @@ from pathlib import Path
 
 import numpy as np
 
-from swept.errors import SpecError
+from swept.errors import MotionError
 
 
 def read_table(path: str | Path, widths: dict[int, str]) -> tuple[np.ndarray, str]:
@@ -27,11 +27,11 @@ def read_table(path: str | Path, widths: dict[int, str]) -> tuple[np.ndarray, st
     if lines and not _numeric(lines[0]):
         lines = lines[1:]
     if not lines:
-        raise SpecError(f"{label}: no data rows")
+        raise MotionError(f"{label}: no data rows")
     width = len(lines[0])
     if width not in widths:
         expected = "; ".join(f"{w} ({what})" for w, what in sorted(widths.items()))
-        raise SpecError(f"{label}: rows have {width} values; expected {expected}")
+        raise MotionError(f"{label}: rows have {width} values; expected {expected}")
     return _numbers(lines, width, label), widths[width]
 
 
@@ -44,16 +44,18 @@ def read_named_table(
     label = str(path)
     lines = _lines(path)
     if not lines or _numeric(lines[0]):
-        raise SpecError(f"{label}: no header row naming the columns; accepted headers: {accepted}")
+        raise MotionError(
+            f"{label}: no header row naming the columns; accepted headers: {accepted}"
+        )
     names = [c.strip().lower() for c in lines[0]]
     repeated = sorted({n for n in names if names.count(n) > 1})
     if repeated or "" in names:
         problem = f"column {repeated[0]!r} twice" if repeated else "an empty column name"
-        raise SpecError(f"{label}: the header has {problem}")
+        raise MotionError(f"{label}: the header has {problem}")
     if check is not None:
         check(names)
     if len(lines) < 2:
-        raise SpecError(f"{label}: no data rows")
+        raise MotionError(f"{label}: no data rows")
     data = _numbers(lines[1:], len(names), label)
     return {name: data[:, k] for k, name in enumerate(names)}
 
@@ -64,20 +66,22 @@ def _lines(path: str | Path) -> list[list[str]]:
         with Path(path).open(newline="", encoding="utf-8-sig") as f:
             return [row for row in csv.reader(f) if row and any(c.strip() for c in row)]
     except UnicodeDecodeError as exc:
-        raise SpecError(f"{label}: not UTF-8 text (byte at offset {exc.start})") from None
+        raise MotionError(f"{label}: not UTF-8 text (byte at offset {exc.start})") from None
     except (OSError, ValueError) as exc:
-        raise SpecError(f"{label}: cannot read ({getattr(exc, 'strerror', None) or exc})") from None
+        raise MotionError(
+            f"{label}: cannot read ({getattr(exc, 'strerror', None) or exc})"
+        ) from None
     except csv.Error as exc:
-        raise SpecError(f"{label}: not a CSV file ({exc})") from None
+        raise MotionError(f"{label}: not a CSV file ({exc})") from None
 
 
 def _numbers(lines: list[list[str]], width: int, label: str) -> np.ndarray:
     rows = []
     for number, row in enumerate(lines, start=1):
         if len(row) != width:
-            raise SpecError(f"{label}: data row {number} has {len(row)} values, expected {width}")
+            raise MotionError(f"{label}: data row {number} has {len(row)} values, expected {width}")
         if not _numeric(row):
-            raise SpecError(f"{label}: data row {number} is not all finite numbers: {row}")
+            raise MotionError(f"{label}: data row {number} is not all finite numbers: {row}")
         rows.append([float(c) for c in row])
     return np.array(rows)
 

@@ -1,0 +1,185 @@
+"""The schema of report.json, once: pydantic models of what ``swept run`` writes for a
+sweep and for a machining job (docs/report.md, docs/machining.md explain each field).
+
+``swept schema`` prints them as JSON Schema; the tests validate every report against
+them, so the report and its documentation cannot drift apart unseen. Unknown fields are
+errors: a new field is added here first.
+"""
+
+from __future__ import annotations
+
+from typing import Literal
+
+from pydantic import BaseModel, ConfigDict, Field
+
+Point = list[float]
+Box = list[Point]
+
+
+class _Fields(BaseModel):
+    model_config = ConfigDict(extra="forbid")
+
+
+class Check(_Fields):
+    """The membership test's check of a mesh at random points (volumes in units³)."""
+
+    points: int
+    mc_volume: float
+    mc_stderr: float
+    estimate: float
+    estimate_stderr: float
+    disagree: int
+    band: int
+    reason: str | None
+
+
+class Boundary(_Fields):
+    """The solid: volume and area extrapolated, the written mesh's own figures, its check."""
+
+    volume: float
+    area: float
+    bbox: Box
+    watertight: bool
+    components: int
+    voids: int
+    mesh_volume: float
+    mesh_area: float
+    mesh_volume_error: float | None
+    volume_error: float
+    triangles: int
+    certified: bool
+    check: Check | None = None
+
+
+class Stratum(_Fields):
+    """One candidate surface of the boundary, in closed form where it could be solved."""
+
+    id: str
+    kind: Literal["face", "interior", "mixed"]
+    fixed: dict[str, str]
+    condition: str
+    point: list[str] = Field(min_length=3, max_length=3)
+    free: list[str]
+    closed_form: bool
+    also: list[dict[str, str]] = []
+    equations: list[str] | None = None
+    area: float
+    on_boundary: Literal["all", "part", "none"] | None
+
+
+class Domain(_Fields):
+    """A domain that is not a box, as the image of one."""
+
+    entity: Literal["implicit", "parametric"]
+    parameters: dict[str, list[float]]
+    constraints: list[str]
+    substitution: dict[str, str]
+    notes: list[str]
+
+
+class SweepReport(_Fields):
+    """report.json of ``swept run`` for a sweep."""
+
+    name: str
+    description: str
+    parameters: dict[str, list[float]]
+    map: list[str] = Field(min_length=3, max_length=3)
+    domain: Domain | None = None
+    tolerance: float
+    strata: list[Stratum]
+    boundary: Boundary | None = None
+    notes: list[str]
+    timings: dict[str, float]
+
+
+class Cutter(_Fields):
+    shape: Literal["flat", "ball", "bull", "taper"]
+    diameter: float
+    length: float
+    corner_radius: float
+    angle: float
+    volume: float
+
+
+class Program(_Fields):
+    source: str
+    units: str
+    moves: int
+    rapid: int
+    line: int
+    arc: int
+    length: float
+    warnings: list[str]
+
+
+class Swept(_Fields):
+    """The region the tool passes through."""
+
+    volume: float
+    area: float
+    bbox: Box
+    watertight: bool
+    volume_error: float | None = None
+
+
+class LineVolume(_Fields):
+    """A program line and a volume (mm³): what a move removed first, or a collision."""
+
+    line: int
+    volume: float
+
+
+class Stock(_Fields):
+    source: str
+    bbox: Box
+    volume: float
+    removed_volume: float
+    removed_volume_error: float
+    part_volume: float
+    removed_by_segment: list[LineVolume]
+    collisions: list[LineVolume]
+
+
+class MachiningReport(_Fields):
+    """report.json of ``swept run`` for a cutter moved by G-code."""
+
+    name: str
+    description: str
+    cutter: Cutter
+    program: Program
+    tolerance: float
+    swept: Swept
+    certified: bool
+    check: Check
+    notes: list[str]
+    timings: dict[str, float]
+    stock: Stock | None = None
+
+
+SCHEMAS: dict[str, type[BaseModel]] = {"sweep": SweepReport, "machining": MachiningReport}
+
+
+def validate_report(report: dict) -> BaseModel:
+    """The report parsed by its schema (a machining one has a ``cutter``); raises
+    pydantic's ValidationError naming each field that does not fit."""
+    model = MachiningReport if "cutter" in report else SweepReport
+    return model.model_validate(report)
+
+
+def json_schema() -> dict:
+    """The JSON Schema of both kinds of report.json."""
+    return {
+        "$schema": "https://json-schema.org/draft/2020-12/schema",
+        "title": "swept report.json",
+        "oneOf": [{"$ref": f"#/$defs/{model.__name__}"} for model in SCHEMAS.values()],
+        "$defs": {
+            name: schema
+            for model in SCHEMAS.values()
+            for name, schema in {
+                model.__name__: {
+                    k: v for k, v in model.model_json_schema().items() if k != "$defs"
+                },
+                **model.model_json_schema().get("$defs", {}),
+            }.items()
+        },
+    }
