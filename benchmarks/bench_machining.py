@@ -65,12 +65,15 @@ def closed_form(layers: int, radius: float = 3.0) -> float:
     return area * layers * STEP
 
 
-def voxel_volume(cutter: Cutter, moves, stock: Stock, h: float) -> tuple[float, float]:
-    """(volume, seconds) of the stock voxels (cells of side h) whose centres a move's
-    region holds, rasterised move by move as a voxel simulator does."""
+def voxel_volume(
+    cutter: Cutter, moves, stock: Stock, h: float, shift: np.ndarray
+) -> tuple[float, float]:
+    """(volume, seconds) of the stock voxels (cells of side h, the grid shifted by
+    ``shift`` cells) whose centres a move's region holds, rasterised move by move as a
+    voxel simulator does."""
     start = time.perf_counter()
     lo, hi = stock.bounds
-    axes = [np.arange(a + h / 2, b, h) for a, b in zip(lo, hi)]
+    axes = [np.arange(a + h * f, b, h) for a, b, f in zip(lo, hi, shift)]
     shape = tuple(len(a) for a in axes)
     cut = np.zeros(shape, dtype=bool)
     for move in moves:
@@ -102,6 +105,7 @@ def main() -> None:
     parser.add_argument("--voxels", default="0.4,0.2,0.1")
     parser.add_argument("--tolerance", type=float, default=1e-3)
     parser.add_argument("--shapes", default="flat,ball")
+    parser.add_argument("--placements", type=int, default=3, help="voxel grid shifts per h")
     args = parser.parse_args()
     program = parse_gcode(pocket(args.layers))
     moves = program.segments
@@ -132,14 +136,23 @@ def main() -> None:
         truth = closed_form(args.layers)
         ours = abs(removal.volume - truth) / truth
         print(f"\nvoxel simulation of the flat pocket (reference: the closed form {truth:.6g})")
-        print(f"{'h mm':>6} {'seconds':>8} {'rel. error':>11} {'time for our error':>19}")
+        print(f"(each h at {args.placements} random placements of the grid: the error of a")
+        print(" voxel count depends on where the cells fall; mean and worst |error| are shown)")
+        print(
+            f"{'h mm':>6} {'seconds':>8} {'mean error':>11} {'worst':>9} {'time for our error':>19}"
+        )
+        rng = np.random.default_rng(0)
         for h in (float(v) for v in args.voxels.split(",")):
-            volume, seconds = voxel_volume(cutter, moves, STOCK, h)
-            error = abs(volume - truth) / truth
+            errors, seconds = [], []
+            for _ in range(args.placements):
+                volume, spent = voxel_volume(cutter, moves, STOCK, h, rng.uniform(size=3))
+                errors.append(abs(volume - truth) / truth)
+                seconds.append(spent)
+            mean, spent = float(np.mean(errors)), float(np.mean(seconds))
             # the error falls as h, the work grows as h^-3: the time to reach ours
-            needed = seconds * (error / max(ours, 1e-16)) ** 3
+            needed = spent * (mean / max(ours, 1e-16)) ** 3
             print(
-                f"{h:6.3f} {seconds:8.1f} {error:11.2e} {needed:17.3g} s "
+                f"{h:6.3f} {spent:8.1f} {mean:11.2e} {max(errors):9.2e} {needed:17.3g} s "
                 f"(ratio {needed / times[1]:.3g})"
             )
 

@@ -360,9 +360,24 @@ class _Builder:
                 "or simpler expressions",
             )
         used = sweep.point.free_symbols.union(*(c.f.free_symbols for c in constraints))
-        for p in parameters:
-            if p.symbol not in used:
-                raise self.fail(f"parameters.{p.name}", "does not appear in the sweep map")
+        idle = [p for p in parameters if p.symbol not in used]
+        if idle and raw.robot is not None:  # a joint that only turns the tool about its point
+            for p in idle:
+                warnings.warn(
+                    f"{self.label}: parameters.{p.name}: the tool point does not move with "
+                    "this joint (it turns the tool about the point); it is dropped",
+                    stacklevel=2,
+                )
+            parameters = [p for p in parameters if p not in idle]
+            if len(parameters) < 3:
+                raise self.fail(
+                    "parameters",
+                    f"{len(parameters)} joint(s) move the tool point; a swept solid needs at "
+                    "least 3",
+                )
+            sweep = replace(sweep, parameters=tuple(parameters))
+        elif idle:
+            raise self.fail(f"parameters.{idle[0].name}", "does not appear in the sweep map")
         if implicit:
             for variable, side in clipping_bounds(variables, constraints):
                 warnings.warn(

@@ -5,13 +5,14 @@ from __future__ import annotations
 
 import math
 
+import manifold3d
 import numpy as np
 import pytest
 
 from swept.machining.cutter import Cutter
 from swept.machining.gcode import parse_gcode
 from swept.machining.job import Machining, Stock
-from swept.machining.removal import inside_program, machine
+from swept.machining.removal import _runs, inside_program, level_run_solid, machine, move_solid
 from swept.machining.segment_sweep import planar_arc_sweep_volume
 
 FLAT = Cutter("flat", 6.0, 20.0)
@@ -101,3 +102,23 @@ def test_the_unions_on_two_dask_workers_are_the_local_ones():
     assert len(local.job.program.segments) > 128  # more than two chunks, so a tree
     assert spread.volume == pytest.approx(local.volume, rel=1e-9)
     assert spread.certified and local.certified
+
+
+def test_a_flat_slot_cut_in_level_pieces_is_one_extrusion_and_still_its_stadium():
+    text = "G0 X0 Y0 Z5\nG1 Z-2\nG1 X10\nG1 X20\nG1 X30\nG0 Z5\n"
+    program = parse_gcode(text, start=(0.0, 0.0, 5.0))
+    assert [len(run) for run in _runs(FLAT, program.segments)] == [1, 3, 1]
+    assert [len(run) for run in _runs(BALL, program.segments)] == [1, 1, 1, 1, 1]
+    removal = machine(Machining("slot", FLAT, program, STOCK), tolerance=1e-5)
+    assert removal.certified
+    assert abs(removal.volume - SLOT_VOLUME) <= 1e-5 * SLOT_VOLUME
+    assert removal.volume <= SLOT_VOLUME
+
+
+def test_a_level_run_sweeps_what_its_hulls_sweep():
+    program = parse_gcode("G1 X10 Y3\nG1 X2 Y8\nG1 X12 Y12\nG1 X0 Y0\n", start=(0.0, 0.0, 0.0))
+    moves = program.segments
+    extruded = level_run_solid(FLAT, moves, 1e-3).volume()
+    hulls = [move_solid(FLAT, m, 1e-3) for m in moves]
+    united = manifold3d.Manifold.batch_boolean(hulls, manifold3d.OpType.Add).volume()
+    assert extruded == pytest.approx(united, rel=1e-6)

@@ -87,9 +87,57 @@ def _from_arrays(arrays: Arrays) -> manifold3d.Manifold:
 
 
 def chunk_solid(cutter: Cutter, moves: Sequence[Segment], tolerance: float) -> Arrays:
-    """The union of the regions of ``moves`` (one task of the tree)."""
-    solids = [move_solid(cutter, m, tolerance) for m in moves]
+    """The union of the regions of ``moves`` (one task of the tree); a flat cutter's runs of
+    level lines at one height as one extruded section (:func:`level_run_solid`)."""
+    solids = []
+    for run in _runs(cutter, moves):
+        if len(run) > 1:
+            solids.append(level_run_solid(cutter, run, tolerance))
+        else:
+            solids.append(move_solid(cutter, run[0], tolerance))
     return _arrays(manifold3d.Manifold.batch_boolean(solids, manifold3d.OpType.Add))
+
+
+def _runs(cutter: Cutter, moves: Sequence[Segment]) -> list[list[Segment]]:
+    """``moves`` cut into runs of consecutive level lines at one height (flat cutters only)
+    and single other moves."""
+    runs: list[list[Segment]] = []
+    for move in moves:
+        last = runs[-1][-1] if runs else None
+        if last and _level(cutter, move) and _level(cutter, last) and last.end[2] == move.start[2]:
+            runs[-1].append(move)
+        else:
+            runs.append([move])
+    return runs
+
+
+def _level(cutter: Cutter, move: Segment) -> bool:
+    return cutter.shape == "flat" and move.kind != "arc" and move.start[2] == move.end[2]
+
+
+def level_run_solid(
+    cutter: Cutter, run: Sequence[Segment], tolerance: float
+) -> manifold3d.Manifold:
+    """A flat cutter (a disc of radius R times [0, L]) along level lines at height z sweeps
+    exactly (the disc's sweep in the plane) x [z, z + L]: the union of the stadiums, each
+    the hull of two copies of the disc's inscribed polygon (as :meth:`Cutter.mesh` has it),
+    extruded once; no 3-D boolean of the run's hulls."""
+    n = cutter.segments(tolerance / 2)
+    angles = 2 * math.pi * np.arange(n) / n
+    ring = cutter.R * np.column_stack([np.cos(angles), np.sin(angles)])
+    stadiums = [
+        manifold3d.CrossSection.batch_hull(
+            [
+                manifold3d.CrossSection([ring + m.start[:2]]),
+                manifold3d.CrossSection([ring + m.end[:2]]),
+            ]
+        )
+        for m in run
+    ]
+    section = manifold3d.CrossSection.batch_boolean(stadiums, manifold3d.OpType.Add)
+    return manifold3d.Manifold.extrude(section, cutter.length).translate(
+        (0.0, 0.0, run[0].start[2])
+    )
 
 
 def unite(parts: Sequence[Arrays]) -> Arrays:
