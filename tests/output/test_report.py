@@ -106,3 +106,13 @@ def test_summary_of_a_bare_report() -> None:
         "one: 1 stratum (1 face)",
         "closed form: 0, numeric: 1",
     ]
+
+
+def test_the_view_title_carries_the_volume_and_its_error() -> None:
+    from swept.output import view_title
+
+    assert view_title({"name": "bare"}) == "bare"
+    solid = {"volume": 2.5, "volume_error": 0.0123, "certified": True}
+    assert view_title({"name": "cube", "boundary": solid}) == "cube: V = 2.5 ± 0.012"
+    doubtful = {**solid, "certified": False}
+    assert view_title({"name": "cube", "boundary": doubtful}).endswith("(not certified)")

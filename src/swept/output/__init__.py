@@ -31,12 +31,25 @@ __all__ = [
     "stratum_entries",
     "to_json",
     "view_figure",
+    "view_title",
     "write_bytes_atomic",
     "write_report",
     "write_text_atomic",
     "write_view_html",
     "write_view_png",
 ]
+
+
+def view_title(report: Mapping[str, Any]) -> str:
+    """The pictures' title: the name, and the solid's volume with its error when built."""
+    title = str(report.get("name", "swept"))
+    boundary = report.get("boundary")
+    if boundary and boundary.get("volume") is not None:
+        title += f": V = {boundary['volume']:.6g}"
+        if boundary.get("volume_error") is not None:
+            title += f" ± {boundary['volume_error']:.2g}"
+        title += "" if boundary.get("certified") else " (not certified)"
+    return title
 
 
 def save(
@@ -63,7 +76,7 @@ def save(
     target = Path(directory)
     mesh = solid if solid is not None else concatenate_patches(patches)
     stem = "boundary" if solid is not None else "strata"
-    title = str(report.get("name", "swept"))
+    title = view_title(report)
     written: list[str] = []
     with atomic_directory(target) as work:
         for name in names:
