@@ -47,3 +47,8 @@ def test_load_takes_an_example_name_and_loads_takes_text():
     assert swept.loads(text) == by_name
     with pytest.raises(swept.SpecError, match="<text>: the spec is empty"):
         swept.loads("  ", label="<text>")
+
+
+def test_a_result_prints_in_one_short_line():
+    result = swept.solve(swept.load("capsule"), solid=False)
+    assert repr(result) == "<Result capsule: 9 strata, no solid>"

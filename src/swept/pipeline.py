@@ -30,7 +30,7 @@ Progress = Callable[[str, int, int], None]
 STAGED = 5  # parameters from which a serial sweep's solid is built stage by stage
 
 
-@dataclass(frozen=True, eq=False)
+@dataclass(frozen=True, eq=False, repr=False)
 class Result:
     """What ``solve`` found: strata, one patch each, the solid, notes and stage timings.
 
@@ -123,6 +123,14 @@ class Result:
         from swept.output.report import format_summary
 
         return format_summary(self.report)
+
+    def __repr__(self) -> str:
+        solid = "no solid" if self.solid is None else f"V = {self.solid.volume:.6g}"
+        if self.solid is not None:
+            solid += f" ± {self.solid.volume_bound:.2g}" + (
+                "" if self.certified else ", not certified"
+            )
+        return f"<Result {self.sweep.name}: {len(self.strata)} strata, {solid}>"
 
     def _repr_html_(self) -> str:
         rows = "".join(

@@ -217,7 +217,7 @@ class Collision:
         return {"line": self.line, "volume": self.volume}
 
 
-@dataclass(frozen=True, eq=False)
+@dataclass(frozen=True, eq=False, repr=False)
 class Removal:
     """What :func:`machine` found."""
 
@@ -266,6 +266,14 @@ class Removal:
         from swept.output.machining import machining_summary
 
         return machining_summary(self.report)
+
+    def __repr__(self) -> str:
+        moves = len(self.job.program.segments)
+        state = "" if self.certified else ", not certified"
+        return (
+            f"<Removal {self.job.name}: {moves} moves, removed {self.volume:.6g} ± "
+            f"{self.volume_error:.2g}{state}>"
+        )
 
 
 def machine(
