@@ -31,6 +31,7 @@ import numpy as np
 import trimesh
 
 from swept.errors import SpecError
+from swept.mesh.manifold import arrays_of, solid_of, trimesh_of
 
 SHAPES = ("flat", "ball", "bull", "taper")
 _GAUSS = np.polynomial.legendre.leggauss(64)
@@ -341,21 +342,16 @@ class Cutter:
         it (Hausdorff): the profile with chord error tolerance / 2 revolved in sections of
         chord error <= tolerance / 2 (a point of dK is within the first of the revolved
         outline, which is within the second of the facets)."""
-        return to_trimesh(self.manifold(tolerance))
+        return trimesh_of(self.manifold(tolerance))
 
     def manifold(self, tolerance: float) -> manifold3d.Manifold:
         """:meth:`mesh` as a manifold3d solid."""
         tolerance = _positive("tolerance", tolerance)
         profile = self.profile(tolerance / 2)
         section = manifold3d.CrossSection([profile])
-        raw = manifold3d.Manifold.revolve(section, self.segments(tolerance / 2)).to_mesh64()
-        vertices = _snapped(np.asarray(raw.vert_properties, dtype=float)[:, :3], profile)
-        return manifold3d.Manifold(
-            manifold3d.Mesh64(
-                vert_properties=np.array(vertices, dtype=np.float64, order="C"),
-                tri_verts=np.array(raw.tri_verts, dtype=np.uint64, order="C"),  # writable
-            )
-        )
+        raw = manifold3d.Manifold.revolve(section, self.segments(tolerance / 2))
+        vertices, faces = arrays_of(raw)
+        return solid_of(_snapped(vertices[:, :3], profile), faces, f"the {self.shape} cutter")
 
 
 def _snapped(vertices: np.ndarray, profile: np.ndarray) -> np.ndarray:
@@ -368,16 +364,6 @@ def _snapped(vertices: np.ndarray, profile: np.ndarray) -> np.ndarray:
     target = profile[nearest]
     scale = np.where(rho > 0, target[:, 0] / np.where(rho > 0, rho, 1.0), 0.0)
     return np.column_stack([vertices[:, :2] * scale[:, None], target[:, 1]])
-
-
-def to_trimesh(solid: manifold3d.Manifold) -> trimesh.Trimesh:
-    """A manifold3d solid as a trimesh (float64 vertices, outward faces)."""
-    out = solid.to_mesh64()
-    return trimesh.Trimesh(
-        np.asarray(out.vert_properties, dtype=float)[:, :3],
-        np.asarray(out.tri_verts, dtype=np.int64),
-        process=False,
-    )
 
 
 def _azimuthal(a: float | np.ndarray, b: float | np.ndarray) -> float | np.ndarray:

@@ -26,11 +26,12 @@ import manifold3d
 import numpy as np
 import trimesh
 
-from swept.machining.cutter import Cutter, to_trimesh
+from swept.machining.cutter import Cutter
 from swept.machining.gcode import Segment
 from swept.machining.job import Machining, Stock
 from swept.machining.segment_sweep import arc_sweep, in_arc_sweep, in_line_sweep
 from swept.mesh.certify import Check, check_mesh, jittered
+from swept.mesh.manifold import arrays_of, solid_of, trimesh_of
 
 CHUNK = 64  # consecutive moves united in one task
 GROUP = 8  # solids united at once above the chunks
@@ -48,12 +49,7 @@ def _cutter_solid(cutter: Cutter, tolerance: float) -> manifold3d.Manifold:
 
 
 def _manifold(mesh: trimesh.Trimesh) -> manifold3d.Manifold:
-    return manifold3d.Manifold(
-        manifold3d.Mesh64(
-            vert_properties=np.array(mesh.vertices, dtype=np.float64, order="C"),
-            tri_verts=np.array(mesh.faces, dtype=np.uint64, order="C"),  # writable copies
-        )
-    )
+    return solid_of(mesh.vertices, mesh.faces, "a mesh of the program")
 
 
 def move_solid(cutter: Cutter, move: Segment, tolerance: float) -> manifold3d.Manifold:
@@ -69,21 +65,12 @@ def move_solid(cutter: Cutter, move: Segment, tolerance: float) -> manifold3d.Ma
 
 
 def _arrays(solid: manifold3d.Manifold) -> Arrays:
-    out = solid.to_mesh64()
-    return (
-        np.asarray(out.vert_properties, dtype=np.float64)[:, :3].copy(),
-        np.asarray(out.tri_verts, dtype=np.uint64).copy(),
-    )
+    vertices, faces = arrays_of(solid)
+    return vertices[:, :3].copy(), faces
 
 
 def _from_arrays(arrays: Arrays) -> manifold3d.Manifold:
-    vertices, faces = arrays
-    return manifold3d.Manifold(
-        manifold3d.Mesh64(
-            vert_properties=np.array(vertices, dtype=np.float64, order="C"),
-            tri_verts=np.array(faces, dtype=np.uint64, order="C"),
-        )
-    )
+    return solid_of(*arrays, "a union of moves")
 
 
 def chunk_solid(cutter: Cutter, moves: Sequence[Segment], tolerance: float) -> Arrays:
@@ -317,14 +304,14 @@ def machine(
     notes: tuple[str, ...] = ()
     if job.stock is not None:
         stock = _manifold(job.stock.mesh)
-        removed, part = to_trimesh(stock ^ swept), to_trimesh(stock - swept)
+        removed, part = trimesh_of(stock ^ swept), trimesh_of(stock - swept)
         by_segment = _first_removals(cutter, moves, stock, absolute)
         collisions = _collisions(cutter, moves, reach, job.stock, absolute)
         if removed.volume == 0:
             notes += ("the program does not meet the stock: nothing is removed",)
     timings["stock"] = time.perf_counter() - start
     start = time.perf_counter()
-    checked = removed if removed is not None else to_trimesh(swept)
+    checked = removed if removed is not None else trimesh_of(swept)
     if job.stock is not None:
         stock_of = job.stock
 
@@ -353,7 +340,7 @@ def machine(
     return Removal(
         job,
         absolute,
-        to_trimesh(swept),
+        trimesh_of(swept),
         removed,
         part,
         by_segment,

@@ -32,7 +32,9 @@ import manifold3d
 import numpy as np
 import trimesh
 
-from swept.machining.cutter import Cutter, arc_segments, to_trimesh
+from swept.frame import complete_frame
+from swept.machining.cutter import Cutter, arc_segments
+from swept.mesh.manifold import trimesh_of
 
 GOLDEN_STEPS = 90  # golden-section steps: the bracket shrinks by 0.618^90 ~ 1.6e-19
 SEARCH_RESOLUTION = 1e-6  # mm: the membership search's guarantee for arcs off the z axis
@@ -56,8 +58,8 @@ def line_sweep(cutter: Cutter, start, end, tolerance: float) -> trimesh.Trimesh:
     s, e = _vector(start, "start"), _vector(end, "end")
     body = cutter.manifold(tolerance)
     if np.array_equal(s, e):
-        return to_trimesh(body.translate(s))
-    return to_trimesh(manifold3d.Manifold.batch_hull([body.translate(s), body.translate(e)]))
+        return trimesh_of(body.translate(s))
+    return trimesh_of(manifold3d.Manifold.batch_hull([body.translate(s), body.translate(e)]))
 
 
 def line_sweep_volume(cutter: Cutter, start, end) -> float:
@@ -190,7 +192,7 @@ class _Arc:
         self.w0 = float(v @ n)
         radial = v - self.w0 * n
         self.rho0 = float(np.linalg.norm(radial))
-        self.e1 = radial / self.rho0 if self.rho0 > 0 else _perpendicular(n)
+        self.e1 = radial / self.rho0 if self.rho0 > 0 else complete_frame(n)[:, 0]
         self.e2 = np.cross(n, self.e1)
         self.c, self.n, self.start = c, n, s
         self.phi, self.advance = float(angle), float(advance)
@@ -210,12 +212,6 @@ class _Arc:
         """|p'(theta)|, constant."""
         rise = self.advance / self.phi if self.phi > 0 else 0.0
         return math.hypot(self.rho0, rise)
-
-
-def _perpendicular(n: np.ndarray) -> np.ndarray:
-    other = np.eye(3)[int(np.argmin(np.abs(n)))]
-    out = np.cross(n, other)
-    return out / np.linalg.norm(out)
 
 
 def arc_sweep(
@@ -248,7 +244,7 @@ def arc_sweep(
     copies = [body.translate(p) for p in points]
     hulls = [manifold3d.Manifold.batch_hull([a, b]) for a, b in zip(copies[:-1], copies[1:])]
     union = manifold3d.Manifold.batch_boolean(hulls, manifold3d.OpType.Add)
-    return to_trimesh(union), float(tolerance / 2 + path_error)
+    return trimesh_of(union), float(tolerance / 2 + path_error)
 
 
 def _planar_mesh(cutter: Cutter, arc: _Arc, tolerance: float) -> trimesh.Trimesh:
@@ -274,7 +270,7 @@ def _planar_mesh(cutter: Cutter, arc: _Arc, tolerance: float) -> trimesh.Trimesh
     )
     body = cutter.manifold(tolerance)
     ends = [body.translate(arc.start), body.translate(arc.at(arc.phi))]
-    return to_trimesh(manifold3d.Manifold.batch_boolean([placed, *ends], manifold3d.OpType.Add))
+    return trimesh_of(manifold3d.Manifold.batch_boolean([placed, *ends], manifold3d.OpType.Add))
 
 
 def planar_arc_sweep_volume(cutter: Cutter, centre, start, angle: float) -> float:

@@ -63,6 +63,7 @@ from scipy.optimize import least_squares
 from scipy.spatial import cKDTree
 
 from swept.errors import ArgumentError
+from swept.frame import complete_frame
 from swept.lambdified import lambdify
 from swept.model.motions import DHJoint, Rotation, unit
 from swept.model.sweep import Sweep
@@ -98,11 +99,10 @@ class AxisSymmetry:
 
     @property
     def frame(self) -> tuple[np.ndarray, np.ndarray]:
-        """Two unit vectors e1, e2 completing n to a right-handed frame."""
-        helper = np.eye(3)[np.argmin(np.abs(self.axis))]
-        e1 = np.cross(self.axis, helper)
-        e1 /= np.linalg.norm(e1)
-        return e1, np.cross(self.axis, e1)
+        """Two unit vectors e1, e2 completing n to a right-handed frame (the complete
+        frame's first two axes turned by pi, as the azimuths here were first measured)."""
+        frame = complete_frame(self.axis)
+        return -frame[:, 0], -frame[:, 1]
 
     def invariants(self, x: np.ndarray) -> np.ndarray:
         """(rho, h): distance to the axis and height along it, unchanged by the rotation."""

@@ -16,7 +16,6 @@ from __future__ import annotations
 from dataclasses import dataclass, replace
 from functools import cached_property
 
-import manifold3d
 import numpy as np
 import trimesh
 from scipy.sparse import coo_matrix
@@ -24,6 +23,7 @@ from scipy.sparse.csgraph import connected_components
 
 from swept.errors import BuildError
 from swept.mesh.certify import Check
+from swept.mesh.manifold import solid_of, trimesh_of, unite
 from swept.mesh.regions import (
     Region,
     box_surface,
@@ -218,16 +218,8 @@ def union_meshes(meshes: list[trimesh.Trimesh]) -> trimesh.Trimesh:
         return trimesh.Trimesh()
     points = [np.array(m.vertices, dtype=np.float64) for m in pieces]
     _snap(points)
-    manifolds = [
-        manifold3d.Manifold(
-            manifold3d.Mesh64(vert_properties=x, tri_verts=np.array(m.faces, dtype=np.uint64))
-        )
-        for x, m in zip(points, pieces)
-    ]
-    out = manifold3d.Manifold.batch_boolean(manifolds, manifold3d.OpType.Add).to_mesh64()
-    return trimesh.Trimesh(
-        np.asarray(out.vert_properties)[:, :3], np.asarray(out.tri_verts), process=False
-    )
+    solids = [solid_of(x, m.faces, "a piece of the solid") for x, m in zip(points, pieces)]
+    return trimesh_of(unite(solids))
 
 
 def _check_cover(sweep: Sweep, mesh: trimesh.Trimesh, count: int = 400) -> None:
@@ -288,18 +280,11 @@ def _union(
             triangles = triangles[:, ::-1]
         pieces.append((sweep.evaluate(q), q, triangles))
     _snap([x for x, _, _ in pieces])
-    manifolds = [
-        manifold3d.Manifold(
-            manifold3d.Mesh64(
-                vert_properties=np.ascontiguousarray(
-                    np.hstack([x, q, np.full((len(q), 1), float(i))]), dtype=np.float64
-                ),
-                tri_verts=np.array(t, dtype=np.uint64),
-            )
-        )
+    solids = [
+        solid_of(np.hstack([x, q, np.full((len(q), 1), float(i))]), t, f"region {i}")
         for i, (x, q, t) in enumerate(pieces)
     ]
-    out = manifold3d.Manifold.batch_boolean(manifolds, manifold3d.OpType.Add).to_mesh64()
+    out = unite(solids).to_mesh64()
     properties = np.asarray(out.vert_properties)
     merged = np.arange(len(properties))
     merged[np.asarray(out.merge_from_vert, dtype=np.int64)] = np.asarray(

@@ -33,8 +33,9 @@ from scipy.sparse import coo_matrix
 from scipy.sparse.csgraph import connected_components
 from scipy.spatial import cKDTree
 
-from swept.errors import EnvelopeError
+from swept.errors import BuildError, EnvelopeError
 from swept.lambdified import vectorise
+from swept.mesh.manifold import solid_of
 from swept.mesh.solid import Solid
 from swept.model import Sweep
 from swept.sde.field import SweepField, sweep_field
@@ -394,16 +395,10 @@ def _piece(
 
 
 def _manifold(vertices: np.ndarray, faces: np.ndarray, what: str) -> manifold3d.Manifold:
-    mesh = manifold3d.Mesh64(
-        vert_properties=np.ascontiguousarray(vertices, dtype=np.float64),
-        tri_verts=np.ascontiguousarray(faces, dtype=np.uint64),
-    )
-    body = manifold3d.Manifold(mesh)
-    if body.status() != manifold3d.Error.NoError:
-        raise EnvelopeError(
-            f"the envelope piece for {what} is not a closed manifold: {body.status()}"
-        )
-    return body
+    try:
+        return solid_of(vertices, faces, f"the envelope piece for {what}")
+    except BuildError as exc:
+        raise EnvelopeError(str(exc)) from None
 
 
 Surface = ParametricSurface | Sequence[ParametricSurface] | trimesh.Trimesh

@@ -21,6 +21,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from swept.errors import MotionError
+from swept.frame import complete_frame
 from swept.sde.field import SweepField
 from swept.sde.rotations import vee
 
@@ -55,14 +56,6 @@ class ScrewForm:
         return f"twist along L {where} {along}, omega = {self.omega:.6g}, pitch = {self.pitch:.6g}"
 
 
-def _complete(u: np.ndarray) -> np.ndarray:
-    """A right-handed orthonormal frame [e1 e2 u] with third column u."""
-    helper = np.eye(3)[int(np.abs(u).argmin())]
-    e1 = np.cross(helper, u)
-    e1 /= np.linalg.norm(e1)
-    return np.column_stack([e1, np.cross(u, e1), u])
-
-
 def screw_form(big_b: np.ndarray, b: np.ndarray, tol: float = 1e-9) -> ScrewForm:
     """Classify x' = Bx + b (B skew, n = 2 or 3); sizes below tol * (1 + |B| + |b|) are 0."""
     big_b, b = np.asarray(big_b, dtype=float), np.asarray(b, dtype=float)
@@ -80,7 +73,7 @@ def screw_form(big_b: np.ndarray, b: np.ndarray, tol: float = 1e-9) -> ScrewForm
         point = np.array([-b[1], b[0]]) / beta
         return ScrewForm(2, "rotation", omega, np.eye(2), b, point, np.sign(w), 0.0)
     u = w / omega
-    rotation = _complete(u)
+    rotation = complete_frame(u)
     c = rotation.T @ b
     point = np.cross(w, b) / omega**2
     kind = "rotation" if abs(c[2]) <= zero else "twist"

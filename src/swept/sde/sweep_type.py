@@ -29,6 +29,7 @@ import sympy as sp
 from scipy.spatial import ConvexHull
 
 from swept.errors import ArgumentError
+from swept.frame import complete_frame
 from swept.lambdified import vectorise
 from swept.model import Sweep
 from swept.sde.field import SweepField
@@ -101,10 +102,7 @@ class PlanarRegion:
     def disk(cls, centre, normal, radius: float, count: int = 256) -> PlanarRegion:
         """The disk as a regular ``count``-gon inscribed in its circle."""
         normal = np.asarray(normal, dtype=float) / np.linalg.norm(normal)
-        helper = np.eye(3)[int(np.abs(normal).argmin())]
-        e_u = np.cross(helper, normal)
-        e_u /= np.linalg.norm(e_u)
-        e_v = np.cross(normal, e_u)
+        e_u, e_v, _ = complete_frame(normal).T
         a = np.linspace(0.0, 2 * np.pi, count, endpoint=False)
         ring = np.outer(np.cos(a), e_u) + np.outer(np.sin(a), e_v)
         return cls(np.asarray(centre, dtype=float) + radius * ring, normal)

@@ -1,0 +1,46 @@
+"""The round trip to manifold3d, in one place: a closed mesh in, its status checked (a
+mesh manifold3d cannot read becomes an empty solid, which a union would take silently);
+vertex and face arrays, or a trimesh, out.
+"""
+
+from __future__ import annotations
+
+import manifold3d
+import numpy as np
+import trimesh
+
+from swept.errors import BuildError
+
+
+def solid_of(vertices: np.ndarray, faces: np.ndarray, what: str) -> manifold3d.Manifold:
+    """The manifold3d solid of (n, 3 + k) vertices (x, y, z then k properties carried
+    through booleans) and (m, 3) outward faces; ``what`` names it in the error."""
+    solid = manifold3d.Manifold(
+        manifold3d.Mesh64(
+            vert_properties=np.array(vertices, dtype=np.float64, order="C"),  # writable copies
+            tri_verts=np.array(faces, dtype=np.uint64, order="C"),
+        )
+    )
+    if solid.status() != manifold3d.Error.NoError:
+        raise BuildError(f"{what} is not a closed manifold mesh ({solid.status().name})")
+    return solid
+
+
+def unite(solids: list[manifold3d.Manifold]) -> manifold3d.Manifold:
+    """Their union, as one batch (manifold3d orders the pairs)."""
+    return manifold3d.Manifold.batch_boolean(solids, manifold3d.OpType.Add)
+
+
+def arrays_of(solid: manifold3d.Manifold) -> tuple[np.ndarray, np.ndarray]:
+    """(n, 3 + k) vertices with their properties, (m, 3) int64 faces."""
+    out = solid.to_mesh64()
+    return (
+        np.array(out.vert_properties, dtype=np.float64),
+        np.array(out.tri_verts, dtype=np.int64),
+    )
+
+
+def trimesh_of(solid: manifold3d.Manifold) -> trimesh.Trimesh:
+    """The solid as a trimesh (its x, y, z only)."""
+    vertices, faces = arrays_of(solid)
+    return trimesh.Trimesh(vertices[:, :3], faces, process=False)
