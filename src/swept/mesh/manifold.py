@@ -32,12 +32,16 @@ def unite(solids: list[manifold3d.Manifold]) -> manifold3d.Manifold:
 
 
 def arrays_of(solid: manifold3d.Manifold) -> tuple[np.ndarray, np.ndarray]:
-    """(n, 3 + k) vertices with their properties, (m, 3) int64 faces."""
+    """(n, 3 + k) vertices with their properties, (m, 3) int64 faces. Where properties
+    differ across an edge manifold3d splits the vertex; the faces use the first copy (its
+    merge vectors), so the surface stays closed (the other copies go unused)."""
     out = solid.to_mesh64()
-    return (
-        np.array(out.vert_properties, dtype=np.float64),
-        np.array(out.tri_verts, dtype=np.int64),
+    vertices = np.array(out.vert_properties, dtype=np.float64)
+    merged = np.arange(len(vertices))
+    merged[np.asarray(out.merge_from_vert, dtype=np.int64)] = np.asarray(
+        out.merge_to_vert, dtype=np.int64
     )
+    return vertices, merged[np.asarray(out.tri_verts, dtype=np.int64)]
 
 
 def trimesh_of(solid: manifold3d.Manifold) -> trimesh.Trimesh:

@@ -23,7 +23,7 @@ from scipy.sparse.csgraph import connected_components
 
 from swept.errors import BuildError
 from swept.mesh.certify import Check
-from swept.mesh.manifold import solid_of, trimesh_of, unite
+from swept.mesh.manifold import arrays_of, solid_of, trimesh_of, unite
 from swept.mesh.regions import (
     Region,
     box_surface,
@@ -284,19 +284,14 @@ def _union(
         solid_of(np.hstack([x, q, np.full((len(q), 1), float(i))]), t, f"region {i}")
         for i, (x, q, t) in enumerate(pieces)
     ]
-    out = unite(solids).to_mesh64()
-    properties = np.asarray(out.vert_properties)
-    merged = np.arange(len(properties))
-    merged[np.asarray(out.merge_from_vert, dtype=np.int64)] = np.asarray(
-        out.merge_to_vert, dtype=np.int64
-    )
+    properties, faces = arrays_of(unite(solids))
     vertices = properties[:, :3].copy()
     added = np.flatnonzero(~_known(vertices, np.concatenate([x for x, _, _ in pieces])))
     if len(added):
         lifted = _lifted(sweep, boxes, vertices[added], properties[added, 3:])
         near = np.linalg.norm(lifted - vertices[added], axis=1) <= reach
         vertices[added[near]] = lifted[near]
-    return trimesh.Trimesh(vertices, merged[np.asarray(out.tri_verts)], process=False)
+    return trimesh.Trimesh(vertices, faces, process=False)
 
 
 def _lifted(sweep: Sweep, boxes: list[Region], points: np.ndarray, properties: np.ndarray):
