@@ -14,7 +14,7 @@ from collections.abc import Sequence
 
 from swept.machining.cutter import Cutter
 from swept.machining.gcode import Segment
-from swept.machining.removal import GROUP, Arrays, Progress, chunk_solid, chunks, unite
+from swept.machining.removal import GROUP, Arrays, Progress, chunk_solid, chunks, united
 
 SCHEDULER_VARIABLE = "SWEPT_SCHEDULER"
 
@@ -55,7 +55,7 @@ def united_on_dask(
                     progress("moves", done - 1, total)
             while len(level) > 1:
                 level = [
-                    client.submit(unite, level[i : i + GROUP], pure=False)
+                    client.submit(united, level[i : i + GROUP], pure=False)
                     for i in range(0, len(level), GROUP)
                 ]
                 for _ in as_completed(level, loop=client.loop):

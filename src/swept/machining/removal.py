@@ -31,7 +31,7 @@ from swept.machining.gcode import Segment
 from swept.machining.job import Machining, Stock
 from swept.machining.segment_sweep import arc_sweep, in_arc_sweep, in_line_sweep
 from swept.mesh.certify import Check, check_mesh, jittered
-from swept.mesh.manifold import arrays_of, solid_of, trimesh_of
+from swept.mesh.manifold import arrays_of, solid_of, trimesh_of, unite
 
 CHUNK = 64  # consecutive moves united in one task
 GROUP = 8  # solids united at once above the chunks
@@ -82,7 +82,7 @@ def chunk_solid(cutter: Cutter, moves: Sequence[Segment], tolerance: float) -> A
             solids.append(level_run_solid(cutter, run, tolerance))
         else:
             solids.append(move_solid(cutter, run[0], tolerance))
-    return _arrays(manifold3d.Manifold.batch_boolean(solids, manifold3d.OpType.Add))
+    return _arrays(unite(solids))
 
 
 def _runs(cutter: Cutter, moves: Sequence[Segment]) -> list[list[Segment]]:
@@ -127,10 +127,10 @@ def level_run_solid(
     )
 
 
-def unite(parts: Sequence[Arrays]) -> Arrays:
+def united(parts: Sequence[Arrays]) -> Arrays:
     """The union of solids (one task of the tree above the chunks)."""
     solids = [_from_arrays(p) for p in parts]
-    return _arrays(manifold3d.Manifold.batch_boolean(solids, manifold3d.OpType.Add))
+    return _arrays(unite(solids))
 
 
 def chunks(moves: Sequence[Segment], size: int = CHUNK) -> list[Sequence[Segment]]:
@@ -148,7 +148,7 @@ def united_locally(
         if progress:
             progress("moves", i, len(parts))
     while len(pieces) > 1:
-        pieces = [unite(pieces[i : i + GROUP]) for i in range(0, len(pieces), GROUP)]
+        pieces = [united(pieces[i : i + GROUP]) for i in range(0, len(pieces), GROUP)]
     return pieces[0]
 
 
@@ -296,6 +296,7 @@ def machine(
     else:
         arrays = united_locally(cutter, moves, absolute, progress)
     swept = _from_arrays(arrays)
+    swept_mesh = trimesh.Trimesh(*arrays, process=False)
     timings["moves"] = time.perf_counter() - start
     start = time.perf_counter()
     removed = part = None
@@ -311,7 +312,7 @@ def machine(
             notes += ("the program does not meet the stock: nothing is removed",)
     timings["stock"] = time.perf_counter() - start
     start = time.perf_counter()
-    checked = removed if removed is not None else trimesh_of(swept)
+    checked = removed if removed is not None else swept_mesh
     if job.stock is not None:
         stock_of = job.stock
 
@@ -340,7 +341,7 @@ def machine(
     return Removal(
         job,
         absolute,
-        trimesh_of(swept),
+        swept_mesh,
         removed,
         part,
         by_segment,

@@ -34,7 +34,7 @@ import trimesh
 
 from swept.frame import complete_frame
 from swept.machining.cutter import Cutter, arc_segments
-from swept.mesh.manifold import trimesh_of
+from swept.mesh.manifold import trimesh_of, unite
 
 GOLDEN_STEPS = 90  # golden-section steps: the bracket shrinks by 0.618^90 ~ 1.6e-19
 SEARCH_RESOLUTION = 1e-6  # mm: the membership search's guarantee for arcs off the z axis
@@ -243,7 +243,7 @@ def arc_sweep(
     points = arc.at(np.linspace(0.0, arc.phi, n + 1))
     copies = [body.translate(p) for p in points]
     hulls = [manifold3d.Manifold.batch_hull([a, b]) for a, b in zip(copies[:-1], copies[1:])]
-    union = manifold3d.Manifold.batch_boolean(hulls, manifold3d.OpType.Add)
+    union = unite(hulls)
     return trimesh_of(union), float(tolerance / 2 + path_error)
 
 
@@ -270,7 +270,7 @@ def _planar_mesh(cutter: Cutter, arc: _Arc, tolerance: float) -> trimesh.Trimesh
     )
     body = cutter.manifold(tolerance)
     ends = [body.translate(arc.start), body.translate(arc.at(arc.phi))]
-    return trimesh_of(manifold3d.Manifold.batch_boolean([placed, *ends], manifold3d.OpType.Add))
+    return trimesh_of(unite([placed, *ends]))
 
 
 def planar_arc_sweep_volume(cutter: Cutter, centre, start, angle: float) -> float:

@@ -35,7 +35,7 @@ from scipy.spatial import cKDTree
 
 from swept.errors import BuildError, EnvelopeError
 from swept.lambdified import vectorise
-from swept.mesh.manifold import solid_of
+from swept.mesh.manifold import solid_of, trimesh_of, unite
 from swept.mesh.solid import Solid
 from swept.model import Sweep
 from swept.sde.field import SweepField, sweep_field
@@ -481,10 +481,7 @@ def _build(boundary: Boundary, field: SweepField, steps: int) -> Solid:
     for t in (0.0, 1.0):
         a, xi = motion.frame(t)
         pieces.append(_manifold(xi + boundary.vertices @ a.T, boundary.faces, f"sigma_{t:g}(M)"))
-    out = manifold3d.Manifold.batch_boolean(pieces, manifold3d.OpType.Add).to_mesh64()
-    mesh = trimesh.Trimesh(
-        np.asarray(out.vert_properties)[:, :3], np.asarray(out.tri_verts), process=False
-    )
+    mesh = trimesh_of(unite(pieces))
     return Solid(mesh, *_shells(mesh))
 
 
