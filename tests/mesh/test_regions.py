@@ -1,6 +1,7 @@
 """Cutting the 3-faces of Q along their folds (swept.mesh.regions)."""
 
 import numpy as np
+import pytest
 import sympy as sp
 
 from swept import load
@@ -53,3 +54,18 @@ def test_a_fold_through_an_atan2_branch_cut_is_cut_where_it_jumps():
     fold = Fold(face, d, sp.Rational(4, 5) + sp.atan2(t - sp.Rational(1, 2), -1) / 10)
     cover = regions(sweep, (fold,))
     assert sorted({(r.lower[2], r.upper[2]) for r in cover.regions}) == [(0, 0.5), (0.5, 1)]
+
+
+def test_a_wall_on_a_box_face_is_the_one_sided_limit_despite_rounding():
+    """d = 0.8 + atan2(cos q - 1, sin q) / 10 at the face q = 0 of the box q in [-pi/2, 0]:
+    atan2(0, 0) there has no value, and its limit from inside is -pi. A hair inside, cos q - 1
+    rounds to 0 and atan2(0, -eps) is +pi instead (an elbow arm folded back lost a third of
+    its volume to that). The wall must be 0.8 - pi / 10 on that face."""
+    sweep = load(SLAB)
+    d, q, _ = sweep.symbols
+    (face,) = faces(sweep.parameters, 3)
+    fold = Fold(face, d, sp.Rational(4, 5) + sp.atan2(sp.cos(q) - 1, sp.sin(q)) / 10)
+    cover = regions(sweep, (fold, Fold(face, q, sp.Integer(0))))
+    (below,) = [r for r in cover.regions if r.layer == 0 and r.upper[1] == 0]
+    unit = np.array([[1.0, 1.0, 0.5]])  # top of the layer, on the face q = 0
+    assert below.points(unit)[0, 0] == pytest.approx(0.8 - np.pi / 10, abs=1e-9)

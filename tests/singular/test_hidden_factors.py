@@ -136,3 +136,37 @@ def test_a_stratum_of_the_rrprr_swept_by_its_base_joint_stays_closed_form():
     analysis = analyze(stage)
     assert not analysis.notes and not analysis.unfolded
     assert all(stratum.closed_form for stratum in analysis.strata)
+
+
+FOLDED_BACK = """
+name = "equal_links"
+[parameters]
+q1 = ["-pi/2", "pi/2"]
+q2 = ["-pi/2", "pi/2"]
+q3 = ["-3*pi/2", "pi/4"]
+[robot]
+dh = [
+  { theta = "q1", d = 0.5, a = 0, alpha = "pi/2" },
+  { theta = "q2", d = 0.05, a = 0.7, alpha = 0 },
+  { theta = "q3", d = 0, a = 0.7, alpha = 0 },
+]
+tool = [0, 0, 0]
+"""
+
+
+def test_an_arm_folded_back_onto_its_shoulder_is_a_rank_drop():
+    """Two equal links reach 1.4 cos(q3 / 2): det x_q has the factor 1 + cos q3, which
+    tan(q3 / 2) (infinite at q3 = pi) cannot see. It must be found, and q3 = -pi cut."""
+    sweep, form, factors = minor_factors(FOLDED_BACK)
+    mine, c, s = q3_only(form, factors)
+    assert 1 + c in mine
+    folds = analyze(sweep).folds
+    assert any(f.parameter.name == "q3" and f.value == -sp.pi for f in folds)
+
+
+def test_a_rank_drop_at_pi_is_not_added_twice():
+    """sin q (1 + cos q) vanishes where sin q does: its factors are sin q alone."""
+    q = sp.Symbol("q", real=True)
+    form = PolyForm.of([sp.sin(q) * (1 + sp.cos(q))], (q,))
+    angle = form.angle_of[q]
+    assert form.factors(angle.s * (1 + angle.c)) == (angle.s,)

@@ -23,6 +23,8 @@ from swept.lambdified import lambdify
 from swept.model import Sweep
 from swept.singular.analysis import Fold, faces
 
+INSIDE = 1e-6  # of a box's side: where its faces' one-sided limits are taken from
+
 
 @dataclass(frozen=True, eq=False)
 class Region:
@@ -57,16 +59,19 @@ class Region:
         thickness = np.full(len(unit), hi[k] - lo[k])
         if self.graphs:
             # the box is cut where a graph's atan2 has no value (its two arguments
-            # vanish): there its faces take the one-sided limit, the graph a hair inside
-            # the box; elsewhere the graph at the point itself, so that neighbouring
-            # boxes share their walls' vertices exactly
-            inside = lo + np.clip(unit, 1e-9, 1 - 1e-9) * (hi - lo)
+            # vanish): there its faces take the one-sided limit, extrapolated linearly
+            # from two points a little inside (a hair inside, cos q - 1 rounds to 0 and
+            # atan2 lands on the other branch, 2 pi off); elsewhere the graph at the
+            # point itself, so that neighbouring boxes share their walls' vertices
             at = [local[:, j] for j in range(3) if j != k]
-            near = [inside[:, j] for j in range(3) if j != k]
+            steps = [
+                [(lo + np.clip(unit, t, 1 - t) * (hi - lo))[:, j] for j in range(3) if j != k]
+                for t in (INSIDE, 2 * INSIDE)
+            ]
             walls = [np.full(len(unit), lo[k]), np.full(len(unit), hi[k])]
             for fn in self.functions:
                 g = _graph(fn, at, len(unit))
-                limit = _graph(fn, near, len(unit))
+                limit = 2 * _graph(fn, steps[0], len(unit)) - _graph(fn, steps[1], len(unit))
                 with np.errstate(invalid="ignore"):
                     jump = ~(np.abs(g - limit) <= 1e-6 * (hi[k] - lo[k]))
                 g[jump] = limit[jump]

@@ -165,9 +165,8 @@ class PolyForm:
             return ()
         t, numerators = _to_half_angle(self, exprs)
         common = reduce(sp.gcd, numerators)
-        if not common.free_symbols:
-            return ()
-        return tuple(_factor_t(self, t, common))
+        found = _factor_t(self, t, common) if common.free_symbols else []
+        return tuple(found + _at_pi(self, t, exprs, found))
 
     def parameters_in(self, expr: sp.Expr) -> set[sp.Symbol]:
         return {self.parameter_of[g] for g in expr.free_symbols if g in self.parameter_of}
@@ -235,7 +234,24 @@ def _rational_polynomial(expr: sp.Expr) -> bool:
 def _half_angle(form: PolyForm, f: sp.Expr) -> list[sp.Expr]:
     """The trigonometric factors of ``f`` over QQ, by t = tan(theta / 2) (:func:`_factor_t`)."""
     t, (numerator,) = _to_half_angle(form, [f], hiding=True)
-    return _factor_t(form, t, numerator)
+    found = _factor_t(form, t, numerator)
+    return found + _at_pi(form, t, [f], found)
+
+
+def _at_pi(form: PolyForm, t: dict, exprs: list[sp.Expr], found: list[sp.Expr]) -> list[sp.Expr]:
+    """1 + c for each substituted angle at whose theta = pi all of ``exprs`` vanish and none
+    of the ``found`` factors does: t = tan(theta / 2) is infinite there, so a factor
+    (1 + c)^k (an arm of two equal links folded back, whose reach is 2 l cos(theta / 2))
+    leaves no trace in the numerator in t."""
+
+    def vanishes(e: sp.Expr, a) -> bool:
+        return form.reduce(sp.expand(e.xreplace({a.c: -1, a.s: 0}))) == 0
+
+    return [
+        1 + a.c
+        for a in t
+        if all(vanishes(e, a) for e in exprs) and not any(vanishes(g, a) for g in found)
+    ]
 
 
 def _to_half_angle(

@@ -194,6 +194,17 @@ ENTRIES: tuple[Entry, ...] = (
     Entry(
         _arm(
             ElbowArm,
+            "elbow_offset_full_turn",
+            [Joint("R", d=0.55, alpha=pi / 2), Joint("R", d=0.05, a=0.7), Joint("R", a=0.7)],
+            (0.0, 0.0, 0.0),
+            [(-5 * pi / 12, 2 * pi / 3), (-13 * pi / 12, pi / 3), (-23 * pi / 12, 19 * pi / 12)],
+        ),
+        "estimate",
+        IK,
+    ),
+    Entry(
+        _arm(
+            ElbowArm,
             "arm_3r",
             [Joint("R", d=0.5, alpha=pi / 2), Joint("R", a=1.0), Joint("R", a=0.8)],
             (0.0, 0.0, 0.0),
