@@ -1,8 +1,8 @@
 """The ``swept`` command: a thin layer over the Python API (DESIGN.md, the command line).
 
-Exit status 0 on success, 2 on a bad spec, bad arguments or an output folder swept will not
-write (one line on stderr, no traceback), 3 with ``--strict`` when the solid is not
-certified, 130 when interrupted (Ctrl-C), 1 on an internal failure.
+Exit status 0 on success, 2 on a bad spec, bad arguments, an output folder swept will not
+write or a solid it cannot build (one line on stderr, no traceback), 3 with ``--strict``
+when the solid is not certified, 130 when interrupted (Ctrl-C), 1 on an internal failure.
 """
 
 from __future__ import annotations
@@ -22,7 +22,7 @@ from rich.console import Console
 from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
 
 from swept import examples
-from swept.errors import OutputError, SpecError, SweptError, TimeLimitError
+from swept.errors import BuildError, OutputError, SpecError, SweptError, TimeLimitError
 
 app = typer.Typer(
     add_completion=False,
@@ -312,7 +312,7 @@ def run_several(names: list[str], parent: Path, one) -> None:
             status, outcome = 0, "ok"
         except NotCertified as exc:
             status, outcome = 3, f"not certified: {exc}"
-        except (SpecError, BadArguments, OutputError, TimeLimitError) as exc:
+        except (SpecError, BadArguments, OutputError, TimeLimitError, BuildError) as exc:
             status, outcome = 2, f"error: {exc}"
             err.print(f"swept: error: {' '.join(str(exc).split())}", highlight=False, markup=False)
         worst = max(worst, status)
@@ -394,7 +394,7 @@ def contains(
     time_limit: TimeLimitOption = TIME_LIMIT,
 ) -> None:
     """Whether points lie in the swept solid (for G-code, the region the tool passes
-    through): one line per point, inside or outside."""
+    through; for a mesh, exact by a search over the time): one line per point."""
     with time_limited(time_limit, spec):
         membership_lines(spec, coordinates, points, tolerance)
 
@@ -407,6 +407,7 @@ def membership_lines(
     from swept.machining.job import Machining
     from swept.machining.removal import inside_program
     from swept.mesh.contains import contains as membership
+    from swept.polyhedral.job import MeshSweep
 
     if (coordinates is None) == (points is None):
         raise BadArguments("give the three coordinates X Y Z, or --points FILE")
@@ -421,6 +422,10 @@ def membership_lines(
         if tolerance is not None:
             raise BadArguments("--tolerance: a machining job's membership is exact; leave it out")
         inside = inside_program(xyz, sweep.cutter, sweep.program.segments)
+    elif isinstance(sweep, MeshSweep):  # a branch and bound over the time, per segment
+        if tolerance is not None:
+            positive(tolerance, "--tolerance", sweep.diagonal)
+        inside = sweep.contains(xyz, tolerance)
     else:
         if tolerance is not None:
             positive(tolerance, "--tolerance", sweep.diagonal)
@@ -475,7 +480,7 @@ def checked_points(xyz, label: str):
 
 @app.command("schema")
 def schema() -> None:
-    """Print the JSON Schema of report.json (sweeps and machining jobs)."""
+    """Print the JSON Schema of report.json (sweeps, machining jobs and mesh sweeps)."""
     import json
 
     from swept.output.schema import json_schema
@@ -502,7 +507,7 @@ def main(argv: list[str] | None = None) -> int:
         with warnings.catch_warnings():
             warnings.simplefilter("ignore", RuntimeWarning)
             status = app(args=argv, standalone_mode=False)
-    except (SpecError, BadArguments, OutputError, TimeLimitError) as exc:
+    except (SpecError, BadArguments, OutputError, TimeLimitError, BuildError) as exc:
         return fail(str(exc), 2)
     except NotCertified as exc:
         return fail(str(exc), 3)

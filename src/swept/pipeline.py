@@ -7,6 +7,7 @@ from collections.abc import Callable
 from dataclasses import dataclass
 from functools import cached_property
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 import trimesh
@@ -22,9 +23,13 @@ from swept.mesh.staged import staged_solid
 from swept.mesh.tessellate import tessellate
 from swept.model import Sweep
 from swept.model.stages import serial_stages
+from swept.polyhedral.job import MeshSweep
 from swept.singular.analysis import Analysis, analyze
 from swept.singular.periods import one_period
 from swept.singular.stratum import Stratum
+
+if TYPE_CHECKING:
+    from swept.polyhedral.solve import MeshResult
 
 Progress = Callable[[str, int, int], None]
 STAGED = 5  # parameters from which a serial sweep's solid is built stage by stage
@@ -151,7 +156,7 @@ def solve(
     method: str = "jacobian",
     workers: int | None = None,
     scheduler: str | None = None,
-) -> Result | Removal:
+) -> Result | Removal | MeshResult:
     """Strata of ``sweep`` in closed form where possible, meshed, and the solid they bound.
 
     ``tolerance`` is the chordal error relative to the diagonal of x(Q)'s bounding box;
@@ -163,7 +168,10 @@ def solve(
     solid from the grazing curves of the entity's boundary instead (swept.sde.envelope;
     one-parameter motions of a solid entity). A :class:`Machining` job (a cutter along
     G-code) goes to :func:`swept.machining.removal.machine`, its ``tolerance`` relative to
-    the cutter's diameter, its unions on dask with ``workers`` or a ``scheduler``.
+    the cutter's diameter, its unions on dask with ``workers`` or a ``scheduler``. A
+    :class:`MeshSweep` (a triangle mesh moved by screws) goes to
+    :func:`swept.polyhedral.solve.sweep_mesh`: ``tolerance`` as here, ``resolution`` the
+    time steps per segment.
     """
     if method not in BUILDERS:
         raise ArgumentError(
@@ -171,6 +179,10 @@ def solve(
         )
     if isinstance(sweep, Machining):
         return machine(sweep, tolerance, progress, workers, scheduler)
+    if isinstance(sweep, MeshSweep):
+        from swept.polyhedral.solve import sweep_mesh
+
+        return sweep_mesh(sweep, tolerance, resolution, progress)
     timings: dict[str, float] = {}
     start = time.perf_counter()
     sweep, period_notes = one_period(sweep)

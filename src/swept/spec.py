@@ -44,6 +44,8 @@ from swept.model import (
 from swept.model.clip import clipping_bounds
 from swept.model.solid_file import read_solid_mesh
 from swept.model.sweep import MapError
+from swept.polyhedral.job import MeshSweep
+from swept.polyhedral.motion import SUPPORTED, keyframe_segments, parametric_segments
 
 Scalar = float | int | str
 IDENTIFIER = r"[A-Za-z_][A-Za-z0-9_]*"  # ASCII only: Python would fold look-alike letters
@@ -127,6 +129,18 @@ class RawGcode(_Raw):
     start: Triple | None = None
 
 
+class RawMesh(_Raw):
+    type: Literal["mesh"]
+    file: str
+    scale: Scalar = 1
+    repair: bool = False
+
+
+class RawKeyframes(_Raw):
+    type: Literal["keyframes"]
+    file: str
+
+
 class RawStock(_Raw):
     box: Annotated[list[Triple], Field(min_length=2, max_length=2)] | None = None
     file: str | None = None
@@ -134,7 +148,8 @@ class RawStock(_Raw):
 
 
 RawMotion = Annotated[
-    RawRotation | RawTranslation | RawScrew | RawMatrix | RawGcode, Field(discriminator="type")
+    RawRotation | RawTranslation | RawScrew | RawMatrix | RawGcode | RawKeyframes,
+    Field(discriminator="type"),
 ]
 
 
@@ -155,7 +170,8 @@ class RawSpec(_Raw):
     parameters: dict[str, Bounds] = {}
     constraints: list[ConstraintEntry] = []
     entity: (
-        Annotated[RawParametric | RawImplicit | RawCutter, Field(discriminator="type")] | None
+        Annotated[RawParametric | RawImplicit | RawCutter | RawMesh, Field(discriminator="type")]
+        | None
     ) = None
     motions: list[RawMotion] = []
     robot: RawRobot | None = None
@@ -188,7 +204,7 @@ def read(source: str | Path) -> tuple[str, str]:
     return source, "<spec>"
 
 
-def load(source: str | Path) -> Sweep | Machining:
+def load(source: str | Path) -> Sweep | Machining | MeshSweep:
     """Parse a spec into a validated :class:`Sweep`: ``source`` is a path, a built-in
     example's name (``swept examples``) where no such file exists, or TOML text."""
     if isinstance(source, str) and source in examples.names() and not Path(source).exists():
@@ -196,10 +212,10 @@ def load(source: str | Path) -> Sweep | Machining:
     return loads(*read(source))
 
 
-def loads(text: str, label: str = "<spec>") -> Sweep | Machining:
+def loads(text: str, label: str = "<spec>") -> Sweep | Machining | MeshSweep:
     """Parse spec TOML text into a validated :class:`Sweep` (a :class:`Machining` job for a
-    cutter moved by G-code); ``label`` names it in errors (and, as a path, the folder that
-    the files a spec names are relative to)."""
+    cutter moved by G-code, a :class:`MeshSweep` for a triangle mesh); ``label`` names it in
+    errors (and, as a path, the folder that the files a spec names are relative to)."""
     if not text.strip():
         raise SpecError(f"{label}: the spec is empty")
     try:
@@ -218,7 +234,18 @@ def loads(text: str, label: str = "<spec>") -> Sweep | Machining:
         return _Builder(raw, label).build()
 
 
-_TAGS = {"parametric", "implicit", "cutter", "rotation", "translation", "screw", "matrix", "gcode"}
+_TAGS = {
+    "parametric",
+    "implicit",
+    "cutter",
+    "mesh",
+    "rotation",
+    "translation",
+    "screw",
+    "matrix",
+    "gcode",
+    "keyframes",
+}
 _SCALARS = {"float", "int", "str"}
 
 
@@ -287,7 +314,7 @@ class _Builder:
             raise self.fail(key, f"{value!r} is not finite")
         return result
 
-    def build(self) -> Sweep | Machining:
+    def build(self) -> Sweep | Machining | MeshSweep:
         raw = self.raw
         if not is_name(raw.name):
             raise self.fail(
@@ -306,6 +333,11 @@ class _Builder:
             or any(isinstance(m, RawGcode) for m in raw.motions)
         ):
             return self.machining()
+        if isinstance(raw.entity, RawMesh):
+            return self.mesh_sweep()
+        keyframes = [i for i, m in enumerate(raw.motions) if isinstance(m, RawKeyframes)]
+        if keyframes:
+            raise self.fail(f"motions[{keyframes[0]}]", 'keyframes move an [entity] type = "mesh"')
         if (raw.entity is None) == (raw.robot is None):
             raise self.fail("entity", "give exactly one of [entity] or [robot]")
         implicit = isinstance(raw.entity, RawImplicit)
@@ -447,6 +479,62 @@ class _Builder:
             description=raw.description,
             source=self.label,
         )
+
+    def mesh_sweep(self) -> MeshSweep:
+        """A closed triangle mesh moved by one rigid motion of one parameter, or along
+        keyframes (swept.polyhedral)."""
+        raw = self.raw
+        entity = raw.entity
+        if raw.robot is not None:
+            raise self.fail("robot", "a mesh entity is moved by [[motions]], not a robot")
+        if raw.constraints:
+            raise self.fail("constraints", f"a mesh sweep takes no constraints; {SUPPORTED}")
+        scale = float(self.constant(entity.scale, "entity.scale"))
+        if not scale > 0:
+            raise self.fail("entity.scale", f"must be positive, got {scale:g}")
+        mesh = read_solid_mesh(
+            self.relative(entity.file), f"{self.label}: entity.file", scale, entity.repair
+        )
+        common = {
+            "name": raw.name,
+            "mesh": mesh,
+            "file": entity.file,
+            "description": raw.description,
+            "source": self.label,
+            "scale": scale,
+            "repaired": entity.repair,
+        }
+        if not raw.motions:
+            raise self.fail("motions", f"no [[motions]]; {SUPPORTED}")
+        keyframes = [m for m in raw.motions if isinstance(m, RawKeyframes)]
+        if keyframes:
+            if len(raw.motions) > 1:
+                raise self.fail(
+                    "motions", f'type = "keyframes" must be the only motion; {SUPPORTED}'
+                )
+            if raw.parameters:
+                raise self.fail(
+                    "parameters", "keyframes take no [parameters]: the file is the motion"
+                )
+            key = "motions[0].file"
+            segments = keyframe_segments(self.relative(keyframes[0].file), key, self.fail)
+            return MeshSweep(
+                segments=segments, motion="keyframes", keyframes=keyframes[0].file, **common
+            )
+        parameters = self.bounded(raw.parameters, "parameters")
+        if len(parameters) != 1:
+            names = ", ".join(p.name for p in parameters) or "none"
+            raise self.fail(
+                "parameters",
+                f"{len(parameters)} motion parameters ({names}); a mesh sweep takes one: "
+                f"{SUPPORTED}",
+            )
+        self.parameters_ = parameters
+        keys = [f"motions[{i}]" for i in range(len(raw.motions))]
+        motions = [self.motion(m, key) for m, key in zip(raw.motions, keys)]
+        segments, kind, notes = parametric_segments(motions, keys, parameters[0], self.fail)
+        parameter = (parameters[0].name, *parameters[0].bounds)
+        return MeshSweep(segments=segments, motion=kind, parameter=parameter, notes=notes, **common)
 
     def relative(self, name: str) -> Path:
         """A file the spec names, relative to the spec file's folder."""

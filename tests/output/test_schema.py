@@ -41,6 +41,10 @@ def test_a_machining_job_fits():
     fits(swept.solve(swept.load("machining-pocket")).report)
 
 
+def test_a_mesh_sweep_fits():
+    fits(swept.solve(swept.load("mesh-bracket")).report)
+
+
 def test_an_unknown_field_is_refused():
     report = json.loads(json.dumps(swept.solve(swept.load("capsule"), solid=False).report))
     report["surprise"] = 1
@@ -52,4 +56,6 @@ def test_swept_schema_prints_it(tmp_path):
     done = run(["schema"], tmp_path)
     assert done.returncode == 0, done.stderr
     printed = json.loads(done.stdout)
-    assert {"SweepReport", "MachiningReport", "Stratum", "Check"} <= set(printed["$defs"])
+    assert {"SweepReport", "MachiningReport", "MeshSweepReport", "Stratum", "Check"} <= set(
+        printed["$defs"]
+    )

@@ -10,13 +10,16 @@ import tomllib
 DEFAULT = "paper-rotated-surface"
 
 
+KINDS = {"cutter": "machining", "mesh": "mesh"}  # entity type -> kind; "sweep" otherwise
+
+
 def names(kind: str | None = None) -> list[str]:
-    """Names of the built-in examples, sorted; ``kind`` "sweep" or "machining" (a cutter
-    along G-code) keeps those of that kind only."""
+    """Names of the built-in examples, sorted; ``kind`` "sweep", "machining" (a cutter
+    along G-code) or "mesh" (a triangle mesh moved by screws) keeps those of that kind."""
     every = sorted(p.name[: -len(".toml")] for p in _folder().iterdir() if p.name.endswith(".toml"))
     if kind is None:
         return every
-    return [name for name in every if (_entity_type(name) == "cutter") == (kind == "machining")]
+    return [name for name in every if KINDS.get(_entity_type(name) or "", "sweep") == kind]
 
 
 def _entity_type(name: str) -> str | None:

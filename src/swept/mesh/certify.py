@@ -94,7 +94,13 @@ def certify(
     fails it says why in its notes. A solid without faces (a flat image) has its chordal
     band around the ``strata`` (its candidate surfaces), not around its empty mesh."""
     surface = strata if strata is not None and not len(solid.mesh.faces) else None
-    check = check_solid(sweep, solid.mesh, tolerance, points, surface=surface)
+    return judged(solid, check_solid(sweep, solid.mesh, tolerance, points, surface=surface))
+
+
+def judged(solid: Solid, check: Check) -> Solid:
+    """``solid`` with its ``check`` (of any membership test, :func:`check_mesh`), the
+    volume held to the check's estimate too; a solid that fails says why in its notes
+    (``NOT CERTIFIED: ...``)."""
     off = abs(solid.volume - check.estimate)
     if off > AGREE * check.estimate_stderr:
         gap = (

@@ -9,6 +9,7 @@ from swept.errors import SpecError
 from swept.machining.job import Machining
 from swept.output.atomic import atomic_directory, write_bytes_atomic, write_text_atomic
 from swept.output.motion_picture import motion_png
+from swept.polyhedral.job import MeshSweep
 from swept.sde.analysis import MotionAnalysis, analyze_motion
 from swept.sde.inverse import load_markers
 from swept.sde.keyframes import read_keyframes
@@ -26,6 +27,11 @@ def motion_analysis(spec: str | None, keyframes: str | None, markers: str | None
             raise SpecError(
                 f"{spec}: a machining job: swept motion analyses a sweep's motions, not G-code "
                 "(swept run gives its removal)"
+            )
+        if isinstance(sweep, MeshSweep):
+            raise SpecError(
+                f"{spec}: a mesh sweep: its motion is screws of constant twist, reported by "
+                "swept run (a keyframe file is analysed with swept motion --keyframes FILE)"
             )
         return analyze_motion(sweep)
     if keyframes is not None:

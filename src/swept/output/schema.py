@@ -1,5 +1,6 @@
 """The schema of report.json, once: pydantic models of what ``swept run`` writes for a
-sweep and for a machining job (docs/report.md, docs/machining.md explain each field).
+sweep, a machining job and a mesh sweep (docs/report.md, docs/machining.md and
+docs/meshes.md explain each field).
 
 ``swept schema`` prints them as JSON Schema; the tests validate every report against
 them, so the report and its documentation cannot drift apart unseen. Unknown fields are
@@ -156,18 +157,80 @@ class MachiningReport(_Fields):
     stock: Stock | None = None
 
 
-SCHEMAS: dict[str, type[BaseModel]] = {"sweep": SweepReport, "machining": MachiningReport}
+class MeshEntity(_Fields):
+    """The moved mesh as read (its file's frame, times ``scale``)."""
+
+    type: Literal["mesh"]
+    file: str
+    faces: int
+    vertices: int
+    volume: float
+    bbox: Box
+    scale: float
+    repaired: bool
+
+
+class ScrewEntry(_Fields):
+    """One segment: its turn about the axis through ``point`` (the start pose's frame),
+    and its advance along it (a translation's length where the axis is null)."""
+
+    angle: float
+    axis: Point | None
+    point: Point | None
+    advance: float
+
+
+class MeshMotion(_Fields):
+    """The motion as constant-twist segments, and the grid and pieces the solid took."""
+
+    kind: Literal["rotation", "translation", "screw", "keyframes"]
+    source: str | None
+    parameter: dict[str, list[float]] | None
+    segments: int
+    turn: float
+    centroid_path: float
+    steps: int
+    pieces: int
+    exact: bool
+    screws: list[ScrewEntry]
+
+
+class MeshSweepReport(_Fields):
+    """report.json of ``swept run`` for a triangle mesh moved by screws (docs/meshes.md)."""
+
+    name: str
+    description: str
+    entity: MeshEntity
+    motion: MeshMotion
+    tolerance: float
+    boundary: Boundary
+    notes: list[str]
+    timings: dict[str, float]
+
+
+SCHEMAS: dict[str, type[BaseModel]] = {
+    "sweep": SweepReport,
+    "machining": MachiningReport,
+    "mesh": MeshSweepReport,
+}
 
 
 def validate_report(report: dict) -> BaseModel:
-    """The report parsed by its schema (a machining one has a ``cutter``); raises
-    pydantic's ValidationError naming each field that does not fit."""
-    model = MachiningReport if "cutter" in report else SweepReport
+    """The report parsed by its schema (a machining one has a ``cutter``, a mesh sweep's
+    entity is of type "mesh"); raises pydantic's ValidationError naming each field that
+    does not fit."""
+    entity = report.get("entity")
+    if "cutter" in report:
+        model: type[BaseModel] = MachiningReport
+    elif isinstance(entity, dict) and entity.get("type") == "mesh":
+        model = MeshSweepReport
+    else:
+        model = SweepReport
     return model.model_validate(report)
 
 
 def json_schema() -> dict:
-    """The JSON Schema of both kinds of report.json."""
+    """The JSON Schema of every kind of report.json."""
     return {
         "$schema": "https://json-schema.org/draft/2020-12/schema",
         "title": "swept report.json",

@@ -217,6 +217,22 @@ class KeyframeTable:
             **self.rotation,
         )
 
+    def poses(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """(times, (n, 3, 3) rotations, (n, 3) positions): the keyframes themselves, checked
+        as :func:`keyframe_motion` checks them (times increasing, rotations within the SO(n)
+        tolerances); planar ones as rotations about z in the plane z = 0."""
+        times = checked_times(self.times, self.label)
+        n = self.positions.shape[1]
+        matrices = _rotations(n, len(times), label=self.label, **self._forms())
+        if n == 3:
+            return times, matrices, self.positions
+        flat = np.column_stack([self.positions, np.zeros(len(times))])
+        return times, embed_planar(matrices), flat
+
+    def _forms(self) -> dict[str, np.ndarray | None]:
+        forms: dict[str, np.ndarray | None] = dict.fromkeys(("rotations", "quaternions", "angles"))
+        return {**forms, **self.rotation}
+
 
 def rotation_form(names: Sequence[str], label: str) -> tuple[int, str, tuple[str, ...]]:
     """(dimension, keyword of :func:`keyframe_motion`, its columns) for a header's names;

@@ -1,0 +1,248 @@
+"""Outputs of a mesh sweep: report.json (``entity``, ``motion``, ``boundary``), the swept
+solid as boundary.<fmt>, and views of the solid with the part at its first and last pose
+and the path of its centroid. Written as one folder, atomically, as a sweep's is.
+"""
+
+from __future__ import annotations
+
+import io
+import os
+import time
+from pathlib import Path
+from typing import TYPE_CHECKING
+
+import numpy as np
+import trimesh
+
+from swept.mplconfig import private_config
+from swept.output.atomic import atomic_directory, write_bytes_atomic, write_text_atomic
+from swept.output.colours import hex_to_rgb
+from swept.output.decimate import decimate
+from swept.output.export import check_format, export_mesh
+from swept.output.picture import camera_direction, shade
+from swept.output.report import write_report
+from swept.output.viewer import mesh_trace
+
+if TYPE_CHECKING:
+    from swept.polyhedral.solve import MeshResult
+
+VIEW_TRIANGLES = 150_000
+PICTURE_TRIANGLES = 60_000
+SCREWS = 20  # segments described one by one in report.json
+PATH_POINTS = 2000
+SWEPT_COLOUR = "#0072B2"  # Okabe-Ito blue, as the viewer's face strata
+PART_COLOUR = "#D55E00"  # vermillion
+PATH_COLOUR = "#009E73"  # bluish green
+ELEVATION, AZIMUTH = 30.0, -60.0
+FEATURE = 0.35  # radians between faces that make an edge of the drawn outline
+
+
+def mesh_report(result: MeshResult) -> dict:
+    """The dict of report.json for a mesh sweep (docs/meshes.md)."""
+    job = result.job
+    centroid = np.asarray(job.mesh.centroid, dtype=float)[None]
+    return {
+        "name": job.name,
+        "description": job.description,
+        "entity": job.describe_entity(),
+        "motion": {
+            "kind": job.motion,
+            "source": job.keyframes,
+            "parameter": {job.parameter[0]: list(job.parameter[1:])} if job.parameter else None,
+            "segments": len(job.segments),
+            "turn": float(sum(abs(s.angle) for s in job.segments)),
+            "centroid_path": float(sum(s.speed(centroid)[0] for s in job.segments)),
+            "steps": result.steps,
+            "pieces": result.pieces,
+            "exact": result.exact,
+            "screws": [s.describe() for s in job.segments[:SCREWS]],
+        },
+        "tolerance": result.tolerance,
+        "boundary": result.solid.describe(),
+        "notes": list(result.notes),
+        "timings": dict(result.timings),
+    }
+
+
+def mesh_summary(report: dict) -> str:
+    """The lines ``swept run`` prints for a mesh sweep."""
+    entity, motion, boundary = report["entity"], report["motion"], report["boundary"]
+    segments = motion["segments"]
+    lines = [
+        f"{report['name']}: a mesh of {entity['faces']} faces ({entity['file']}, volume "
+        f"{entity['volume']:.6g}), {motion['kind']} in {segments} "
+        f"segment{'s' if segments != 1 else ''}, turning {motion['turn']:.6g} rad, its "
+        f"centroid moving {motion['centroid_path']:.6g}",
+        f"boundary: volume {boundary['volume']:.6g} ± {boundary['volume_error']:.2g}, area "
+        f"{boundary['area']:.6g}, {'watertight' if boundary['watertight'] else 'not watertight'}"
+        f", {boundary['components']} component(s), {boundary['voids']} void(s); "
+        + (
+            "exact prisms (translations)"
+            if motion["exact"]
+            else f"{motion['pieces']} pieces on {motion['steps']} time steps"
+        ),
+    ]
+    check = boundary["check"]
+    if boundary["certified"]:
+        lines.append(f"certified: the membership test agrees at {check['points']} points")
+    else:
+        lines.append(f"NOT CERTIFIED: {check['reason'] or 'the mesh is not watertight'}")
+    timings = report["timings"]
+    stages = ", ".join(f"{stage} {seconds:.2f} s" for stage, seconds in timings.items())
+    lines.append(f"timings: {stages} (total {sum(timings.values()):.2f} s)")
+    return "\n".join(lines)
+
+
+def save_mesh_sweep(
+    directory: str | os.PathLike[str],
+    result: MeshResult,
+    formats: tuple[str, ...] | list[str] = ("stl",),
+    view: bool = True,
+) -> list[Path]:
+    """Write ``directory``: boundary.<fmt> per format, view.html, view.png and report.json
+    (last), as one atomic folder. Returns the final paths, in order."""
+    start = time.perf_counter()
+    names = list(dict.fromkeys(check_format(f) for f in formats))
+    target = Path(directory)
+    report = result.report
+    written: list[str] = []
+    with atomic_directory(target) as work:
+        for name in names:
+            written.append(export_mesh(result.mesh, work / f"boundary.{name}").name)
+        if view:
+            written.append(write_text_atomic(work / "view.html", mesh_sweep_html(result)).name)
+            written.append(write_bytes_atomic(work / "view.png", mesh_sweep_png(result)).name)
+        timings = {**report["timings"], "output": time.perf_counter() - start}
+        written.append(write_report(work / "report.json", {**report, "timings": timings}).name)
+    return [target / name for name in written]
+
+
+def centroid_path(result: MeshResult) -> np.ndarray:
+    """(k, 3) the path of the part's centroid through every segment."""
+    job = result.job
+    centroid = np.asarray(job.mesh.centroid, dtype=float)[None]
+    per = max(2, min(64, PATH_POINTS // max(1, len(job.segments))))
+    rows = [s.place(centroid, t)[0] for s in job.segments for t in np.linspace(0, 1, per)]
+    return np.array(rows) if rows else centroid
+
+
+def _poses(result: MeshResult) -> list[trimesh.Trimesh]:
+    """The part at its first and its last pose."""
+    job = result.job
+    first, last = job.segments[0], job.segments[-1]
+    return [
+        trimesh.Trimesh(s.place(job.mesh.vertices, t), job.mesh.faces, process=False)
+        for s, t in ((first, 0.0), (last, 1.0))
+    ]
+
+
+def _title(report: dict) -> str:
+    boundary = report["boundary"]
+    state = "" if boundary["certified"] else " (not certified)"
+    return f"{report['name']}: V = {boundary['volume']:.6g} ± {boundary['volume_error']:.2g}{state}"
+
+
+def _shown(mesh: trimesh.Trimesh, budget: int, pieces: int | None = None) -> trimesh.Trimesh:
+    """``mesh`` within ``budget`` triangles; with ``pieces``, long triangles split to
+    1 / pieces of the extent first (a painter's sort orders triangles by their centres)."""
+    vertices, faces = mesh.vertices, mesh.faces
+    if pieces is not None:
+        longest = float(np.ptp(vertices, axis=0).max()) / pieces
+        vertices, faces = trimesh.remesh.subdivide_to_size(vertices, faces, longest)
+    vertices, faces = decimate(vertices, faces, budget)
+    return trimesh.Trimesh(vertices, faces, process=False)
+
+
+def mesh_sweep_html(result: MeshResult) -> str:
+    """The interactive view: the swept solid, the part at its first and last pose, the
+    centroid's path."""
+    import plotly.graph_objects as go
+
+    light = camera_direction(ELEVATION, AZIMUTH)
+    shown = _shown(result.mesh, VIEW_TRIANGLES)
+    rgb = shade(shown.vertices[shown.faces], hex_to_rgb(SWEPT_COLOUR), light)
+    traces = [mesh_trace(shown.vertices, shown.faces, rgb, name="swept solid", showlegend=True)]
+    for label, part in zip(("part at the start", "part at the end"), _poses(result)):
+        tint = shade(part.vertices[part.faces], hex_to_rgb(PART_COLOUR), light)
+        traces.append(
+            mesh_trace(
+                part.vertices, part.faces, tint, name=label, showlegend=True, visible="legendonly"
+            )
+        )
+    path = centroid_path(result)
+    traces.append(
+        go.Scatter3d(
+            x=path[:, 0],
+            y=path[:, 1],
+            z=path[:, 2],
+            mode="lines",
+            name="centroid's path",
+            line={"color": PATH_COLOUR, "width": 4},
+        )
+    )
+    figure = go.Figure(traces)
+    figure.update_layout(
+        title=_title(result.report),
+        scene={"aspectmode": "data"},
+        margin={"l": 0, "r": 0, "t": 40, "b": 0},
+    )
+    return figure.to_html(include_plotlyjs=True, full_html=True, config={"displaylogo": False})
+
+
+def outline(mesh: trimesh.Trimesh, angle: float = FEATURE) -> np.ndarray:
+    """(m, 2, 3) the mesh's feature edges: where its faces meet at more than ``angle``
+    radians (a box's twelve edges, a hole's rims), the edges of one face only too."""
+    sharp = mesh.face_adjacency_edges[mesh.face_adjacency_angles > angle]
+    return np.asarray(mesh.vertices, dtype=float)[sharp]
+
+
+def mesh_sweep_png(result: MeshResult, size: tuple[int, int] = (1200, 900)) -> bytes:
+    """A shaded picture of the swept solid with the outlines of the part at its first and
+    last pose and the centroid's path drawn over it, equal axes."""
+    private_config()
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.figure import Figure
+    from mpl_toolkits.mplot3d.art3d import Line3DCollection, Poly3DCollection
+
+    light = camera_direction(ELEVATION, AZIMUTH)
+    shown = _shown(result.mesh, PICTURE_TRIANGLES, pieces=30)
+    triangles = shown.vertices[shown.faces]
+    rgb = shade(triangles, hex_to_rgb(SWEPT_COLOUR), light)
+    dpi = 100
+    figure = Figure(figsize=(size[0] / dpi, size[1] / dpi), dpi=dpi)
+    FigureCanvasAgg(figure)
+    axes = figure.add_axes((0.0, 0.0, 1.0, 0.95), projection="3d")
+    axes.view_init(elev=ELEVATION, azim=AZIMUTH)
+    axes.computed_zorder = False  # the outlines and the path over the solid, always
+    axes.add_collection3d(
+        Poly3DCollection(triangles, facecolors=rgb, edgecolors=rgb, linewidths=0.2, zorder=1)
+    )
+    for label, style, part in zip(
+        ("part at the start", "part at the end"), ("-", "--"), _poses(result)
+    ):
+        axes.add_collection3d(
+            Line3DCollection(
+                outline(part),
+                colors=PART_COLOUR,
+                linewidths=1.2,
+                linestyles=style,
+                zorder=2,
+                label=label,
+            )
+        )
+    path = centroid_path(result)
+    axes.plot(*path.T, color=PATH_COLOUR, lw=1.8, label="centroid's path", zorder=3)
+    everything = np.concatenate([shown.vertices, path])
+    lo, hi = everything.min(axis=0), everything.max(axis=0)
+    centre, half = (lo + hi) / 2, max(float((hi - lo).max()) / 2, 1e-9)
+    for setter, c in zip((axes.set_xlim, axes.set_ylim, axes.set_zlim), centre):
+        setter(c - half, c + half)
+    axes.set_box_aspect((1, 1, 1))
+    axes.set_xlabel("x")
+    axes.set_ylabel("y")
+    axes.set_zlabel("z")
+    axes.set_title(_title(result.report))
+    axes.legend(loc="upper left")
+    buffer = io.BytesIO()
+    figure.savefig(buffer, format="png", dpi=dpi)
+    return buffer.getvalue()
