@@ -32,7 +32,8 @@ if TYPE_CHECKING:
     from swept.polyhedral.solve import MeshResult
 
 Progress = Callable[[str, int, int], None]
-STAGED = 5  # parameters from which a serial sweep's solid is built stage by stage
+STAGED = 5  # parameters from which a serial sweep's solid is built stage by stage first
+# (with four, stage by stage where the union of the 3-face regions is refused)
 
 
 @dataclass(frozen=True, eq=False, repr=False)
@@ -187,20 +188,14 @@ def solve(
     start = time.perf_counter()
     sweep, period_notes = one_period(sweep)
     absolute = tolerance * sweep.diagonal
-    stages = serial_stages(sweep) if len(sweep.parameters) >= STAGED else None
-    if solid and method == "jacobian" and stages is not None:
-        if progress:
-            progress("stages", 0, 1)
+    stages = serial_stages(sweep) if len(sweep.parameters) > 3 else None
+    staged = solid and method == "jacobian" and stages is not None
+    if staged and len(sweep.parameters) >= STAGED:
         try:
-            built = staged_solid(sweep, stages, absolute, refinement, budget, resolution)
+            return _staged(sweep, stages, absolute, refinement, budget, resolution, progress)
         except BuildError as exc:
             period_notes += (f"{exc}; the solid is built from all of Q's faces instead",)
-        else:
-            timings["stages"] = time.perf_counter() - start
-            notes = period_notes + built.notes
-            return _finished(
-                sweep, built.strata, built.patches, notes, timings, absolute, built.solid, progress
-            )
+            staged = False
     analysis = analyze(
         sweep, budget, progress=(lambda i, n: progress("singular", i, n)) if progress else None
     )
@@ -222,11 +217,55 @@ def solve(
     try:
         body = BUILDERS[method](sweep, analysis, patches, absolute, refinement)
     except BuildError as exc:
+        if staged:  # four parameters: the union of the 3-face regions first, then stages
+            try:
+                return _staged(
+                    sweep,
+                    stages,
+                    absolute,
+                    refinement,
+                    budget,
+                    resolution,
+                    progress,
+                    notes,
+                    timings,
+                )
+            except BuildError as staged_exc:
+                exc = BuildError(f"{exc}; stage by stage: {staged_exc}")
         timings["classify"] = time.perf_counter() - start
         notes += (f"{exc}; strata.stl holds the candidate strata (no volume)",)
         return Result(sweep, analysis.strata, patches, notes, timings, absolute)
     timings["solid"] = time.perf_counter() - start
     return _finished(sweep, analysis.strata, patches, notes, timings, absolute, body, progress)
+
+
+def _staged(
+    sweep: Sweep,
+    stages,
+    absolute: float,
+    refinement: float,
+    budget: float,
+    resolution: int | None,
+    progress: Progress | None,
+    notes: tuple[str, ...] = (),
+    timings: dict[str, float] | None = None,
+) -> Result:
+    """The solid built stage by stage (swept.mesh.staged), classified and certified."""
+    if progress:
+        progress("stages", 0, 1)
+    start = time.perf_counter()
+    built = staged_solid(sweep, stages, absolute, refinement, budget, resolution)
+    timings = {**(timings or {}), "stages": time.perf_counter() - start}
+    return _finished(
+        sweep,
+        built.strata,
+        built.patches,
+        notes + built.notes,
+        timings,
+        absolute,
+        built.solid,
+        progress,
+    )
 
 
 def _finished(

@@ -45,7 +45,6 @@ def describe(got: dict) -> str:
 GAPS = {
     "implicit_ball_over_triangle": "issue 10: 5 parameters with a coupled domain, "
     "12 % of x(Q) outside the union of the 3-face images",
-    "screw_ball_overlap": "issue 10: the union would exceed the triangle limit",
 }
 
 

@@ -336,7 +336,7 @@ def _known(points: np.ndarray, inputs: np.ndarray) -> np.ndarray:
 
 def _without_membranes(mesh: trimesh.Trimesh, thin: float) -> Solid:
     """Drop shells thinner than ``thin`` (sheets the union left doubled, slivers where
-    pieces meet: mean thickness 2 |V| / A) and count the rest.
+    pieces meet: mean thickness 2 |V| / A) or smaller than it, and count the rest.
 
     A shell of positive volume is an outer boundary; of negative volume (oriented inward),
     the boundary of a void.
@@ -344,11 +344,22 @@ def _without_membranes(mesh: trimesh.Trimesh, thin: float) -> Solid:
     if not len(mesh.faces):
         return Solid(mesh, 0, 0)
     shell = trimesh.graph.connected_component_labels(mesh.face_adjacency, len(mesh.faces))
-    a, b, c = (mesh.vertices[mesh.faces[:, i]] for i in range(3))
+    corners = mesh.vertices[mesh.faces]  # (F, 3, 3)
+    # each shell's volume about a point of its own: about the origin, a speck of a shell
+    # 1.6 away kept 1e-16 of rounding per triangle against an area of 1e-14, and passed
+    # for a component and a void (a 5-joint arm's shell reported 2 voids for 1)
+    first = np.full(shell.max() + 1, len(shell))
+    np.minimum.at(first, shell, np.arange(len(shell)))
+    a, b, c = (corners[:, i] - corners[first[shell], 0] for i in range(3))
     signed = np.einsum("ij,ij->i", a, np.cross(b, c)) / 6.0
     volumes = np.bincount(shell, weights=signed)
     areas = np.bincount(shell, weights=mesh.area_faces)
-    kept_shells = 2 * np.abs(volumes) > thin * areas
+    lower = np.full((len(first), 3), np.inf)
+    upper = np.full((len(first), 3), -np.inf)
+    np.minimum.at(lower, shell, corners.min(axis=1))
+    np.maximum.at(upper, shell, corners.max(axis=1))
+    extent = np.linalg.norm(upper - lower, axis=1)
+    kept_shells = (2 * np.abs(volumes) > thin * areas) & (extent > thin)
     keep = kept_shells[shell]
     faces = mesh.faces[keep]
     used = np.unique(faces)

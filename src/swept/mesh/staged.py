@@ -64,18 +64,20 @@ def staged_solid(
     patches = [tessellate(s, tolerance, resolution) for s in strata]
     pair = union_pair(stages.inner, analysis, patches, tolerance, refinement)
     thin = tolerance / refinement
-    solid = extrapolated(pair, thin)
-    if not len(solid.mesh.faces):  # thinner than the tolerance
-        raise BuildError("the first stage's solid came out empty")
+    solid = _solid_of(pair, thin, strata)
+    first = "a solid" if solid is not None else "a surface"
     notes = list(analysis.notes) + list(pair.notes)
     for k, stage in enumerate(stages.outer):
         after = stages.sweep_after(k + 1)
-        shares = boundary_shares(solid, strata, patches, tolerance)
-        kept = [s for s in strata if shares[s.id] > 0]
         fine, coarse = [], []
-        for value in (stage.parameter.lower, stage.parameter.upper):
-            fine.append(_moved(pair.fine, stage, value))
-            coarse.append(_moved(pair.coarse, stage, value))
+        if solid is None:
+            kept = strata
+        else:
+            shares = boundary_shares(solid, strata, patches, tolerance)
+            kept = [s for s in strata if shares[s.id] > 0]
+            for value in (stage.parameter.lower, stage.parameter.upper):
+                fine.append(_moved(pair.fine, stage, value))
+                coarse.append(_moved(pair.coarse, stage, value))
         swept: list[Stratum] = []
         for stratum in kept:
             for limit in (stage.parameter.lower, stage.parameter.upper):
@@ -96,9 +98,9 @@ def staged_solid(
         strata = [replace(s, id=f"S{i + 1}") for i, s in enumerate(distinct(swept, sweep.diagonal))]
         if k + 1 < len(stages.outer):
             patches = [tessellate(s, tolerance, resolution) for s in strata]
-            solid = extrapolated(pair, thin)
+            solid = _solid_of(pair, thin, strata)
     notes.append(
-        f"built in stages: a solid of {', '.join(p.name for p in stages.inner.parameters)}, "
+        f"built in stages: {first} of {', '.join(p.name for p in stages.inner.parameters)}, "
         f"then swept by {', '.join(s.parameter.name for s in stages.outer)} in turn"
     )
     final = [replace(s, sweep=sweep) for s in strata]
@@ -108,6 +110,17 @@ def staged_solid(
         extrapolated(Pair(pair.fine, pair.coarse), thin),
         tuple(notes),
     )
+
+
+def _solid_of(pair: Pair, thin: float, strata: list[Stratum]) -> Solid | None:
+    """A stage's solid, or None where its image is a surface (a spherical wrist: the tool a
+    fixed distance from its centre), whose strata are then all swept on."""
+    solid = extrapolated(pair, thin)
+    if len(solid.mesh.faces):
+        return solid
+    if not strata:
+        raise BuildError("a stage's image has neither volume nor a surface")
+    return None
 
 
 def _moved(mesh: trimesh.Trimesh, stage: Stage, value: sp.Expr) -> trimesh.Trimesh:

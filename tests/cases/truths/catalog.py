@@ -58,6 +58,7 @@ from cases.truths.models import (
     ScrewDisk,
     StanfordArm,
     SurfaceArm,
+    WristShellArm,
 )
 
 DIRECTORY = Path(__file__).parent
@@ -190,6 +191,25 @@ ENTRIES: tuple[Entry, ...] = (
         ),
         "estimate",
         IK,
+    ),
+    Entry(
+        _arm(
+            WristShellArm,
+            "arm_5r_wrist_shell",
+            [
+                Joint("R", alpha=pi / 2),
+                Joint("R", a=1.0),
+                Joint("R", a=0.6),
+                Joint("R", alpha=pi / 2),
+                Joint("R", a=0.15),
+            ],
+            (0.0, 0.0, 0.0),
+            [(-pi, pi), (-pi, pi), (0.0, pi), (-pi, pi), (-pi / 2, pi / 2)],
+        ),
+        "closed",
+        "the shell r1 - t <= |p| <= r2 + t: 4/3 pi ((r2 + t)^3 - (r1 - t)^3)",
+        bbox=((-1.75,) * 3, (1.75,) * 3),
+        voids=1,
     ),
     Entry(
         _arm(

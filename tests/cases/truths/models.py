@@ -522,6 +522,59 @@ class SurfaceArm(Arm):
         return 0.0
 
 
+@dataclass(frozen=True)
+class WristShellArm(Arm):
+    """An elbow arm (waist about z, shoulder and elbow about parallel axes, no offsets: the
+    wrist centre W at |W| = |l1 e(q2) + l2 e(q2 + q3)|) carrying a spherical wrist whose
+    joints all pass through W, the tool a fixed t from W. With the waist and shoulder a
+    full turn, the elbow over [0, pi] and the wrist turning the tool through every
+    direction, W fills the shell |l1 - l2| <= |W| <= l1 + l2 and the tool fills the shell
+    r1 - t <= |p| <= r2 + t (t <= r1): V = 4/3 pi ((r2 + t)^3 - (r1 - t)^3). The wrist's
+    rows have a = 0 but the last, whose a and d and the tool give t."""
+
+    @property
+    def _radii(self) -> tuple[float, float, float]:
+        j = self.joints
+        require(all(k.kind == "R" for k in j) and len(j) >= 5, self.name, "5+ revolute joints")
+        require(
+            j[0].a == 0 and j[0].d == 0 and j[1].d == 0 and j[2].d == 0,
+            self.name,
+            "a waist through the shoulder and no offsets in the arm",
+        )
+        require(
+            j[1].alpha == 0 and j[2].alpha == 0 and all(k.a == 0 and k.d == 0 for k in j[3:-1]),
+            self.name,
+            "parallel shoulder and elbow, a wrist through one point",
+        )
+        span = [hi - lo for lo, hi in self.bounds]
+        full = 2 * pi - 1e-9
+        require(
+            span[0] >= full and span[1] >= full and self.bounds[2] == (0.0, pi),
+            self.name,
+            "a full waist and shoulder, the elbow over [0, pi]",
+        )
+        last = j[-1]
+        tool = np.array([last.a, 0.0, last.d]) + rot_x(last.alpha, self.tool)
+        t = float(np.linalg.norm(tool))
+        l1, l2 = abs(j[1].a), abs(j[2].a)
+        require(t <= abs(l1 - l2), self.name, "a tool offset within the inner radius")
+        return abs(l1 - l2) - t, l1 + l2 + t, t
+
+    def closed_form(self):
+        inner, outer, _ = self._radii
+        return 4 / 3 * pi * (outer**3 - inner**3)
+
+    def contains(self, points):
+        inner, outer, _ = self._radii
+        r = np.linalg.norm(points, axis=1)
+        return (r >= inner) & (r <= outer)
+
+    @property
+    def box(self) -> Box:
+        _, outer, _ = self._radii
+        return (-outer,) * 3, (outer,) * 3
+
+
 # --------------------------------------------------------------------------------------
 # Rotations, screws, translations of shapes
 
