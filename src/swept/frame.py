@@ -1,5 +1,6 @@
-"""The orthonormal frame completing one direction, built the same way everywhere (a
-screw's axis, a disk's normal, an arc's axis, a rotation's axis in the membership test)."""
+"""Frames and turns about an axis, built the same way everywhere: the orthonormal frame
+completing one direction (a screw's axis, a disk's normal, an arc's axis, a rotation's
+axis in the membership test) and Rodrigues' turn of vectors about a unit axis."""
 
 from __future__ import annotations
 
@@ -18,3 +19,16 @@ def complete_frame(u: np.ndarray) -> np.ndarray:
     e1 = np.cross(helper, u)
     e1 /= np.linalg.norm(e1)
     return np.column_stack([e1, np.cross(u, e1), u])
+
+
+def rotate(v: np.ndarray, n: np.ndarray, angle: np.ndarray | float) -> np.ndarray:
+    """Rodrigues, ``v cos a + (n x v) sin a + n (n . v)(1 - cos a)``: vectors ``v`` (..., 3)
+    turned about the unit axis ``n`` by ``angle``, a scalar or one per leading row of v.
+
+    >>> rotate(np.array([1.0, 0.0, 0.0]), np.array([0.0, 0.0, 1.0]), np.pi / 2).round(12)
+    array([0., 1., 0.])
+    """
+    angle = np.asarray(angle, dtype=float)
+    a = np.reshape(angle, angle.shape + (1,) * (v.ndim - angle.ndim))
+    c, s = np.cos(a), np.sin(a)
+    return v * c + np.cross(n, v) * s + (v @ n)[..., None] * n * (1 - c)

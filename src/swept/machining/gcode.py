@@ -25,6 +25,7 @@ from typing import NoReturn
 import numpy as np
 
 from swept.errors import SpecError, one_line
+from swept.frame import rotate
 
 Point = tuple[float, float, float]
 
@@ -169,10 +170,10 @@ class Segment:
             return (1.0 - u) * start + u * end
         centre, normal = np.array(self.centre), np.array(self.normal)
         arm = start - centre
-        exact_end = centre + _turn(arm, normal, np.array([self.angle]))[0] + self.advance * normal
+        exact_end = centre + rotate(arm, normal, self.angle) + self.advance * normal
         return (
             centre
-            + _turn(arm, normal, u[:, 0] * self.angle)
+            + rotate(np.broadcast_to(arm, (len(u), 3)), normal, u[:, 0] * self.angle)
             + u * (self.advance * normal + end - exact_end)
         )
 
@@ -196,13 +197,6 @@ class Segment:
         if self.kind != "arc":
             raise ValueError(f"a {self.kind} has no radius")
         return math.dist(self.start, self.centre)
-
-
-def _turn(arm: np.ndarray, normal: np.ndarray, angles: np.ndarray) -> np.ndarray:
-    """Rodrigues: ``arm`` turned about the unit ``normal`` by each angle, (k, 3)."""
-    cos, sin = np.cos(angles)[:, None], np.sin(angles)[:, None]
-    along = normal * float(arm @ normal)
-    return arm * cos + np.cross(normal, arm) * sin + along * (1.0 - cos)
 
 
 @dataclass(frozen=True)

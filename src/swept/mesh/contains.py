@@ -63,7 +63,7 @@ from scipy.optimize import least_squares
 from scipy.spatial import cKDTree
 
 from swept.errors import ArgumentError
-from swept.frame import complete_frame
+from swept.frame import complete_frame, rotate
 from swept.lambdified import lambdify
 from swept.model.motions import DHJoint, Rotation, unit
 from swept.model.sweep import Sweep
@@ -137,13 +137,6 @@ class AxisSymmetry:
         columns = rotate(np.swapaxes(jac, 1, 2), self.axis, turn)
         x = rotate(x - self.origin, self.axis, turn) + self.origin
         return x, np.swapaxes(columns, 1, 2), q
-
-
-def rotate(v: np.ndarray, n: np.ndarray, angle: np.ndarray) -> np.ndarray:
-    """Rodrigues, ``v cos a + (n x v) sin a + n (n . v)(1 - cos a)``; one angle per row of v."""
-    a = np.reshape(angle, angle.shape + (1,) * (v.ndim - angle.ndim))
-    c, s = np.cos(a), np.sin(a)
-    return v * c + np.cross(n, v) * s + (v @ n)[..., None] * n * (1 - c)
 
 
 def axis_symmetry(sweep: Sweep) -> AxisSymmetry | None:

@@ -15,7 +15,8 @@ import trimesh
 
 from swept.mesh.patch import Patch
 from swept.output.atomic import atomic_directory, write_bytes_atomic, write_text_atomic
-from swept.output.export import MESH_FORMATS, check_format, concatenate_patches, export_mesh
+from swept.output.export import MESH_FORMATS, concatenate_patches, export_mesh
+from swept.output.folder import write_folder
 from swept.output.picture import write_view_png
 from swept.output.report import format_summary, stratum_entries, to_json, write_report
 from swept.output.viewer import view_figure, write_view_html
@@ -72,21 +73,15 @@ def save(
     ``timings.output`` set to the seconds this took. Returns the final paths, in order.
     """
     start = time.perf_counter()
-    names = list(dict.fromkeys(check_format(f) for f in formats))
-    target = Path(directory)
     mesh = solid if solid is not None else concatenate_patches(patches)
     stem = "boundary" if solid is not None else "strata"
     title = view_title(report)
-    written: list[str] = []
-    with atomic_directory(target) as work:
-        for name in names:
-            written.append(export_mesh(mesh, work / f"{stem}.{name}").name)
-        if view:
-            html = write_view_html(
-                work / "view.html", strata, patches, title, on_boundary=on_boundary, solid=solid
-            )
-            png = write_view_png(work / "view.png", strata, patches, title, on_boundary=on_boundary)
-            written += [html.name, png.name]
-        timings = {**report.get("timings", {}), "output": time.perf_counter() - start}
-        written.append(write_report(work / "report.json", {**report, "timings": timings}).name)
-    return [target / name for name in written]
+
+    def views(work: Path) -> list[Path]:
+        html = write_view_html(
+            work / "view.html", strata, patches, title, on_boundary=on_boundary, solid=solid
+        )
+        png = write_view_png(work / "view.png", strata, patches, title, on_boundary=on_boundary)
+        return [html, png]
+
+    return write_folder(directory, report, {stem: mesh}, formats, views if view else None, start)

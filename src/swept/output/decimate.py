@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import numpy as np
+import trimesh
 
 # Each retry grows the clustering cell by this factor until the budget is met.
 _GROWTH = 1.3
@@ -59,3 +60,15 @@ def decimate(
             return out_vertices, out_faces
         cell *= _GROWTH
     return out_vertices, out_faces[:max_faces]
+
+
+def drawable(mesh: trimesh.Trimesh, budget: int, pieces: int | None = None) -> trimesh.Trimesh:
+    """``mesh`` within ``budget`` triangles for a view; with ``pieces``, long triangles split
+    to 1 / pieces of the extent first (a painter's sort of a picture orders triangles by
+    their centres, which long ones misplace)."""
+    vertices, faces = mesh.vertices, mesh.faces
+    if pieces is not None:
+        longest = float(np.ptp(vertices, axis=0).max()) / pieces
+        vertices, faces = trimesh.remesh.subdivide_to_size(vertices, faces, longest)
+    vertices, faces = decimate(vertices, faces, budget)
+    return trimesh.Trimesh(vertices, faces, process=False)

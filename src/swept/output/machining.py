@@ -16,11 +16,10 @@ import trimesh
 
 from swept.machining.removal import Removal
 from swept.mplconfig import private_config
-from swept.output.atomic import atomic_directory, write_bytes_atomic, write_text_atomic
-from swept.output.decimate import decimate
-from swept.output.export import check_format, export_mesh
-from swept.output.picture import camera_direction, shade
-from swept.output.report import write_report
+from swept.output.atomic import write_bytes_atomic, write_text_atomic
+from swept.output.decimate import drawable
+from swept.output.folder import write_folder
+from swept.output.picture import camera_direction, cube_axes, shade
 from swept.output.viewer import mesh_trace
 
 VIEW_TRIANGLES = 150_000
@@ -129,23 +128,18 @@ def save_removal(
     """Write ``directory``: part/removed/swept meshes per format, view.html, view.png and
     report.json (last), as one atomic folder. Returns the final paths, in order."""
     start = time.perf_counter()
-    names = list(dict.fromkeys(check_format(f) for f in formats))
-    target = Path(directory)
-    report = machining_report(removal)
+    report = removal.report
     meshes = {"swept": removal.swept}
     if removal.part is not None:
         meshes = {"part": removal.part, "removed": removal.removed, **meshes}
-    written: list[str] = []
-    with atomic_directory(target) as work:
-        for stem, mesh in meshes.items():
-            for name in names:
-                written.append(export_mesh(mesh, work / f"{stem}.{name}").name)
-        if view:
-            written.append(write_text_atomic(work / "view.html", machining_html(removal)).name)
-            written.append(write_bytes_atomic(work / "view.png", machining_png(removal)).name)
-        timings = {**report["timings"], "output": time.perf_counter() - start}
-        written.append(write_report(work / "report.json", {**report, "timings": timings}).name)
-    return [target / name for name in written]
+
+    def views(work: Path) -> list[Path]:
+        return [
+            write_text_atomic(work / "view.html", machining_html(removal)),
+            write_bytes_atomic(work / "view.png", machining_png(removal)),
+        ]
+
+    return write_folder(directory, report, meshes, formats, views if view else None, start)
 
 
 def tool_path(removal: Removal) -> tuple[np.ndarray, np.ndarray]:
@@ -162,16 +156,8 @@ def tool_path(removal: Removal) -> tuple[np.ndarray, np.ndarray]:
 
 
 def _shown(removal: Removal, budget: int, pieces: int | None = None) -> trimesh.Trimesh:
-    """The part (or swept region) within ``budget`` triangles; with ``pieces``, long
-    triangles split to 1 / pieces of the extent first (a painter's sort of a picture
-    orders triangles by their centres, which long ones misplace)."""
-    mesh = removal.part if removal.part is not None else removal.swept
-    vertices, faces = mesh.vertices, mesh.faces
-    if pieces is not None:
-        longest = float(np.ptp(vertices, axis=0).max()) / pieces
-        vertices, faces = trimesh.remesh.subdivide_to_size(vertices, faces, longest)
-    vertices, faces = decimate(vertices, faces, budget)
-    return trimesh.Trimesh(vertices, faces, process=False)
+    """The part (or the swept region, without stock) as drawn."""
+    return drawable(removal.part if removal.part is not None else removal.swept, budget, pieces)
 
 
 def machining_html(removal: Removal) -> str:
@@ -194,8 +180,7 @@ def machining_html(removal: Removal) -> str:
                     x=path[:, 0], y=path[:, 1], z=path[:, 2], mode="lines", name=label, line=style
                 )
             )
-    report = machining_report(removal)
-    title = _title(report)
+    title = _title(removal.report)
     figure = go.Figure(traces)
     figure.update_layout(
         title=title, scene={"aspectmode": "data"}, margin={"l": 0, "r": 0, "t": 40, "b": 0}
@@ -239,17 +224,11 @@ def machining_png(removal: Removal, size: tuple[int, int] = (1200, 900)) -> byte
     axes.plot(*cut.T, color=REMOVED_COLOUR, lw=1.2, label="cutting moves", zorder=3)
     if rapid.any():
         axes.plot(*fast.T, color="#2e86de", lw=0.9, ls="--", label="rapid moves", zorder=3)
-    everything = np.concatenate([shown.vertices, points])
-    lo, hi = everything.min(axis=0), everything.max(axis=0)
-    centre, half = (lo + hi) / 2, max(float((hi - lo).max()) / 2, 1e-9)
-    axes.set_xlim(centre[0] - half, centre[0] + half)
-    axes.set_ylim(centre[1] - half, centre[1] + half)
-    axes.set_zlim(centre[2] - half, centre[2] + half)
-    axes.set_box_aspect((1, 1, 1))
+    cube_axes(axes, np.concatenate([shown.vertices, points]))
     axes.set_xlabel("x (mm)")
     axes.set_ylabel("y (mm)")
     axes.set_zlabel("z (mm)")
-    axes.set_title(_title(machining_report(removal)))
+    axes.set_title(_title(removal.report))
     axes.legend(loc="upper left")
     buffer = io.BytesIO()
     figure.savefig(buffer, format="png", dpi=dpi)

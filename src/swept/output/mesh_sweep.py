@@ -15,12 +15,12 @@ import numpy as np
 import trimesh
 
 from swept.mplconfig import private_config
-from swept.output.atomic import atomic_directory, write_bytes_atomic, write_text_atomic
+from swept.output import view_title
+from swept.output.atomic import write_bytes_atomic, write_text_atomic
 from swept.output.colours import hex_to_rgb
-from swept.output.decimate import decimate
-from swept.output.export import check_format, export_mesh
-from swept.output.picture import camera_direction, shade
-from swept.output.report import write_report
+from swept.output.decimate import drawable
+from swept.output.folder import write_folder
+from swept.output.picture import camera_direction, cube_axes, shade
 from swept.output.viewer import mesh_trace
 
 if TYPE_CHECKING:
@@ -102,19 +102,15 @@ def save_mesh_sweep(
     """Write ``directory``: boundary.<fmt> per format, view.html, view.png and report.json
     (last), as one atomic folder. Returns the final paths, in order."""
     start = time.perf_counter()
-    names = list(dict.fromkeys(check_format(f) for f in formats))
-    target = Path(directory)
-    report = result.report
-    written: list[str] = []
-    with atomic_directory(target) as work:
-        for name in names:
-            written.append(export_mesh(result.mesh, work / f"boundary.{name}").name)
-        if view:
-            written.append(write_text_atomic(work / "view.html", mesh_sweep_html(result)).name)
-            written.append(write_bytes_atomic(work / "view.png", mesh_sweep_png(result)).name)
-        timings = {**report["timings"], "output": time.perf_counter() - start}
-        written.append(write_report(work / "report.json", {**report, "timings": timings}).name)
-    return [target / name for name in written]
+
+    def views(work: Path) -> list[Path]:
+        return [
+            write_text_atomic(work / "view.html", mesh_sweep_html(result)),
+            write_bytes_atomic(work / "view.png", mesh_sweep_png(result)),
+        ]
+
+    meshes = {"boundary": result.mesh}
+    return write_folder(directory, result.report, meshes, formats, views if view else None, start)
 
 
 def centroid_path(result: MeshResult) -> np.ndarray:
@@ -136,30 +132,13 @@ def _poses(result: MeshResult) -> list[trimesh.Trimesh]:
     ]
 
 
-def _title(report: dict) -> str:
-    boundary = report["boundary"]
-    state = "" if boundary["certified"] else " (not certified)"
-    return f"{report['name']}: V = {boundary['volume']:.6g} ± {boundary['volume_error']:.2g}{state}"
-
-
-def _shown(mesh: trimesh.Trimesh, budget: int, pieces: int | None = None) -> trimesh.Trimesh:
-    """``mesh`` within ``budget`` triangles; with ``pieces``, long triangles split to
-    1 / pieces of the extent first (a painter's sort orders triangles by their centres)."""
-    vertices, faces = mesh.vertices, mesh.faces
-    if pieces is not None:
-        longest = float(np.ptp(vertices, axis=0).max()) / pieces
-        vertices, faces = trimesh.remesh.subdivide_to_size(vertices, faces, longest)
-    vertices, faces = decimate(vertices, faces, budget)
-    return trimesh.Trimesh(vertices, faces, process=False)
-
-
 def mesh_sweep_html(result: MeshResult) -> str:
     """The interactive view: the swept solid, the part at its first and last pose, the
     centroid's path."""
     import plotly.graph_objects as go
 
     light = camera_direction(ELEVATION, AZIMUTH)
-    shown = _shown(result.mesh, VIEW_TRIANGLES)
+    shown = drawable(result.mesh, VIEW_TRIANGLES)
     rgb = shade(shown.vertices[shown.faces], hex_to_rgb(SWEPT_COLOUR), light)
     traces = [mesh_trace(shown.vertices, shown.faces, rgb, name="swept solid", showlegend=True)]
     for label, part in zip(("part at the start", "part at the end"), _poses(result)):
@@ -182,7 +161,7 @@ def mesh_sweep_html(result: MeshResult) -> str:
     )
     figure = go.Figure(traces)
     figure.update_layout(
-        title=_title(result.report),
+        title=view_title(result.report),
         scene={"aspectmode": "data"},
         margin={"l": 0, "r": 0, "t": 40, "b": 0},
     )
@@ -205,7 +184,7 @@ def mesh_sweep_png(result: MeshResult, size: tuple[int, int] = (1200, 900)) -> b
     from mpl_toolkits.mplot3d.art3d import Line3DCollection, Poly3DCollection
 
     light = camera_direction(ELEVATION, AZIMUTH)
-    shown = _shown(result.mesh, PICTURE_TRIANGLES, pieces=30)
+    shown = drawable(result.mesh, PICTURE_TRIANGLES, pieces=30)
     triangles = shown.vertices[shown.faces]
     rgb = shade(triangles, hex_to_rgb(SWEPT_COLOUR), light)
     dpi = 100
@@ -232,16 +211,11 @@ def mesh_sweep_png(result: MeshResult, size: tuple[int, int] = (1200, 900)) -> b
         )
     path = centroid_path(result)
     axes.plot(*path.T, color=PATH_COLOUR, lw=1.8, label="centroid's path", zorder=3)
-    everything = np.concatenate([shown.vertices, path])
-    lo, hi = everything.min(axis=0), everything.max(axis=0)
-    centre, half = (lo + hi) / 2, max(float((hi - lo).max()) / 2, 1e-9)
-    for setter, c in zip((axes.set_xlim, axes.set_ylim, axes.set_zlim), centre):
-        setter(c - half, c + half)
-    axes.set_box_aspect((1, 1, 1))
+    cube_axes(axes, np.concatenate([shown.vertices, path]))
     axes.set_xlabel("x")
     axes.set_ylabel("y")
     axes.set_zlabel("z")
-    axes.set_title(_title(result.report))
+    axes.set_title(view_title(result.report))
     axes.legend(loc="upper left")
     buffer = io.BytesIO()
     figure.savefig(buffer, format="png", dpi=dpi)

@@ -56,6 +56,15 @@ def _equal_axes(axes: Axes3D, points: np.ndarray) -> None:
     axes.set_box_aspect(span, zoom=1.0)
 
 
+def cube_axes(axes: Axes3D, points: np.ndarray) -> None:
+    """Limits of one cube around ``points`` (n, 3), drawn as a cube: one scale on all axes."""
+    lo, hi = points.min(axis=0), points.max(axis=0)
+    centre, half = (lo + hi) / 2, max(float((hi - lo).max()) / 2, 1e-9)
+    for setter, c in zip((axes.set_xlim, axes.set_ylim, axes.set_zlim), centre):
+        setter(c - half, c + half)
+    axes.set_box_aspect((1, 1, 1))
+
+
 def write_view_png(
     path: str | os.PathLike[str],
     strata: Sequence[Stratum],

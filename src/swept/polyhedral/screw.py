@@ -19,16 +19,9 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.spatial.transform import Rotation
 
+from swept.frame import rotate
+
 STILL = 1e-12  # a turn (radians) below this is none: the segment is a translation
-
-
-def rotate(points: np.ndarray, axis: np.ndarray, angle: np.ndarray | float) -> np.ndarray:
-    """(n, 3) points turned about the unit ``axis`` through the origin by ``angle`` (a
-    scalar or one per point), by Rodrigues' formula."""
-    angle = np.asarray(angle, dtype=float)
-    c, s = np.cos(angle)[..., None], np.sin(angle)[..., None]
-    along = (points @ axis)[..., None] * axis
-    return points * c + np.cross(axis, points) * s + along * (1 - c)
 
 
 def matrix(axis: np.ndarray, angle: float) -> np.ndarray:
