@@ -72,3 +72,24 @@ def test_an_inner_symbolic_budget_leaves_the_outer_one_running():
     with pytest.raises(OutOfTime), time_limit(0.2), time_limit(30):  # inner within outer
         spin()
     assert time.monotonic() - started < 3
+
+
+def test_a_limit_swallowed_by_a_finalizer_fires_again():
+    """The interrupt that lands in a ``__del__`` is printed and dropped by Python; the
+    watchdog interrupts again (a slow spec load went on past its limit in CI)."""
+
+    class Slow:
+        def __del__(self):
+            spin_for(0.04)
+
+    def spin_for(seconds: float) -> None:
+        ends = time.monotonic() + seconds
+        while time.monotonic() < ends:
+            sum(range(50))
+
+    started = time.monotonic()
+    with pytest.raises(TimeLimit), deadline(0.02):  # the first interrupt lands in __del__
+        while time.monotonic() - started < 3:
+            Slow()  # collected at once
+            spin_for(0.03)
+    assert time.monotonic() - started < 2

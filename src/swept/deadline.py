@@ -4,14 +4,19 @@ SymPy cannot bound its own work, so swept stops it from outside: when the time i
 watchdog thread interrupts the main thread (``_thread.interrupt_main`` with :data:`SIGNAL`,
 simulated, never sent), whose handler raises :class:`TimeLimit` there at the next Python
 step. TimeLimit is a BaseException, like KeyboardInterrupt, so handlers of ordinary errors
-on the way let it pass. No process timer is used, so the symbolic budget's SIGALRM limits
-(:mod:`swept.singular.budget`) run independently inside; limits nest. Off the main thread
-(or without the signal) the block runs unbounded, as the budget's does.
+on the way let it pass. Python still swallows it where the step was a finalizer or a
+``__del__`` (it prints "Exception ignored"), so the watchdog interrupts again, at random
+intervals of about :data:`REPEAT` seconds (fixed ones can keep step with a loop's
+finalizers), until the block has ended. No process timer is used, so the symbolic
+budget's SIGALRM limits (:mod:`swept.singular.budget`) run independently inside; limits
+nest. Off the main thread (or without the signal) the block runs unbounded, as the
+budget's does.
 """
 
 from __future__ import annotations
 
 import _thread
+import random
 import signal
 import threading
 import time
@@ -19,6 +24,7 @@ from collections.abc import Callable, Iterator
 from contextlib import contextmanager
 
 SIGNAL = getattr(signal, "SIGUSR2", None)
+REPEAT = 0.05
 
 
 class TimeLimit(BaseException):
@@ -33,6 +39,15 @@ class _Limit:
     def __init__(self, seconds: float):
         self.seconds = seconds
         self.end = time.monotonic() + seconds
+        self.ended = threading.Event()
+
+    def watch(self) -> None:
+        """Interrupt the main thread from the end of the limit until the block has left."""
+        if self.ended.wait(self.seconds):
+            return
+        while not self.ended.is_set():
+            _thread.interrupt_main(SIGNAL)
+            self.ended.wait(REPEAT * random.uniform(0.5, 1.5))
 
 
 _active: list[_Limit] = []
@@ -42,7 +57,7 @@ _previous: list = []
 def _expire(signum, frame) -> None:
     now = time.monotonic()
     for limit in _active:
-        if now >= limit.end - 1e-3:
+        if now >= limit.end - 1e-3 and not limit.ended.is_set():
             raise TimeLimit(limit)
 
 
@@ -58,17 +73,16 @@ def deadline(seconds: float, error: Callable[[], BaseException] | None = None) -
     if not _active:
         _previous[:] = [signal.signal(SIGNAL, _expire)]
     _active.append(limit)
-    timer = threading.Timer(seconds, _thread.interrupt_main, args=(SIGNAL,))
-    timer.daemon = True
-    timer.start()
+    threading.Thread(target=limit.watch, daemon=True).start()
     try:
         yield
     except TimeLimit as exc:
+        limit.ended.set()
         if exc.limit is limit and error is not None:
             raise error() from None
         raise
     finally:
-        timer.cancel()
+        limit.ended.set()
         _active.remove(limit)
         if not _active:
             signal.signal(SIGNAL, _previous.pop())
