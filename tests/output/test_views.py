@@ -11,9 +11,10 @@ import pytest
 import trimesh
 from PIL import Image
 
-from swept.output.colours import DIMMED_OPACITY, KIND_COLOURS, hex_to_rgb
+from swept.output.colours import DIMMED_OPACITY, KIND_COLOURS, ROLE_COLOURS, hex_to_rgb
 from swept.output.picture import write_view_png
 from swept.output.scene import face_budgets
+from swept.output.shells import solid_parts, void_faces
 from swept.output.viewer import VIEW_MAX_TRIANGLES, view_figure, write_view_html
 
 
@@ -46,14 +47,57 @@ def test_patch_of_unknown_stratum_is_an_error(strata, patches) -> None:
         view_figure(strata[1:], patches, "demo")
 
 
-def test_internal_strata_are_dimmed_and_solid_is_optional(strata, patches) -> None:
-    solid = trimesh.creation.icosphere(subdivisions=2)
+def hollow_ball(subdivisions: int = 3) -> trimesh.Trimesh:
+    """A ball of radius 2 with a void of radius 1, both shells outward from the material."""
+    outer = trimesh.creation.icosphere(subdivisions=subdivisions, radius=2.0)
+    hole = trimesh.creation.icosphere(subdivisions=subdivisions, radius=1.0)
+    return trimesh.util.concatenate([outer, hole.invert()])
+
+
+def test_internal_strata_are_dimmed_and_the_solid_is_shown_by_role(strata, patches) -> None:
+    solid = hollow_ball(2)
     figure = view_figure(strata, patches, "demo", on_boundary={"S2": "none"}, solid=solid)
     assert [t.opacity for t in figure.data[:3]] == [1.0, DIMMED_OPACITY, 1.0]
     assert figure.data[1].name == "S2 (interior, internal)"
     assert "on boundary: none" in figure.data[1].hovertext
-    assert figure.data[3].name == "solid" and figure.data[3].visible == "legendonly"
-    assert len(figure.data[3].i) == len(solid.faces)
+    assert [t.visible for t in figure.data[:3]] == ["legendonly"] * 3  # under the solid
+    outer, void = figure.data[3:]
+    assert outer.name == "solid: outer boundary" and void.name == "solid: void boundary"
+    assert outer.visible is None and void.visible is None  # shown
+    assert len(outer.i) == len(void.i) == len(solid.faces) // 2
+    assert outer.color == ROLE_COLOURS["outer"] and void.color == ROLE_COLOURS["void"]
+    alone = view_figure(strata, patches, "demo")
+    assert [t.visible for t in alone.data] == [True] * 3  # no solid: the strata are the view
+
+
+def test_void_faces_are_those_of_shells_of_negative_volume() -> None:
+    solid = hollow_ball(2)
+    void = void_faces(solid.vertices, solid.faces)
+    half = len(solid.faces) // 2
+    assert not void[:half].any() and void[half:].all()
+    moved = trimesh.creation.box().apply_translation([1e6, 0, 0])  # far from the origin
+    assert not void_faces(moved.vertices, moved.faces).any()
+
+
+def test_the_cut_away_opens_the_voids_and_caps_the_cut() -> None:
+    parts = solid_parts(hollow_ball(), azimuth=-60.0)
+    area = {role: trimesh.Trimesh(*parts[role]).area for role in parts}
+    sphere = trimesh.creation.icosphere(subdivisions=3)  # its area, as tessellated, per r^2
+    assert area["outer"] == pytest.approx(0.75 * 4 * sphere.area, rel=2e-3)  # a quarter gone
+    assert area["void"] == pytest.approx(0.75 * sphere.area, rel=2e-3)
+    assert area["section"] == pytest.approx(np.pi * (4 - 1), rel=1e-2)  # two half annuli
+    x, y = parts["section"][0][:, 0], parts["section"][0][:, 1]
+    assert np.all((np.abs(x) < 1e-9) | (np.abs(y) < 1e-9))  # the cut planes through the centre
+    assert set(solid_parts(trimesh.creation.box(), azimuth=-60.0)) == {"outer"}  # no voids: whole
+
+
+def test_picture_of_a_solid_shows_its_roles(tmp_path: Path, strata, patches) -> None:
+    path = write_view_png(tmp_path / "view.png", strata, patches, "t", solid=hollow_ball())
+    image = np.asarray(Image.open(path))
+    for role in ("outer", "void"):
+        assert colour_share(image, ROLE_COLOURS[role]) > 0.01, f"no {role} boundary drawn"
+    for kind, colour in KIND_COLOURS.items():
+        assert colour_share(image, colour) < 1e-3, f"{kind} strata drawn over the solid"
 
 
 def test_big_patches_are_decimated_for_the_view_only(strata, fine_patches) -> None:

@@ -81,7 +81,9 @@ def save(
         html = write_view_html(
             work / "view.html", strata, patches, title, on_boundary=on_boundary, solid=solid
         )
-        png = write_view_png(work / "view.png", strata, patches, title, on_boundary=on_boundary)
+        png = write_view_png(
+            work / "view.png", strata, patches, title, on_boundary=on_boundary, solid=solid
+        )
         return [html, png]
 
     return write_folder(directory, report, {stem: mesh}, formats, views if view else None, start)

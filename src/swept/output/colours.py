@@ -12,7 +12,17 @@ KIND_COLOURS: Final[dict[str, str]] = {
     "interior": "#D55E00",  # vermillion
     "mixed": "#009E73",  # bluish green
 }
-SOLID_COLOUR: Final = "#8C8C8C"
+# The solid's faces by role (swept.output.shells), in the same palette.
+ROLE_COLOURS: Final[dict[str, str]] = {
+    "outer": "#56B4E9",  # sky blue
+    "void": "#E69F00",  # orange
+    "section": "#999999",  # grey: the cut, as a drawing's section
+}
+ROLE_LABELS: Final[dict[str, str]] = {
+    "outer": "outer boundary",
+    "void": "void boundary",
+    "section": "section (cut away to show the voids)",
+}
 # Opacity of strata that lie off the true boundary (on_boundary == "none").
 DIMMED_OPACITY: Final = 0.2
 

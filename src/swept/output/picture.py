@@ -1,4 +1,6 @@
-"""The static picture: a shaded matplotlib rendering of the strata, drawn headless."""
+"""The static picture: a shaded matplotlib rendering of the solid (its outer boundary, its
+voids' boundaries and, where it has voids, a cut-away section) or, without a solid, of the
+candidate strata in their kinds' colours; drawn headless."""
 
 from __future__ import annotations
 
@@ -13,11 +15,21 @@ import numpy as np
 from swept.mesh.patch import Patch
 from swept.mplconfig import private_config
 from swept.output.atomic import write_bytes_atomic
-from swept.output.colours import DIMMED_OPACITY, KIND_COLOURS, hex_to_rgb, kind_colour
-from swept.output.scene import view_pieces
+from swept.output.colours import (
+    DIMMED_OPACITY,
+    KIND_COLOURS,
+    ROLE_COLOURS,
+    ROLE_LABELS,
+    hex_to_rgb,
+    kind_colour,
+)
+from swept.output.decimate import decimate
+from swept.output.scene import face_budgets, view_pieces
+from swept.output.shells import solid_parts
 from swept.singular.stratum import Stratum
 
 if TYPE_CHECKING:
+    import trimesh
     from mpl_toolkits.mplot3d import Axes3D
 
 # Matplotlib sorts and fills polygons one by one: this many keeps a picture to a second or two.
@@ -72,15 +84,18 @@ def write_view_png(
     title: str,
     *,
     on_boundary: Mapping[str, str] | None = None,
+    solid: trimesh.Trimesh | None = None,
     size: tuple[int, int] = (1200, 900),
     max_triangles: int = PICTURE_MAX_TRIANGLES,
 ) -> Path:
-    """Write a PNG of the strata in their kinds' colours, equal axes, with a legend of kinds.
+    """Write a PNG of the ``solid`` by role or, without one, of the strata by kind (strata
+    with ``on_boundary`` "none" faint); equal axes, a legend.
 
-    All triangles go in one Poly3DCollection so that matplotlib's depth sort spans strata
-    (one collection per stratum would be sorted as whole blocks and overlap wrongly);
-    strata with ``on_boundary`` "none" are drawn faint. The Agg canvas is used directly,
-    so no display is needed and pyplot's global backend is left alone.
+    All triangles go in one Poly3DCollection so that matplotlib's depth sort spans them
+    (one collection per surface would be sorted as whole blocks and overlap wrongly). The
+    solid is drawn rather than its strata, which coincide with it and with each other
+    along shared edges and would fight for the same pixels. The Agg canvas is used
+    directly, so no display is needed and pyplot's global backend is left alone.
     """
     private_config()
     from matplotlib.backends.backend_agg import FigureCanvasAgg
@@ -88,18 +103,13 @@ def write_view_png(
     from matplotlib.patches import Patch as LegendPatch
     from mpl_toolkits.mplot3d.art3d import Poly3DCollection
 
-    pieces = view_pieces(strata, patches, max_triangles, on_boundary)
     light = camera_direction(*_LIGHT)
-    triangles = [p.vertices[p.faces] for p in pieces]
-    colours = [
-        np.hstack(
-            [
-                shade(tri, hex_to_rgb(kind_colour(p.stratum.kind)), light),
-                np.full((len(tri), 1), DIMMED_OPACITY if p.internal else 1.0),
-            ]
+    if solid is not None and len(solid.faces):
+        triangles, colours, handles = _solid_layers(solid, max_triangles, light)
+    else:
+        triangles, colours, handles = _strata_layers(
+            strata, patches, on_boundary, max_triangles, light
         )
-        for p, tri in zip(pieces, triangles, strict=True)
-    ]
 
     dpi = 100
     figure = Figure(figsize=(size[0] / dpi, size[1] / dpi), dpi=dpi)
@@ -110,7 +120,7 @@ def write_view_png(
     axes.set_xlabel("x")
     axes.set_ylabel("y")
     axes.set_zlabel("z")
-    if pieces:
+    if triangles:
         tri = np.concatenate(triangles)
         rgba = np.concatenate(colours)
         # Opaque faces get a hairline edge of their own colour to hide the seams between
@@ -122,12 +132,56 @@ def write_view_png(
             )
         )
         _equal_axes(axes, tri.reshape(-1, 3))
-    shown = {p.stratum.kind for p in pieces}
-    handles = [LegendPatch(color=c, label=k) for k, c in KIND_COLOURS.items() if k in shown]
-    if any(p.internal for p in pieces):
-        handles.append(LegendPatch(color="0.6", alpha=DIMMED_OPACITY, label="internal (faint)"))
     if handles:
-        axes.legend(handles=handles, loc="upper left")
+        axes.legend(
+            handles=[LegendPatch(color=c, alpha=a, label=k) for k, c, a in handles],
+            loc="upper left",
+        )
     buffer = io.BytesIO()
     figure.savefig(buffer, format="png", dpi=dpi)
     return write_bytes_atomic(path, buffer.getvalue())
+
+
+Layers = tuple[list[np.ndarray], list[np.ndarray], list[tuple[str, str, float]]]
+
+
+def _solid_layers(solid: trimesh.Trimesh, max_triangles: int, light: np.ndarray) -> Layers:
+    """The solid's parts by role (:func:`swept.output.shells.solid_parts`), shaded, within
+    the triangle budget; legend entries (label, colour, opacity)."""
+    parts = solid_parts(solid, _AZIMUTH)
+    budgets = face_budgets([len(f) for _, f in parts.values()], max_triangles)
+    triangles, colours, handles = [], [], []
+    for (role, (vertices, faces)), budget in zip(parts.items(), budgets, strict=True):
+        vertices, faces = decimate(vertices, faces, budget)
+        tri = vertices[faces]
+        rgb = shade(tri, hex_to_rgb(ROLE_COLOURS[role]), light)
+        triangles.append(tri)
+        colours.append(np.hstack([rgb, np.ones((len(tri), 1))]))
+        handles.append((ROLE_LABELS[role], ROLE_COLOURS[role], 1.0))
+    return triangles, colours, handles
+
+
+def _strata_layers(
+    strata: Sequence[Stratum],
+    patches: Sequence[Patch],
+    on_boundary: Mapping[str, str] | None,
+    max_triangles: int,
+    light: np.ndarray,
+) -> Layers:
+    """The strata in their kinds' colours, internal ones faint; legend entries."""
+    pieces = view_pieces(strata, patches, max_triangles, on_boundary)
+    triangles = [p.vertices[p.faces] for p in pieces]
+    colours = [
+        np.hstack(
+            [
+                shade(tri, hex_to_rgb(kind_colour(p.stratum.kind)), light),
+                np.full((len(tri), 1), DIMMED_OPACITY if p.internal else 1.0),
+            ]
+        )
+        for p, tri in zip(pieces, triangles, strict=True)
+    ]
+    shown = {p.stratum.kind for p in pieces}
+    handles = [(k, c, 1.0) for k, c in KIND_COLOURS.items() if k in shown]
+    if any(p.internal for p in pieces):
+        handles.append(("internal (faint)", "#999999", DIMMED_OPACITY))
+    return triangles, colours, handles

@@ -14,9 +14,10 @@ import trimesh
 
 from swept.mesh.patch import Patch
 from swept.output.atomic import write_text_atomic
-from swept.output.colours import DIMMED_OPACITY, SOLID_COLOUR, kind_colour
+from swept.output.colours import DIMMED_OPACITY, ROLE_COLOURS, ROLE_LABELS, kind_colour
 from swept.output.decimate import decimate
-from swept.output.scene import Piece, view_pieces
+from swept.output.scene import Piece, face_budgets, view_pieces
+from swept.output.shells import compact, void_faces
 from swept.singular.stratum import Stratum
 
 # Above this many triangles in all, the view gets a coarser copy (the file stays a few MB).
@@ -84,6 +85,7 @@ def view_figure(
     max_triangles: int = VIEW_MAX_TRIANGLES,
 ) -> go.Figure:
     """The plotly figure that :func:`write_view_html` writes (also handy in a notebook)."""
+    drawn = solid is not None and len(solid.faces) > 0
     traces = []
     titled: set[str] = set()
     for piece in view_pieces(strata, patches, max_triangles, on_boundary):
@@ -98,26 +100,14 @@ def view_figure(
                 legendgroup=kind,
                 legendgrouptitle_text=None if kind in titled else kind,
                 showlegend=True,
+                visible="legendonly" if drawn else True,
                 hovertext=hover_text(piece),
                 hoverinfo="text",
             )
         )
         titled.add(kind)
-    if solid is not None:
-        vertices, faces = decimate(solid.vertices, solid.faces, max_triangles)
-        traces.append(
-            mesh_trace(
-                vertices,
-                faces,
-                name="solid",
-                color=SOLID_COLOUR,
-                opacity=0.35,
-                showlegend=True,
-                visible="legendonly",
-                hovertext="watertight solid",
-                hoverinfo="text",
-            )
-        )
+    if drawn:
+        traces += _solid_traces(solid, max_triangles)
     figure = go.Figure(traces)
     figure.update_layout(
         title={"text": html.escape(title)},
@@ -127,6 +117,31 @@ def view_figure(
         template="plotly_white",
     )
     return figure
+
+
+def _solid_traces(solid: trimesh.Trimesh, max_triangles: int) -> list[go.Mesh3d]:
+    """The solid by role, shown: its outer boundary and its voids' (hide the outer one in
+    the legend to see them)."""
+    vertices = np.asarray(solid.vertices, dtype=float)
+    faces = np.asarray(solid.faces, dtype=np.int64)
+    void = void_faces(vertices, faces)
+    parts = {"outer": faces[~void], "void": faces[void]}
+    parts = {role: f for role, f in parts.items() if len(f)}
+    budgets = face_budgets([len(f) for f in parts.values()], max_triangles)
+    traces = []
+    for (role, part), budget in zip(parts.items(), budgets, strict=True):
+        shown = decimate(*compact(vertices, part), budget)
+        traces.append(
+            mesh_trace(
+                *shown,
+                name=f"solid: {ROLE_LABELS[role]}",
+                color=ROLE_COLOURS[role],
+                showlegend=True,
+                hovertext=f"watertight solid, {ROLE_LABELS[role]}",
+                hoverinfo="text",
+            )
+        )
+    return traces
 
 
 def write_view_html(
@@ -139,11 +154,13 @@ def write_view_html(
     solid: trimesh.Trimesh | None = None,
     max_triangles: int = VIEW_MAX_TRIANGLES,
 ) -> Path:
-    """Write the interactive view: a Mesh3d per stratum in its kind's colour, legend toggles.
+    """Write the interactive view: a Mesh3d per stratum in its kind's colour and the solid's
+    by role, legend toggles.
 
     ``on_boundary`` (stratum id -> all | part | none) dims the strata off the true boundary;
-    ``solid`` adds the watertight solid as a hidden trace the legend shows. Patches above
-    ``max_triangles`` in all are shown coarser; exported mesh files never are.
+    ``solid`` is shown by its roles (outer and void boundaries), the strata then in the
+    legend only (they lie on it: drawn together, both would fight for the same pixels).
+    Patches above ``max_triangles`` in all are shown coarser; exported mesh files never are.
     """
     figure = view_figure(
         strata, patches, title, on_boundary=on_boundary, solid=solid, max_triangles=max_triangles
