@@ -92,7 +92,8 @@ class Built:
     """The solid (extrapolated, not yet checked) and how it was made."""
 
     solid: Solid
-    plans: tuple[Plan, ...]
+    plans: tuple[Plan, ...]  # of every body, in order
+    volumes: tuple[float, ...] = ()  # each body's own sweep, extrapolated as the solid's
 
     @property
     def pieces(self) -> int:
@@ -288,7 +289,7 @@ def positions(
 
 def union(
     mesh: trimesh.Trimesh, plans: Sequence[Plan], every: int, progress: Progress | None = None
-) -> trimesh.Trimesh:
+) -> manifold3d.Manifold:
     """The union of K at the first pose and the pieces of every plan, on the grids of
     ``every``-th node (1: the fine grid, 2: the coarse one)."""
     vertices = np.asarray(mesh.vertices, dtype=float)
@@ -310,7 +311,7 @@ def union(
             solids.append(solid_of(xyz, faces, "a plane's sweep"))
         if progress:
             progress("pieces", number, len(plans))
-    return trimesh_of(unite(solids))
+    return unite(solids)
 
 
 def build(
@@ -324,12 +325,30 @@ def build(
     """The solid swept by ``mesh`` (closed, outward) along ``segments``, within the absolute
     chordal ``tolerance``; :class:`BuildError` when its pieces would take more than
     ``max_triangles`` triangles."""
-    vertices = np.asarray(mesh.vertices, dtype=float)
-    plans = tuple(
-        plan(s, mesh, intervals(s, vertices, tolerance, resolution), tolerance)
-        for s in segments
-        if not s.still
-    )
+    return build_bodies([(mesh, segments)], tolerance, resolution, progress, max_triangles)
+
+
+def build_bodies(
+    bodies: Sequence[tuple[trimesh.Trimesh, Sequence[ScrewSegment]]],
+    tolerance: float,
+    resolution: int | None = None,
+    progress: Progress | None = None,
+    max_triangles: int = MAX_TRIANGLES,
+) -> Built:
+    """The solid swept by several closed, outward meshes, each along its own segments (an
+    arm's links): each body's pieces united on both grids, then the bodies united (so each
+    body's own swept volume comes too); the limit of :func:`build` is on all of them."""
+    planned = []
+    for mesh, segments in bodies:
+        vertices = np.asarray(mesh.vertices, dtype=float)
+        planned.append(
+            tuple(
+                plan(s, mesh, intervals(s, vertices, tolerance, resolution), tolerance)
+                for s in segments
+                if not s.still
+            )
+        )
+    plans = tuple(p for body in planned for p in body)
     triangles = sum(p.triangles for p in plans)
     if triangles > max_triangles:
         raise BuildError(
@@ -337,11 +356,18 @@ def build(
             f"pieces of {triangles} triangles in all, over the limit of {max_triangles}; use a "
             "coarser --tolerance, fewer keyframes or a coarser mesh"
         )
-    if not plans:  # no segment moves: the solid is K at its pose
-        placed = segments[0].place(vertices, 0.0) if segments else vertices
-        only = trimesh_of(solid_of(placed, mesh.faces, "the mesh"))
-        return Built(extrapolated(Pair(only, only), tolerance / REFINEMENT), plans)
-    fine = union(mesh, plans, 1, progress)
-    exact = all(p.intervals == 1 for p in plans)
-    coarse = fine if exact else union(mesh, plans, 2)
-    return Built(extrapolated(Pair(fine, coarse), tolerance / REFINEMENT), plans)
+    fine, coarse, volumes = [], [], []
+    for (mesh, segments), own in zip(bodies, planned):
+        if not own:  # a body that does not move: K at its pose
+            placed = segments[0].place(mesh.vertices, 0.0) if segments else mesh.vertices
+            still = solid_of(placed, mesh.faces, "the mesh")
+            pair = (still, still)
+        else:
+            first = union(mesh, own, 1, progress)
+            exact = all(p.intervals == 1 for p in own)
+            pair = (first, first if exact else union(mesh, own, 2))
+        fine.append(pair[0])
+        coarse.append(pair[1])
+        volumes.append((4 * pair[0].volume() - pair[1].volume()) / 3)
+    pair = Pair(trimesh_of(unite(fine)), trimesh_of(unite(coarse)))
+    return Built(extrapolated(pair, tolerance / REFINEMENT), plans, tuple(volumes))

@@ -131,3 +131,22 @@ class MeshMembership:
             rows = np.flatnonzero(rounded == value)
             near[rows] = within(self.mesh, body[rows], float(value))
         return near
+
+
+@dataclass(frozen=True, eq=False)
+class AnyMembership:
+    """The membership of the union of several bodies' swept solids (an arm's links): a
+    point is inside where it is inside one of ``members``."""
+
+    members: tuple[MeshMembership, ...]
+
+    def contains(self, points: np.ndarray, tolerance: float | None = None) -> np.ndarray:
+        """(n, 3) world points -> (n,) bool, each body asked only about the points that
+        no earlier one holds; ``tolerance`` as :meth:`MeshMembership.contains`."""
+        points = np.asarray(points, dtype=float).reshape(-1, 3)
+        inside = np.zeros(len(points), dtype=bool)
+        for member in self.members:
+            rows = np.flatnonzero(~inside)
+            if len(rows):
+                inside[rows] = member.contains(points[rows], tolerance)
+        return inside

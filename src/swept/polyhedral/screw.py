@@ -24,9 +24,11 @@ from swept.frame import rotate
 STILL = 1e-12  # a turn (radians) below this is none: the segment is a translation
 
 
-def matrix(axis: np.ndarray, angle: float) -> np.ndarray:
-    """The 3x3 rotation about the unit ``axis`` by ``angle`` (exactly I at angle 0)."""
-    return rotate(np.eye(3), axis, angle).T
+def matrix(axis: np.ndarray, angle: float | np.ndarray) -> np.ndarray:
+    """The 3x3 rotation about the unit ``axis`` by ``angle`` (exactly I at angle 0); (n, 3, 3)
+    for n angles."""
+    frames = np.broadcast_to(np.eye(3), (*np.shape(angle), 3, 3))
+    return np.swapaxes(rotate(frames, axis, angle), -1, -2)
 
 
 @dataclass(frozen=True, eq=False)
@@ -73,18 +75,21 @@ class ScrewSegment:
         """No motion at all: the segment sweeps nothing."""
         return not self.angle and not np.any(self.velocity)
 
-    def body(self, t: float) -> tuple[np.ndarray, np.ndarray]:
-        """E(t) as (R, tau): x -> R x + tau in the start pose's frame."""
+    def body(self, t: float | np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """E(t) as (R, tau): x -> R x + tau in the start pose's frame; (n, 3, 3) and (n, 3)
+        for n times (the arm's sub-sampling compares thousands of them)."""
+        t = np.asarray(t, dtype=float)
         axis = self.axis
         if axis is None:
-            return np.eye(3), t * self.velocity
+            return np.broadcast_to(np.eye(3), (*t.shape, 3, 3)), t[..., None] * self.velocity
         r = matrix(axis, t * self.angle)
-        return r, (np.eye(3) - r) @ self.centre + t * (self.velocity @ axis) * axis
+        advance = (t * (self.velocity @ axis))[..., None] * axis
+        return r, (np.eye(3) - r) @ self.centre + advance
 
-    def pose(self, t: float) -> tuple[np.ndarray, np.ndarray]:
-        """M(t) as (R, x): body point p -> R p + x in the world."""
+    def pose(self, t: float | np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """M(t) as (R, x): body point p -> R p + x in the world (stacked for n times)."""
         r, tau = self.body(t)
-        return self.rotation @ r, self.rotation @ tau + self.translation
+        return self.rotation @ r, tau @ self.rotation.T + self.translation
 
     def place(self, points: np.ndarray, t: float) -> np.ndarray:
         """(n, 3) body points at time t, in the world: P(E(t) p), E(0) the identity
