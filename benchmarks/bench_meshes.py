@@ -54,7 +54,7 @@ def closed_forms() -> None:
     print(f"{'sweep':36s} {'tol':>6s} {'rel. error':>11s} {'estimate':>9s} steps pieces seconds")
     for name, segment, exact in cases:
         for tolerance in (1e-3, 1e-4, 1e-5):
-            job = MeshSweep(name, CUBE, "cube", (segment,), "screw")
+            job = MeshSweep.of_mesh(name, CUBE, "cube", (segment,), "screw")
             start = time.perf_counter()
             result = sweep_mesh(job, tolerance)
             seconds = time.perf_counter() - start
@@ -94,7 +94,7 @@ def random_motions(trials: int = 12, seed: int = 5) -> None:
             segments = tuple(
                 screw_between(turns[i], places[i], turns[i + 1], places[i + 1]) for i in range(3)
             )
-        job = MeshSweep(name, meshes[name], name, segments, kind)
+        job = MeshSweep.of_mesh(name, meshes[name], name, segments, kind)
         start = time.perf_counter()
         result = sweep_mesh(job, 1e-3)
         check = result.check

@@ -7,6 +7,7 @@ errors), expressions by :mod:`swept.expr` (never evaluated). Every problem is on
 
 from __future__ import annotations
 
+import ast
 import keyword
 import math
 import re
@@ -46,12 +47,14 @@ from swept.model.solid_file import read_solid_mesh
 from swept.model.sweep import MapError
 from swept.polyhedral.job import MeshSweep
 from swept.polyhedral.motion import SUPPORTED, keyframe_segments, parametric_segments
+from swept.polyhedral.trajectory import ArmTrajectory, Chain, Link, read_joint_table
 
 Scalar = float | int | str
 IDENTIFIER = r"[A-Za-z_][A-Za-z0-9_]*"  # ASCII only: Python would fold look-alike letters
 LOAD_SECONDS = 30.0
 MAX_SPEC_BYTES = 1 << 20
 MAX_TERMS = 2000
+DEFAULT_TOLERANCE = 1e-3  # of the diagonal: an arm's screws are sampled for swept run's default
 Triple = Annotated[list[Scalar], Field(min_length=3, max_length=3)]
 
 
@@ -111,6 +114,11 @@ class RawDHRow(_Raw):
 class RawRobot(_Raw):
     dh: Annotated[list[RawDHRow], Field(min_length=1)]
     tool: Triple = [0, 0, 0]
+    links: list[str] | None = None  # with trajectory: the link meshes swept (docs/meshes.md)
+    base: str | None = None
+    scale: Scalar = 1
+    repair: bool = False
+    trajectory: str | None = None
 
 
 class RawCutter(_Raw):
@@ -176,6 +184,12 @@ class RawSpec(_Raw):
     motions: list[RawMotion] = []
     robot: RawRobot | None = None
     stock: RawStock | None = None
+
+
+def _arm_keys(robot: RawRobot) -> set[str]:
+    """The keys of [robot] given that only an arm along a trajectory takes."""
+    given = robot.model_fields_set & {"links", "base", "scale", "repair", "trajectory"}
+    return {key for key in given if getattr(robot, key) is not None}
 
 
 def read(source: str | Path) -> tuple[str, str]:
@@ -335,6 +349,8 @@ class _Builder:
             return self.machining()
         if isinstance(raw.entity, RawMesh):
             return self.mesh_sweep()
+        if raw.robot is not None and _arm_keys(raw.robot):
+            return self.arm_sweep()
         keyframes = [i for i, m in enumerate(raw.motions) if isinstance(m, RawKeyframes)]
         if keyframes:
             raise self.fail(f"motions[{keyframes[0]}]", 'keyframes move an [entity] type = "mesh"')
@@ -518,7 +534,7 @@ class _Builder:
                 )
             key = "motions[0].file"
             segments = keyframe_segments(self.relative(keyframes[0].file), key, self.fail)
-            return MeshSweep(
+            return MeshSweep.of_mesh(
                 segments=segments, motion="keyframes", keyframes=keyframes[0].file, **common
             )
         parameters = self.bounded(raw.parameters, "parameters")
@@ -534,7 +550,99 @@ class _Builder:
         motions = [self.motion(m, key) for m, key in zip(raw.motions, keys)]
         segments, kind, notes = parametric_segments(motions, keys, parameters[0], self.fail)
         parameter = (parameters[0].name, *parameters[0].bounds)
-        return MeshSweep(segments=segments, motion=kind, parameter=parameter, notes=notes, **common)
+        return MeshSweep.of_mesh(
+            segments=segments, motion=kind, parameter=parameter, notes=notes, **common
+        )
+
+    def arm_sweep(self) -> MeshSweep:
+        """A serial arm's link meshes (and base) swept along a joint trajectory CSV: its
+        joints linear between rows, sub-sampled into screws (swept.polyhedral.trajectory)."""
+        raw = self.raw
+        robot = raw.robot
+        if robot.links is None or robot.trajectory is None:
+            given = "links" if robot.links is not None else next(iter(_arm_keys(robot)))
+            raise self.fail(
+                f"robot.{given}",
+                "an arm's link meshes are swept along a joint trajectory: give robot.links "
+                "(one mesh per dh row) and robot.trajectory (a CSV of t and the joints)",
+            )
+        for key, given in (
+            ("parameters", raw.parameters),
+            ("constraints", raw.constraints),
+            ("motions", raw.motions),
+        ):
+            if given:
+                raise self.fail(key, "an arm along a trajectory takes none: the file is the motion")
+        if any(float(self.constant(v, f"robot.tool[{i}]")) for i, v in enumerate(robot.tool)):
+            raise self.fail("robot.tool", "an arm along a trajectory sweeps its links, not a tool")
+        if len(robot.links) != len(robot.dh):
+            raise self.fail(
+                "robot.links",
+                f"{len(robot.links)} link meshes for {len(robot.dh)} dh rows; give one per row "
+                "(link i rides the frame after rows 1..i)",
+            )
+        scale = float(self.constant(robot.scale, "robot.scale"))
+        if not scale > 0:
+            raise self.fail("robot.scale", f"must be positive, got {scale:g}")
+        joints = self.joint_names(robot)
+        try:
+            table = read_joint_table(self.relative(robot.trajectory), joints)
+        except SpecError as exc:
+            raise self.fail("robot.trajectory", str(exc)) from None
+        symbols = []
+        for name in joints:
+            self.claim(name, "robot.trajectory")
+            symbols.append(self.names.setdefault(name, sp.Symbol(name, real=True)))
+        _, rows = self.robot(robot, set(symbols))
+        files = [(f"robot.links[{i}]", f, i + 1) for i, f in enumerate(robot.links)]
+        if robot.base is not None:
+            files.insert(0, ("robot.base", robot.base, 0))
+        links = tuple(
+            Link(
+                Path(name).stem,
+                name,
+                read_solid_mesh(self.relative(name), f"{self.label}: {key}", scale, robot.repair),
+                frame,
+            )
+            for key, name, frame in files
+        )
+        arm = ArmTrajectory(
+            robot.trajectory, table, Chain(tuple(rows[::-1]), tuple(symbols)), links
+        )
+        return MeshSweep.of_arm(
+            raw.name,
+            arm,
+            DEFAULT_TOLERANCE,
+            description=raw.description,
+            source=self.label,
+            scale=scale,
+            repaired=robot.repair,
+        )
+
+    def joint_names(self, robot: RawRobot) -> list[str]:
+        """The names the dh rows use that are not constants or built-ins: the joint
+        variables, which the trajectory's header must name (in the rows' order)."""
+        found: list[str] = []
+        for row in robot.dh:
+            for value in (row.theta, row.d, row.a, row.alpha):
+                if not isinstance(value, str):
+                    continue
+                try:
+                    tree = ast.parse(value.strip(), mode="eval")
+                except SyntaxError:
+                    continue  # the expression's own parse says what is wrong
+                for node in ast.walk(tree):
+                    if (
+                        isinstance(node, ast.Name)
+                        and node.id not in self.names
+                        and node.id not in BUILTIN_NAMES
+                        and node.id not in FUNCTIONS
+                        and node.id not in found
+                    ):
+                        found.append(node.id)
+        if not found:
+            raise self.fail("robot.dh", "no joint variable: the arm does not move")
+        return found
 
     def relative(self, name: str) -> Path:
         """A file the spec names, relative to the spec file's folder."""
@@ -671,9 +779,12 @@ class _Builder:
                 key, f"not a rotation (|R^T R - I| = {error[k]:.2g}, det = {det[k]:.3g}) at {at}"
             )
 
-    def robot(self, raw: RawRobot):
+    def robot(self, raw: RawRobot, symbols: set[sp.Symbol] | None = None):
+        """(tool point, DH joints from the last to the first); ``symbols`` the joint
+        variables (the parameters' by default)."""
         joints = []
-        symbols = {p.symbol for p in self.parameters_}
+        if symbols is None:
+            symbols = {p.symbol for p in self.parameters_}
         for i, row in enumerate(raw.dh):
             key = f"robot.dh[{i}]"
             joint = DHJoint(

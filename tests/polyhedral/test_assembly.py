@@ -79,7 +79,9 @@ def random_segments(seed: int) -> tuple[ScrewSegment, ...]:
 
 @pytest.mark.parametrize("seed", range(3))
 def test_random_motions_of_a_sphere_pass_the_check(seed):
-    job = MeshSweep("ball", trimesh.creation.icosphere(1), "ball", random_segments(seed), "screw")
+    job = MeshSweep.of_mesh(
+        "ball", trimesh.creation.icosphere(1), "ball", random_segments(seed), "screw"
+    )
     result = sweep_mesh(job, 2e-3)
     assert result.certified, result.check.reason
     assert result.check.disagree == 0 and result.mesh.is_watertight

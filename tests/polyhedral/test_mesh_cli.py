@@ -50,8 +50,8 @@ def test_the_committed_bracket_is_what_its_script_makes():
 
 
 def test_the_example_is_listed_as_a_mesh_sweep(capsys):
-    assert examples.names("mesh") == ["mesh-bracket"]
-    assert "mesh-bracket" not in examples.names("sweep")
+    assert examples.names("mesh") == ["arm-links-trajectory", "mesh-bracket"]
+    assert not {"mesh-bracket", "arm-links-trajectory"} & set(examples.names("sweep"))
     assert main(["examples"]) == 0 and "mesh-bracket" in capsys.readouterr().out
 
 

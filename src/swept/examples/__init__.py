@@ -15,18 +15,23 @@ KINDS = {"cutter": "machining", "mesh": "mesh"}  # entity type -> kind; "sweep" 
 
 def names(kind: str | None = None) -> list[str]:
     """Names of the built-in examples, sorted; ``kind`` "sweep", "machining" (a cutter
-    along G-code) or "mesh" (a triangle mesh moved by screws) keeps those of that kind."""
+    along G-code) or "mesh" (triangle meshes moved by screws: a part, or an arm's links
+    along a joint trajectory) keeps those of that kind."""
     every = sorted(p.name[: -len(".toml")] for p in _folder().iterdir() if p.name.endswith(".toml"))
     if kind is None:
         return every
-    return [name for name in every if KINDS.get(_entity_type(name) or "", "sweep") == kind]
+    return [name for name in every if _kind(name) == kind]
 
 
-def _entity_type(name: str) -> str | None:
+def _kind(name: str) -> str:
+    """The example's kind: by its entity's type, "mesh" for an arm's links along a joint
+    trajectory, "sweep" otherwise."""
     spec = path(name)
     data = tomllib.loads(spec.read_text(encoding="utf-8")) if spec else {}
-    entity = data.get("entity")
-    return entity.get("type") if isinstance(entity, dict) else None
+    entity, robot = data.get("entity"), data.get("robot")
+    if isinstance(robot, dict) and "trajectory" in robot:
+        return "mesh"
+    return KINDS.get(entity.get("type") if isinstance(entity, dict) else "", "sweep")
 
 
 def path(name: str) -> Path | None:

@@ -22,8 +22,10 @@ from swept.output.decimate import drawable
 from swept.output.folder import write_folder
 from swept.output.picture import camera_direction, cube_axes, shade
 from swept.output.viewer import mesh_trace
+from swept.polyhedral.trajectory import FRACTION
 
 if TYPE_CHECKING:
+    from swept.polyhedral.job import Body
     from swept.polyhedral.solve import MeshResult
 
 VIEW_TRIANGLES = 150_000
@@ -40,23 +42,34 @@ FEATURE = 0.35  # radians between faces that make an edge of the drawn outline
 def mesh_report(result: MeshResult) -> dict:
     """The dict of report.json for a mesh sweep (docs/meshes.md)."""
     job = result.job
-    centroid = np.asarray(job.mesh.centroid, dtype=float)[None]
+    segments = [s for body in job.bodies for s in body.segments]
+    motion = {
+        "kind": job.motion,
+        "source": job.keyframes if job.trajectory is None else job.trajectory.file,
+        "parameter": {job.parameter[0]: list(job.parameter[1:])} if job.parameter else None,
+        "segments": len(segments),
+        "turn": max(float(sum(abs(s.angle) for s in body.segments)) for body in job.bodies),
+        "centroid_path": max(_centroid_path(body) for body in job.bodies),
+        "steps": result.steps,
+        "pieces": result.pieces,
+        "exact": result.exact,
+        "screws": [s.describe() for s in segments[:SCREWS]],
+    }
+    if job.trajectory is not None:
+        table = job.trajectory.table
+        motion["trajectory"] = {
+            "file": job.trajectory.file,
+            "rows": len(table.times),
+            "joints": list(table.names),
+            "subsamples": len(segments),
+            "fraction": FRACTION,
+            "interpolation_bound": job.sampling.bound,
+        }
     return {
         "name": job.name,
         "description": job.description,
-        "entity": job.describe_entity(),
-        "motion": {
-            "kind": job.motion,
-            "source": job.keyframes,
-            "parameter": {job.parameter[0]: list(job.parameter[1:])} if job.parameter else None,
-            "segments": len(job.segments),
-            "turn": float(sum(abs(s.angle) for s in job.segments)),
-            "centroid_path": float(sum(s.speed(centroid)[0] for s in job.segments)),
-            "steps": result.steps,
-            "pieces": result.pieces,
-            "exact": result.exact,
-            "screws": [s.describe() for s in job.segments[:SCREWS]],
-        },
+        "entity": job.describe_entity(result.volumes),
+        "motion": motion,
         "tolerance": result.tolerance,
         "boundary": result.solid.describe(),
         "notes": list(result.notes),
@@ -64,15 +77,36 @@ def mesh_report(result: MeshResult) -> dict:
     }
 
 
+def _centroid_path(body: Body) -> float:
+    """The length of the path of the body's centroid (the turn of its segments for a still
+    one: none)."""
+    centroid = np.asarray(body.mesh.centroid, dtype=float)[None]
+    return float(sum(s.speed(centroid)[0] for s in body.segments))
+
+
 def mesh_summary(report: dict) -> str:
     """The lines ``swept run`` prints for a mesh sweep."""
     entity, motion, boundary = report["entity"], report["motion"], report["boundary"]
     segments = motion["segments"]
-    lines = [
-        f"{report['name']}: a mesh of {entity['faces']} faces ({entity['file']}, volume "
-        f"{entity['volume']:.6g}), {motion['kind']} in {segments} "
-        f"segment{'s' if segments != 1 else ''}, turning {motion['turn']:.6g} rad, its "
-        f"centroid moving {motion['centroid_path']:.6g}",
+    if entity["type"] == "arm":
+        path = motion["trajectory"]
+        links = entity["links"]
+        lines = [
+            f"{report['name']}: an arm of {len(links)} meshes ({entity['faces']} faces: "
+            f"{', '.join(link['file'] for link in links)}) along {path['file']} "
+            f"({path['rows']} rows of {', '.join(path['joints'])}, linear in the joints), "
+            f"in {segments} screws; every point of every link within "
+            f"{path['interpolation_bound']:.3g} of its true pose (at most "
+            f"{path['fraction']:g} of the tolerance {report['tolerance']:.3g})",
+        ]
+    else:
+        lines = [
+            f"{report['name']}: a mesh of {entity['faces']} faces ({entity['file']}, volume "
+            f"{entity['volume']:.6g}), {motion['kind']} in {segments} "
+            f"segment{'s' if segments != 1 else ''}, turning {motion['turn']:.6g} rad, its "
+            f"centroid moving {motion['centroid_path']:.6g}",
+        ]
+    lines += [
         f"boundary: volume {boundary['volume']:.6g} ± {boundary['volume_error']:.2g}, area "
         f"{boundary['area']:.6g}, {'watertight' if boundary['watertight'] else 'not watertight'}"
         f", {boundary['components']} component(s), {boundary['voids']} void(s); "
@@ -114,22 +148,29 @@ def save_mesh_sweep(
 
 
 def centroid_path(result: MeshResult) -> np.ndarray:
-    """(k, 3) the path of the part's centroid through every segment."""
-    job = result.job
-    centroid = np.asarray(job.mesh.centroid, dtype=float)[None]
-    per = max(2, min(64, PATH_POINTS // max(1, len(job.segments))))
-    rows = [s.place(centroid, t)[0] for s in job.segments for t in np.linspace(0, 1, per)]
+    """(k, 3) the path of the centroid of the part (of an arm's last link) through every
+    segment."""
+    body = result.job.bodies[-1]
+    centroid = np.asarray(body.mesh.centroid, dtype=float)[None]
+    per = max(2, min(64, PATH_POINTS // max(1, len(body.segments))))
+    rows = [s.place(centroid, t)[0] for s in body.segments for t in np.linspace(0, 1, per)]
     return np.array(rows) if rows else centroid
 
 
 def _poses(result: MeshResult) -> list[trimesh.Trimesh]:
-    """The part at its first and its last pose."""
-    job = result.job
-    first, last = job.segments[0], job.segments[-1]
-    return [
-        trimesh.Trimesh(s.place(job.mesh.vertices, t), job.mesh.faces, process=False)
-        for s, t in ((first, 0.0), (last, 1.0))
-    ]
+    """The part (every body) at its first and its last pose."""
+    shown = []
+    for end, t in ((0, 0.0), (-1, 1.0)):
+        placed = [
+            trimesh.Trimesh(
+                body.segments[end].place(body.mesh.vertices, t),
+                body.mesh.faces,
+                process=False,
+            )
+            for body in result.job.bodies
+        ]
+        shown.append(trimesh.util.concatenate(placed))
+    return shown
 
 
 def mesh_sweep_html(result: MeshResult) -> str:

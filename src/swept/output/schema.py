@@ -170,6 +170,43 @@ class MeshEntity(_Fields):
     repaired: bool
 
 
+class ArmLink(_Fields):
+    """One link of an arm (or its base, frame 0), in its DH frame's coordinates."""
+
+    name: str
+    file: str
+    frame: int
+    faces: int
+    volume: float
+    radius: float  # the largest distance of a vertex from the frame's origin
+    segments: int  # its screws (sub-samples of the trajectory)
+    interpolation_bound: float  # no point of it farther from its true pose
+    swept_volume: float | None  # the volume it sweeps on its own
+
+
+class ArmEntity(_Fields):
+    """An arm's link meshes (as read, times ``scale``): totals and each link."""
+
+    type: Literal["arm"]
+    faces: int
+    vertices: int
+    volume: float
+    scale: float
+    repaired: bool
+    links: list[ArmLink]
+
+
+class Trajectory(_Fields):
+    """The joint trajectory an arm follows and the screws it was sampled into."""
+
+    file: str
+    rows: int
+    joints: list[str]
+    subsamples: int
+    fraction: float  # the sampling's bound, at most this of the tolerance
+    interpolation_bound: float  # the screws' sweep within this of the true one (Hausdorff)
+
+
 class ScrewEntry(_Fields):
     """One segment: its turn about the axis through ``point`` (the start pose's frame),
     and its advance along it (a translation's length where the axis is null)."""
@@ -183,7 +220,7 @@ class ScrewEntry(_Fields):
 class MeshMotion(_Fields):
     """The motion as constant-twist segments, and the grid and pieces the solid took."""
 
-    kind: Literal["rotation", "translation", "screw", "keyframes"]
+    kind: Literal["rotation", "translation", "screw", "keyframes", "trajectory"]
     source: str | None
     parameter: dict[str, list[float]] | None
     segments: int
@@ -193,6 +230,7 @@ class MeshMotion(_Fields):
     pieces: int
     exact: bool
     screws: list[ScrewEntry]
+    trajectory: Trajectory | None = None  # an arm's only
 
 
 class MeshSweepReport(_Fields):
@@ -200,7 +238,7 @@ class MeshSweepReport(_Fields):
 
     name: str
     description: str
-    entity: MeshEntity
+    entity: MeshEntity | ArmEntity = Field(discriminator="type")
     motion: MeshMotion
     tolerance: float
     boundary: Boundary
@@ -222,7 +260,7 @@ def validate_report(report: dict) -> BaseModel:
     entity = report.get("entity")
     if "cutter" in report:
         model: type[BaseModel] = MachiningReport
-    elif isinstance(entity, dict) and entity.get("type") == "mesh":
+    elif isinstance(entity, dict) and entity.get("type") in ("mesh", "arm"):
         model = MeshSweepReport
     else:
         model = SweepReport

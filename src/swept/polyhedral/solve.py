@@ -15,7 +15,7 @@ import trimesh
 
 from swept.mesh.certify import BAND, POINTS, Check, check_mesh, judged
 from swept.mesh.solid import Solid
-from swept.polyhedral.assembly import Built, build
+from swept.polyhedral.assembly import Built, build_bodies
 from swept.polyhedral.job import MeshSweep
 
 Progress = Callable[[str, int, int], None]
@@ -32,6 +32,7 @@ class MeshResult:
     steps: int  # time steps of the fine grids, all segments
     pieces: int  # closed pieces united
     exact: bool  # translations only: prisms, no grid
+    volumes: tuple[float, ...] = ()  # each body's own swept volume (an arm's links)
     timings: dict[str, float] = field(default_factory=dict)
     notes: tuple[str, ...] = ()
 
@@ -93,11 +94,14 @@ def sweep_mesh(
 ) -> MeshResult:
     """The solid ``job`` sweeps, within ``tolerance`` of the diagonal of its bounding box
     (chordal), ``resolution`` time steps per segment instead when given; checked at
-    ``points`` random points against the membership test."""
+    ``points`` random points against the membership test. An arm's links are first
+    sampled into screws within a fraction of that tolerance of their true motion."""
     timings: dict[str, float] = {}
     start = time.perf_counter()
     absolute = tolerance * job.diagonal
-    built: Built = build(job.mesh, job.segments, absolute, resolution, progress)
+    job = job.sampled(absolute)
+    bodies = [(body.mesh, body.segments) for body in job.bodies]
+    built: Built = build_bodies(bodies, absolute, resolution, progress)
     timings["solid"] = time.perf_counter() - start
     start = time.perf_counter()
     if progress:
@@ -118,4 +122,6 @@ def sweep_mesh(
     solid = judged(built.solid, check)
     timings["check"] = time.perf_counter() - start
     notes = job.notes + built.notes + solid.notes
-    return MeshResult(job, solid, absolute, built.steps, built.pieces, built.exact, timings, notes)
+    return MeshResult(
+        job, solid, absolute, built.steps, built.pieces, built.exact, built.volumes, timings, notes
+    )
