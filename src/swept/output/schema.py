@@ -255,7 +255,7 @@ SCHEMAS: dict[str, type[BaseModel]] = {
 
 def validate_report(report: dict) -> BaseModel:
     """The report parsed by its schema (a machining one has a ``cutter``, a mesh sweep's
-    entity is of type "mesh"); raises pydantic's ValidationError naming each field that
+    entity is of type "mesh" or "arm"); raises pydantic's ValidationError naming each field that
     does not fit."""
     entity = report.get("entity")
     if "cutter" in report:
