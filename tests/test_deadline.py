@@ -93,3 +93,12 @@ def test_a_limit_swallowed_by_a_finalizer_fires_again():
             Slow()  # collected at once
             spin_for(0.03)
     assert time.monotonic() - started < 2
+
+
+def test_the_symbolic_budget_counts_cpu_time_not_waiting():
+    """Time the process spends waiting (another program has the cores) is not spent from
+    a face's budget: the same spec gets the same closed forms on a busy machine."""
+    with time_limit(0.2):
+        time.sleep(0.5)  # no CPU: the budget is untouched
+    with pytest.raises(OutOfTime), time_limit(0.2):
+        spin()

@@ -8,9 +8,9 @@ on the way let it pass. Python still swallows it where the step was a finalizer 
 ``__del__`` (it prints "Exception ignored"), so the watchdog interrupts again, at random
 intervals of about :data:`REPEAT` seconds (fixed ones can keep step with a loop's
 finalizers), until the block has ended. No process timer is used, so the symbolic
-budget's SIGALRM limits (:mod:`swept.singular.budget`) run independently inside; limits
-nest. Off the main thread (or without the signal) the block runs unbounded, as the
-budget's does.
+budget's CPU-time limits (:mod:`swept.singular.budget`, SIGPROF) run independently
+inside; limits nest. Off the main thread (or without the signal) the block runs
+unbounded, as the budget's does.
 """
 
 from __future__ import annotations
