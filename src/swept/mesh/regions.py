@@ -111,12 +111,19 @@ class Cover:
     uncut: tuple[str, ...]
 
 
+def _named(fixed: dict) -> str:
+    """A face of Q in words: "the face s = 0, t = 1", or "the interior of Q"."""
+    if not fixed:
+        return "the interior of Q"
+    return "the face " + ", ".join(f"{symbol} = {value}" for symbol, value in fixed.items())
+
+
 def regions(sweep: Sweep, folds: tuple[Fold, ...], unfolded=()) -> Cover:
     """Regions on the 3-faces of Q, cut along their folds."""
     symbols = sweep.symbols
     mid = (sweep.lower + sweep.upper) / 2
     out: list[Region] = []
-    uncut = [f"no closed form for det = 0 on the face {face.fixed or 'Q'}" for face in unfolded]
+    uncut = [f"det x_q = 0 has no closed form on {_named(face.fixed)}" for face in unfolded]
     for face in faces(sweep.parameters, 3):
         axes = tuple(symbols.index(s) for s in face.free)
         mine = [f for f in folds if f.face == face]
@@ -131,7 +138,7 @@ def regions(sweep: Sweep, folds: tuple[Fold, ...], unfolded=()) -> Cover:
                 for symbol, value in _jumps(sweep, fold):
                     cuts[face.free.index(symbol)].add(value)
         if len(graphs) > 1:
-            uncut.append(f"folds of {face.fixed or 'Q'} are curved along several parameters")
+            uncut.append(f"the folds on {_named(face.fixed)} curve along several parameters")
             graphs = {}
         base = mid.copy()
         for s, value in face.fixed.items():

@@ -155,7 +155,9 @@ def union_pair(
     attempted (its time grows faster than its size): :class:`BuildError` says so."""
     cover = regions(sweep, analysis.folds, analysis.unfolded)
     spacing = parameter_spacing(sweep, analysis.strata, patches) / refinement
-    notes = [f"fold not cut along {u}; the solid there may be incomplete" for u in cover.uncut]
+    notes = [
+        f"a fold is not cut along ({u}): the solid may be incomplete there" for u in cover.uncut
+    ]
     boxes = [
         piece
         for region in _distinct(
