@@ -5,17 +5,14 @@ rows the joint values are interpolated linearly, as a controller does, and each 
 its DH frame, the forward kinematics of q(t). That motion is not a screw (two joints turning
 at once make no constant twist), so each row interval is bisected, per link, until Chasles'
 screw between the poses at the ends of every sub-interval stays within ``FRACTION`` of the
-chordal tolerance of the true pose, for every point of the link: the bound is
-``|dx| + R angle(R_screw^T R_true)`` (R the link's radius about its frame origin), taken
-at check times dense enough that a point moving at the speed bound
-``(|v| + |omega| R)_true + (|v| + |omega| R)_screw`` (Blackmore and Leu's sweep vector
-field, at those times) moves at most half the budget in half their spacing. The sweep of
-the screws is then within that bound of the true one (Hausdorff), and the bound is reported.
+chordal tolerance of the true pose, for every point of the link
+(:func:`swept.polyhedral.sampling.sampled_screws`, R the link's radius about its frame
+origin). The sweep of the screws is then within that bound of the true one (Hausdorff),
+and the bound is reported.
 """
 
 from __future__ import annotations
 
-import math
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from functools import cached_property
@@ -28,15 +25,13 @@ import trimesh
 from swept.errors import BuildError, MotionError
 from swept.lambdified import vectorise
 from swept.model.motions import DHJoint
-from swept.polyhedral.screw import ScrewSegment, screw_between
+from swept.polyhedral.sampling import FRACTION, MAX_DEPTH, sampled_screws
+from swept.polyhedral.screw import ScrewSegment
 from swept.sde.keyframes import checked_times
 from swept.sde.table import read_named_table
 
-FRACTION = 0.25  # of the chordal tolerance: the screws' distance from the true motion
-COARSE = 16  # sub-intervals of the first estimate of a sub-interval's speed
-MAX_CHECKS = 200_000  # check times in one sub-interval; a faster one is bisected instead
-MAX_DEPTH = 14  # bisections of one row interval before the trajectory is refused
-STEP = 1e-6  # of a sub-interval: the central differences of the true speed
+__all__ = ["FRACTION", "ArmTrajectory", "Chain", "JointTable", "Link", "read_joint_table"]
+
 BOUNDS_SAMPLES = 32  # times per row interval at which the arm's bounding box is estimated
 
 
@@ -180,65 +175,29 @@ class ArmTrajectory:
                 continue
             found: list[tuple[float, ScrewSegment, float]] = []
             for a, b in zip(self.table.times[:-1], self.table.times[1:]):
-                found += self._refined(link, float(a), float(b), FRACTION * tolerance, 0)
+                found += self._refined(link, float(a), float(b), FRACTION * tolerance)
             segments.append(tuple(s for _, s, _ in found))
             times.append(np.array([a for a, _, _ in found] + [ends[1]]))
             bounds.append(max(e for _, _, e in found))
         return Sampling(tolerance, tuple(segments), tuple(times), tuple(bounds))
 
     def _refined(
-        self, link: Link, a: float, b: float, budget: float, depth: int
+        self, link: Link, a: float, b: float, budget: float
     ) -> list[tuple[float, ScrewSegment, float]]:
-        """(start, screw, bound) of [a, b] or of its halves, in order, each bound within
-        the budget."""
-        segment, bound = self._screw(link, a, b, budget)
-        if bound <= budget:
-            return [(a, segment, bound)]
-        if depth >= MAX_DEPTH:
-            raise BuildError(
-                f"{self.file}: the links cannot follow the joint trajectory within "
-                f"{budget:.3g} by screws between t = {a:g} and {b:g} after {MAX_DEPTH} "
-                "bisections; use a coarser --tolerance or more rows"
-            )
-        middle = (a + b) / 2
-        return self._refined(link, a, middle, budget, depth + 1) + self._refined(
-            link, middle, b, budget, depth + 1
-        )
-
-    def _screw(self, link: Link, a: float, b: float, budget: float) -> tuple[ScrewSegment, float]:
-        """Chasles' screw between the poses at a and b, and the largest distance of a
-        point of the link from its true pose over [a, b] (infinite where more than
-        MAX_CHECKS check times would be needed)."""
+        """(start time, screw, bound) of the row interval [a, b] or of its parts, in
+        order, each bound within the budget (the joints linear in the time between)."""
         qa, qb = self.table.at(np.array([a, b]))
 
-        def true(s: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-            return self.chain.frame(link.frame, qa + s[:, None] * (qb - qa))
+        def true(u: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+            return self.chain.frame(link.frame, qa + u[:, None] * (qb - qa))
 
-        (ra, rb), (xa, xb) = true(np.array([0.0, 1.0]))
-        segment = screw_between(ra, xa, rb, xb)
-        radius = link.radius
-        screw_speed = float(segment.speed(np.zeros((1, 3)))[0]) + segment.angle * radius
-        rough = self._speed(true, np.linspace(0, 1, COARSE + 1), radius).max() + screw_speed
-        checks = max(COARSE, math.ceil(rough / budget))
-        if checks > MAX_CHECKS:
-            return segment, math.inf
-        s = np.linspace(0, 1, checks + 1)
-        rotation, shift = true(s)
-        screwed, moved = segment.pose(s)
-        error = np.linalg.norm(shift - moved, axis=1) + radius * turn_between(rotation, screwed)
-        speed = max(rough, self._speed(true, s, radius).max() + screw_speed)
-        return segment, float(error.max() + speed / (2 * checks))
+        def refuse(u: float, w: float) -> BuildError:
+            return BuildError(
+                f"{self.file}: the links cannot follow the joint trajectory within "
+                f"{budget:.3g} by screws between t = {a + u * (b - a):g} and "
+                f"{a + w * (b - a):g} after {MAX_DEPTH} bisections; use a coarser "
+                "--tolerance or more rows"
+            )
 
-    @staticmethod
-    def _speed(true, s: np.ndarray, radius: float) -> np.ndarray:
-        """|v| + |omega| R per unit of the sub-interval at its fractions ``s`` (central
-        differences along the straight line of joint values)."""
-        (r0, x0), (r1, x1) = true(s - STEP), true(s + STEP)
-        return (np.linalg.norm(x1 - x0, axis=1) + radius * turn_between(r0, r1)) / (2 * STEP)
-
-
-def turn_between(first: np.ndarray, second: np.ndarray) -> np.ndarray:
-    """(n,) the angle of first^T second for (n, 3, 3) rotations, from the Frobenius
-    distance ``|A - B| = 2 sqrt(2) sin(angle / 2)`` (well conditioned at small angles)."""
-    distance = np.linalg.norm(first - second, axis=(1, 2)) / (2 * math.sqrt(2))
-    return 2 * np.arcsin(np.clip(distance, 0.0, 1.0))
+        found = sampled_screws(true, link.radius, budget, refuse)
+        return [(a + u * (b - a), screw, bound) for u, screw, bound in found]
