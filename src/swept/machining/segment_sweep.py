@@ -27,6 +27,7 @@ cutter's signed distance) is Lipschitz with constant |p'| (:func:`in_arc_sweep`)
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 
 import manifold3d
 import numpy as np
@@ -458,21 +459,42 @@ def _in_planar(p: np.ndarray, cutter: Cutter, arc: _Arc) -> np.ndarray:
 def _search(p: np.ndarray, cutter: Cutter, arc: _Arc) -> np.ndarray:
     """Branch and bound over theta (see :func:`in_arc_sweep`), all points at once."""
     v = arc.speed
-    n0 = max(1, math.ceil(arc.phi * v / max(cutter.R, 1e-300)))
-    w = arc.phi / (2 * n0)
-    inside = np.zeros(len(p), dtype=bool)
-    index = np.repeat(np.arange(len(p)), n0)
-    theta = np.tile((np.arange(n0) + 0.5) * 2 * w, len(p))
+    pieces = max(1, math.ceil(arc.phi * v / max(cutter.R, 1e-300)))
+
+    def distance(i: np.ndarray, theta: np.ndarray) -> np.ndarray:
+        return cutter.signed_distance(p[i] - arc.at(theta))
+
+    return first_contact(distance, np.full(len(p), v), arc.phi, pieces)
+
+
+def first_contact(
+    distance: Callable[[np.ndarray, np.ndarray], np.ndarray],
+    speed: np.ndarray,
+    span: float,
+    pieces: int,
+    resolution: float = SEARCH_RESOLUTION,
+) -> np.ndarray:
+    """(k,) bool: for each of k points whether ``distance(i, t)`` (point rows i, times t;
+    the cutter's signed distance at the pose of time t) is <= 0 for some t in [0, span],
+    given that it is Lipschitz in t with constant ``speed[i]``.
+
+    An interval of half-width w about t_c holds no t where the point is inside if
+    distance(t_c) > speed w; the others are halved (from ``pieces`` equal ones) until
+    speed w <= ``resolution``. No point outside is reported inside; a point inside is
+    reported inside unless its depth at every time is below ``resolution``."""
+    speed = np.asarray(speed, dtype=float)
+    w = span / (2 * pieces)
+    inside = np.zeros(len(speed), dtype=bool)
+    index = np.repeat(np.arange(len(speed)), pieces)
+    theta = np.tile((np.arange(pieces) + 0.5) * 2 * w, len(speed))
     while len(index):
         keep = np.zeros(len(index), dtype=bool)
         for lo in range(0, len(index), CHUNK):
             i, t = index[lo : lo + CHUNK], theta[lo : lo + CHUNK]
-            sd = cutter.signed_distance(p[i] - arc.at(t))
+            sd = distance(i, t)
             inside[i[sd <= 0]] = True
-            keep[lo : lo + CHUNK] = sd <= v * w
-        keep &= ~inside[index]
-        if v * w <= SEARCH_RESOLUTION:
-            break
+            keep[lo : lo + CHUNK] = sd <= speed[i] * w
+        keep &= ~inside[index] & (speed[index] * w > resolution)
         index, theta = np.repeat(index[keep], 2), np.repeat(theta[keep], 2)
         w /= 2
         theta += np.tile([-w, w], len(index) // 2)
