@@ -480,13 +480,6 @@ class _Builder:
             raise self.fail("motions[0].file", str(exc)) from None
         for warning in program.warnings:
             warnings.warn(f"{self.label}: motions[0].file: {warning}", stacklevel=2)
-        turning = [s.line for s in program.segments if s.rotary_start != s.rotary_end]
-        if turning:
-            raise self.fail(
-                "motions[0].file",
-                f"{motion.file}: line {turning[0]}: rotary axes (A, B, C) that turn are not "
-                "supported yet (3-axis programs only)",
-            )
         return Machining(
             name=raw.name,
             cutter=cutter,

@@ -29,6 +29,17 @@ import trimesh
 from swept.machining.cutter import Cutter
 from swept.machining.gcode import Segment
 from swept.machining.job import Machining, Stock
+from swept.machining.rotary import (
+    in_rotary_move,
+    keeps_axis,
+    orientation,
+    rotary_bounds,
+    rotary_solid,
+    rotary_summary,
+    tilted_solid,
+    tool_frame,
+    upright,
+)
 from swept.machining.segment_sweep import arc_sweep, in_arc_sweep, in_line_sweep
 from swept.mesh.certify import Check, check_mesh, jittered
 from swept.mesh.manifold import arrays_of, solid_of, trimesh_of, unite
@@ -53,7 +64,14 @@ def _manifold(mesh: trimesh.Trimesh) -> manifold3d.Manifold:
 
 
 def move_solid(cutter: Cutter, move: Segment, tolerance: float) -> manifold3d.Manifold:
-    """The region ``move`` sweeps, meshed inscribed within ``tolerance`` (mm)."""
+    """The region ``move`` sweeps, meshed inscribed within ``tolerance`` (mm): a tilted
+    cutter's in its own frame (:mod:`swept.machining.rotary`), a turning one's by the mesh
+    engine."""
+    if not upright(move):
+        if not keeps_axis(move):
+            return rotary_solid(cutter, move, tolerance)
+        rotation, local = tool_frame(move)
+        return tilted_solid(rotation, move_solid(cutter, local, tolerance))
     body = _cutter_solid(cutter, tolerance)
     if move.kind != "arc":
         copies = [body.translate(move.start), body.translate(move.end)]
@@ -99,7 +117,12 @@ def _runs(cutter: Cutter, moves: Sequence[Segment]) -> list[list[Segment]]:
 
 
 def _level(cutter: Cutter, move: Segment) -> bool:
-    return cutter.shape == "flat" and move.kind != "arc" and move.start[2] == move.end[2]
+    return (
+        cutter.shape == "flat"
+        and move.kind != "arc"
+        and move.start[2] == move.end[2]
+        and upright(move)
+    )
 
 
 def level_run_solid(
@@ -154,6 +177,11 @@ def united_locally(
 
 def inside_move(points: np.ndarray, cutter: Cutter, move: Segment) -> np.ndarray:
     """(n, 3) -> (n,) bool: exactly, whether the move's region holds each point."""
+    if not upright(move):
+        if not keeps_axis(move):
+            return in_rotary_move(points, cutter, move)
+        rotation, local = tool_frame(move)
+        return inside_move(np.asarray(points, dtype=float) @ rotation, cutter, local)
     if move.kind != "arc":
         return in_line_sweep(points, cutter, move.start, move.end)
     return in_arc_sweep(
@@ -162,12 +190,18 @@ def inside_move(points: np.ndarray, cutter: Cutter, move: Segment) -> np.ndarray
 
 
 def move_bounds(cutter: Cutter, move: Segment) -> np.ndarray:
-    """(2, 3) a box holding the move's region: its path's box grown by the cutter's."""
+    """(2, 3) a box holding the move's region: its path's box grown by the cutter's (a
+    tilted cutter's box of its turned bounding cylinder; a turning one's ball of reach)."""
+    if not keeps_axis(move):
+        return rotary_bounds(cutter, move)
+    rotation = orientation(np.array(move.rotary_start))[0] if not upright(move) else np.eye(3)
+    corners = np.array([[x, y, z] for x in (-1, 1) for y in (-1, 1) for z in (0, 1)])
+    box = (corners * [cutter.R, cutter.R, cutter.length]) @ rotation.T
     u = np.linspace(0.0, 1.0, 65)
     path = move.point(u) if move.kind == "arc" else np.array([move.start, move.end])
     slack = move.radius * (1 - math.cos(move.angle / 128)) if move.kind == "arc" else 0.0
-    lower = path.min(axis=0) - slack - [cutter.R, cutter.R, 0.0]
-    upper = path.max(axis=0) + slack + [cutter.R, cutter.R, cutter.length]
+    lower = path.min(axis=0) - slack + box.min(axis=0)
+    upper = path.max(axis=0) + slack + box.max(axis=0)
     return np.array([lower, upper])
 
 
@@ -218,6 +252,7 @@ class Removal:
     check: Check
     timings: dict[str, float] = field(default_factory=dict)
     notes: tuple[str, ...] = ()
+    rotary: dict | None = None  # rotary_summary: the moves that turn the cutter's axis
 
     @property
     def volume(self) -> float:
@@ -287,6 +322,14 @@ def machine(
     reach = np.array([move_bounds(cutter, m) for m in moves])
     extent = np.array([reach[:, 0].min(axis=0), reach[:, 1].max(axis=0)])
     absolute = tolerance * cutter.diameter
+    notes: tuple[str, ...] = ()
+    rotary = rotary_summary(cutter, moves, absolute)
+    if rotary is not None:
+        notes += (
+            f"{rotary['moves']} moves turn the cutter's axis (A, B, C): swept by the mesh "
+            f"engine along {rotary['screws']} screws ({rotary['exact_screws']} moves exactly "
+            f"one screw), within {rotary['bound']:.3g} mm of the true motion",
+        )
     if workers is None and scheduler is None and len(moves) >= DISTRIBUTED_FROM:
         workers = os.cpu_count() or 1
     if scheduler is not None or (workers or 1) > 1:
@@ -302,7 +345,6 @@ def machine(
     removed = part = None
     by_segment: tuple[tuple[int, float], ...] = ()
     collisions: tuple[Collision, ...] = ()
-    notes: tuple[str, ...] = ()
     if job.stock is not None:
         stock = _manifold(job.stock.mesh)
         removed, part = trimesh_of(stock ^ swept), trimesh_of(stock - swept)
@@ -349,6 +391,7 @@ def machine(
         check,
         timings,
         notes,
+        rotary,
     )
 
 

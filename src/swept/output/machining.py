@@ -67,6 +67,8 @@ def machining_report(removal: Removal) -> dict:
         "notes": list(removal.notes),
         "timings": dict(removal.timings),
     }
+    if removal.rotary is not None:
+        report["rotary"] = dict(removal.rotary)
     if job.stock is not None:
         stock = float(job.stock.mesh.volume)
         report["stock"] = {

@@ -1,0 +1,235 @@
+"""Moves that turn the rotary axes A, B, C: tool-centre-point (RTCP) 5-axis motion.
+
+The machine model (LinuxCNC TCP / Fanuc G43.4): X Y Z are the tool tip in the workpiece
+frame, and the tool's orientation is ``R = Rz(C) Ry(B) Rx(A)`` (A about X first, then B
+about Y, then C about Z, all workpiece axes) applied about the tip to the cutter (tip at
+the origin, axis +z). Within a block the tip moves linearly and the three angles linearly.
+
+A cutter is a solid of revolution about its axis, so what it occupies depends on its axis
+``R e_z`` only. A move that keeps the axis (no turn, or a turn about the tool's own axis)
+is the tilted cutter's Minkowski sum with the path: the 3-axis closed forms in the tool's
+frame (:func:`tool_frame`). A move that turns the axis is not a Minkowski sum: the cutter's
+inscribed mesh is swept by the general engine along screws (:mod:`swept.polyhedral`).
+One angle turning, with the tip still or moving along the turning axis (which is then a
+fixed world axis through the tip), is exactly one screw; any other turn is bisected into
+Chasles' screws within ``FRACTION`` of the tolerance of the true motion
+(:func:`swept.polyhedral.sampling.sampled_screws`). The membership test of a turning move
+(:func:`in_rotary_move`) uses the exact cutter along the true motion, not the screws.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, replace
+from functools import lru_cache
+
+import manifold3d
+import numpy as np
+from scipy.spatial.transform import Rotation
+
+from swept.errors import BuildError
+from swept.machining.cutter import Cutter
+from swept.machining.gcode import Segment
+from swept.machining.segment_sweep import first_contact
+from swept.mesh.manifold import solid_of
+from swept.polyhedral.assembly import build
+from swept.polyhedral.sampling import FRACTION, MAX_DEPTH, sampled_screws
+from swept.polyhedral.screw import ScrewSegment
+
+AXES = np.eye(3)
+PARALLEL = 1e-12  # |a x b| below this: the axes are parallel
+UPRIGHT = (0.0, 0.0, 0.0)
+MAX_PIECES = 4096  # first intervals of the membership search
+
+
+def orientation(abc: np.ndarray) -> np.ndarray:
+    """(n, 3, 3) ``Rz(C) Ry(B) Rx(A)`` for (n, 3) angles in degrees (scipy's extrinsic
+    x, y, z)."""
+    return Rotation.from_euler("xyz", np.atleast_2d(abc), degrees=True).as_matrix()
+
+
+def turns(move: Segment) -> bool:
+    """Whether the move changes any rotary axis."""
+    return move.rotary_start != move.rotary_end
+
+
+def _turning_axis(move: Segment) -> tuple[np.ndarray, float] | None:
+    """(world axis, turn in radians) when exactly one rotary axis turns: Rx(A) turns about
+    Rz(C) Ry(B) e_x, Ry(B) about Rz(C) e_y, Rz(C) about e_z, each fixed while it alone
+    turns; None when none or several turn."""
+    start, end = move.rotary_start, move.rotary_end
+    changing = [i for i in range(3) if start[i] != end[i]]
+    if len(changing) != 1:
+        return None
+    i = changing[0]
+    outer = [0.0] * (i + 1) + list(start[i + 1 :])  # the axes applied after axis i
+    axis = orientation(np.array(outer))[0] @ AXES[i]
+    return axis, math.radians(end[i] - start[i])
+
+
+def keeps_axis(move: Segment) -> bool:
+    """Whether the cutter's axis stays put over the move (no turn, or one axis turning
+    about the tool's own axis): then the move is a Minkowski sum."""
+    if not turns(move):
+        return True
+    turning = _turning_axis(move)
+    if turning is None:
+        return False
+    tool = orientation(np.array(move.rotary_start))[0][:, 2]
+    return float(np.linalg.norm(np.cross(turning[0], tool))) <= PARALLEL
+
+
+def upright(move: Segment) -> bool:
+    """The cutter's axis is +z over the whole move: the 3-axis case, untouched."""
+    start = move.rotary_start
+    return keeps_axis(move) and start[0] % 360.0 == 0.0 and start[1] % 360.0 == 0.0
+
+
+def tool_frame(move: Segment) -> tuple[np.ndarray, Segment]:
+    """(R, the move in the tool's frame) for a move that keeps its axis: K moved by
+    R (the orientation at its start) along the path P is R (K + R^T P), so the 3-axis
+    forms apply to the path turned by R^T and the result is turned back by R."""
+    rotation = orientation(np.array(move.rotary_start))[0]
+
+    def back(point):
+        return None if point is None else tuple(float(v) for v in rotation.T @ point)
+
+    local = replace(
+        move,
+        start=back(move.start),
+        end=back(move.end),
+        centre=back(move.centre),
+        normal=back(move.normal),
+        rotary_start=UPRIGHT,
+        rotary_end=UPRIGHT,
+    )
+    return rotation, local
+
+
+def tilted_solid(rotation: np.ndarray, solid: manifold3d.Manifold) -> manifold3d.Manifold:
+    """A solid of the tool's frame in the workpiece frame."""
+    return solid.transform(np.column_stack([rotation, np.zeros(3)]))
+
+
+class _Motion:
+    """The true pose of a turning move at fractions u: R(u) of the linear angles, the tip
+    P(u) = s + u (e - s)."""
+
+    def __init__(self, move: Segment):
+        self.abc0 = np.array(move.rotary_start, dtype=float)
+        self.turn = np.array(move.rotary_end, dtype=float) - self.abc0
+        self.start = np.array(move.start, dtype=float)
+        self.path = np.array(move.end, dtype=float) - self.start
+
+    def __call__(self, u: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        u = np.asarray(u, dtype=float).reshape(-1)
+        rotation = orientation(self.abc0 + u[:, None] * self.turn)
+        return rotation, self.start + u[:, None] * self.path
+
+    @property
+    def spin(self) -> float:
+        """A bound of |omega| (rad per unit of u): |A'| + |B'| + |C'| (omega is
+        C' e_z + B' Rz e_y + A' Rz Ry e_x)."""
+        return float(np.radians(np.abs(self.turn)).sum())
+
+
+@dataclass(frozen=True, eq=False)
+class RotaryPath:
+    """A turning move's screws for one tolerance: ``exact`` when it is one screw, else
+    ``bound`` (mm) is how far a point of the cutter can be from its true pose."""
+
+    screws: tuple[ScrewSegment, ...]
+    bound: float
+    exact: bool
+
+
+@lru_cache(maxsize=4096)
+def rotary_path(cutter: Cutter, move: Segment, tolerance: float) -> RotaryPath:
+    """The screws of a move that turns the cutter's axis, within ``FRACTION`` of the
+    absolute ``tolerance`` of its true motion (exactly one screw where it is one)."""
+    motion = _Motion(move)
+    (rotation,), (tip,) = motion(np.zeros(1))
+    turning = _turning_axis(move)
+    if turning is not None:
+        axis, angle = turning
+        path = motion.path
+        across = float(np.linalg.norm(np.cross(path, axis)))
+        if across <= PARALLEL * max(1.0, float(np.linalg.norm(path))):
+            if not path.any() and abs(angle) > 2 * math.pi:
+                angle = math.copysign(2 * math.pi, angle)  # more turns sweep nothing more
+            screw = ScrewSegment(rotation, tip, rotation.T @ axis * angle, rotation.T @ path)
+            return RotaryPath((screw,), 0.0, True)
+    budget = FRACTION * tolerance
+
+    def refuse(a: float, b: float) -> BuildError:
+        return BuildError(
+            f"line {move.line}: the tool cannot follow the rotary move within {budget:.3g} mm "
+            f"by screws between u = {a:g} and {b:g} of it after {MAX_DEPTH} bisections; use "
+            "a coarser --tolerance or split the move"
+        )
+
+    found = sampled_screws(motion, reach(cutter), budget, refuse)
+    return RotaryPath(tuple(s for _, s, _ in found), max(b for _, _, b in found), False)
+
+
+def reach(cutter: Cutter) -> float:
+    """The farthest point of the cutter from its tip."""
+    return math.hypot(cutter.R, cutter.length)
+
+
+def rotary_solid(cutter: Cutter, move: Segment, tolerance: float) -> manifold3d.Manifold:
+    """The region a turning move sweeps, within ``tolerance`` (mm): the cutter's inscribed
+    mesh (within tolerance / 2) swept along the screws (within FRACTION of it of the true
+    motion) by the engine at a chordal tolerance of tolerance / 4."""
+    path = rotary_path(cutter, move, tolerance)
+    body = cutter.mesh(tolerance / 2)
+    built = build(body, path.screws, tolerance / 4)
+    mesh = built.solid.mesh
+    return solid_of(mesh.vertices, mesh.faces, f"the rotary move of line {move.line}")
+
+
+def rotary_bounds(cutter: Cutter, move: Segment) -> np.ndarray:
+    """(2, 3) a box holding a turning move's region: the tip's path grown by the ball of
+    the cutter's reach about the tip."""
+    ends = np.array([move.start, move.end], dtype=float)
+    return np.array([ends.min(axis=0) - reach(cutter), ends.max(axis=0) + reach(cutter)])
+
+
+def in_rotary_move(points: np.ndarray, cutter: Cutter, move: Segment) -> np.ndarray:
+    """(n, 3) -> (n,) whether each point is in the region of a turning move, by the exact
+    cutter along the true motion: p is inside iff f(u) = sd(R(u)^T (p - P(u))) <= 0 for
+    some u in [0, 1], sd the cutter's exact signed distance (1-Lipschitz), and
+    |d/du R^T (p - P)| <= |omega| |p - P(u)| + |P'| <= spin max(|p - s|, |p - e|) + |e - s|
+    (|p - P(u)| is convex in u), a constant per point for the branch and bound."""
+    p = np.asarray(points, dtype=float).reshape(-1, 3)
+    motion = _Motion(move)
+    end = motion.start + motion.path
+    far = np.maximum(np.linalg.norm(p - motion.start, axis=1), np.linalg.norm(p - end, axis=1))
+    speed = motion.spin * far + float(np.linalg.norm(motion.path))
+    pieces = min(MAX_PIECES, max(1, math.ceil(float(speed.max(initial=0.0)) / cutter.R)))
+
+    def distance(i: np.ndarray, u: np.ndarray) -> np.ndarray:
+        rotation, tip = motion(u)
+        local = np.einsum("nji,nj->ni", rotation, p[i] - tip)
+        return cutter.signed_distance(local)
+
+    return first_contact(distance, speed, 1.0, pieces)
+
+
+def rotary_summary(cutter: Cutter, moves: tuple[Segment, ...], tolerance: float) -> dict | None:
+    """report.json's ``rotary``: the moves that turn the cutter's axis, how many screws
+    they took, how many were one exact screw, and the screws' largest distance from the
+    true motion (mm, Hausdorff, ``FRACTION`` of the tolerance at most); None without any."""
+    turning = [m for m in moves if not keeps_axis(m)]
+    if not turning:
+        return None
+    paths = [rotary_path(cutter, m, tolerance) for m in turning]
+    return {
+        "moves": len(turning),
+        "tilted_moves": sum(1 for m in moves if keeps_axis(m) and not upright(m)),
+        "exact_screws": sum(1 for p in paths if p.exact),
+        "screws": sum(len(p.screws) for p in paths),
+        "bound": max(p.bound for p in paths),
+        "budget": FRACTION * tolerance,
+        "lines": [m.line for m in turning[:20]],
+    }

@@ -1,0 +1,197 @@
+"""5-axis moves (A, B, C turning, tool-centre-point) against truths derived here: a flat
+and a ball mill turned about the tip (quadrature of the turned sections), a tilt while the
+tip moves (a Monte Carlo of very dense true poses), the membership against those poses,
+and bad input in one line."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+from scipy.integrate import quad
+
+from machining.test_machining_cli import CUTTER, GCODE, spec
+from swept.errors import SpecError
+from swept.machining.cutter import Cutter
+from swept.machining.gcode import Segment, parse_gcode
+from swept.machining.job import Machining, Stock
+from swept.machining.removal import inside_program, machine, move_solid
+from swept.machining.rotary import orientation, rotary_path
+from swept.mesh.manifold import trimesh_of
+from test_cli import run as swept_cli
+
+FLAT = Cutter("flat", 6.0, 20.0)
+BALL = Cutter("ball", 6.0, 12.0)
+TILT = Segment("line", (0.0, 0.0, 0.0), (10.0, 0.0, 0.0), 1, rotary_end=(30.0, 20.0, 0.0))
+
+
+def job(text: str, cutter: Cutter, stock: Stock | None = None) -> Machining:
+    return Machining("rotary", cutter, parse_gcode(text, start=(0.0, 0.0, 0.0)), stock)
+
+
+def _union_length(intervals: list[tuple[float, float]], turn: float) -> float:
+    """The measure of the union of the angle intervals, each swept over [0, turn]."""
+    spans = sorted((lo, hi + turn) for lo, hi in intervals if lo <= hi)
+    total, current = 0.0, None
+    for lo, hi in spans:
+        if current and lo <= current[1]:
+            current = (current[0], max(current[1], hi))
+        else:
+            total += current[1] - current[0] if current else 0.0
+            current = (lo, hi)
+    return total + (current[1] - current[0] if current else 0.0)
+
+
+def _turned_volume(cutter: Cutter, turn: float) -> float:
+    """The volume a cutter turned by ``turn`` about an axis through its tip normal to its
+    own axis sweeps. The section at distance x along the turning axis is, in polar
+    coordinates (rho, alpha from the tool axis), a disc of radius w = sqrt(r^2 - x^2)
+    about (0, r) (a ball's end; r = 0 for a flat mill) and the rectangle [-w, w] x [r, L]:
+    at radius rho the disc holds |alpha| <= acos((rho^2 + r^2 - w^2) / (2 rho r)), the
+    rectangle acos(L / rho) <= |alpha| <= min(acos(r / rho), asin(w / rho)). Turned, each
+    interval grows by the turn; area = int rho |union| drho, volume = int area dx."""
+    R, L = cutter.R, cutter.length
+    ball = R if cutter.shape == "ball" else 0.0
+
+    def intervals(w: float, rho: float) -> list[tuple[float, float]]:
+        out = []
+        if ball:
+            c = (rho * rho + ball * ball - w * w) / (2 * rho * ball)
+            if c <= 1:
+                d = math.acos(max(c, -1.0))
+                out.append((-d, d))
+        if rho >= ball:
+            a1 = math.acos(min(1.0, L / rho))
+            a2 = min(math.acos(min(1.0, ball / rho)), math.asin(min(1.0, w / rho)))
+            out += [(-a2, -a1), (a1, a2)]
+        return out
+
+    def area(x: float) -> float:
+        w = math.sqrt(max(R * R - x * x, 0.0))
+        knots = sorted({0.0, w, ball, ball - w, ball + w, L, math.hypot(w, L)})
+        knots = [k for k in knots if k >= 0]
+        return sum(
+            quad(lambda rho: rho * _union_length(intervals(w, rho), turn), a, b, limit=200)[0]
+            for a, b in zip(knots[:-1], knots[1:])
+        )
+
+    return 2 * quad(area, 0.0, R, limit=200, epsabs=1e-9)[0]
+
+
+def test_the_quadrature_gives_the_cutter_unturned():
+    assert _turned_volume(FLAT, 0.0) == pytest.approx(FLAT.volume, rel=1e-9)
+    assert _turned_volume(BALL, 0.0) == pytest.approx(BALL.volume, rel=1e-7)
+
+
+def test_a_flat_mill_turned_by_a_about_its_tip_is_one_screw_and_its_quadrature():
+    truth = _turned_volume(FLAT, math.pi / 2)  # 2481.886 mm^3
+    removal = machine(job("G1 A90\n", FLAT), tolerance=3e-3)
+    assert removal.certified
+    assert abs(removal.volume - truth) <= removal.volume_error
+    assert 0 < truth - removal.volume <= 3e-3 * truth  # inscribed: -1.3e-3
+    rotary = removal.report["rotary"]
+    assert rotary["moves"] == 1 and rotary["screws"] == 1 and rotary["exact_screws"] == 1
+    assert rotary["bound"] == 0.0
+    assert any("1 moves turn the cutter's axis" in note for note in removal.notes)
+
+
+def test_a_ball_mill_turned_by_b_about_its_tip_is_its_quadrature():
+    truth = _turned_volume(BALL, math.radians(60))
+    removal = machine(job("G1 B-60\n", BALL), tolerance=3e-3)
+    assert removal.certified
+    assert abs(removal.volume - truth) <= removal.volume_error
+    assert 0 < truth - removal.volume <= 3e-3 * truth
+
+
+def _dense_poses(move: Segment, count: int) -> tuple[np.ndarray, np.ndarray]:
+    """The true poses of a move at ``count`` times, written out here: R = Rz Ry Rx of
+    the linear angles (matrices by hand), the tip linear."""
+    u = np.linspace(0.0, 1.0, count)
+    a, b, c = (np.radians(s + u * (e - s)) for s, e in zip(move.rotary_start, move.rotary_end))
+    one, nil = np.ones_like(u), np.zeros_like(u)
+    rx = np.array([[one, nil, nil], [nil, np.cos(a), -np.sin(a)], [nil, np.sin(a), np.cos(a)]])
+    ry = np.array([[np.cos(b), nil, np.sin(b)], [nil, one, nil], [-np.sin(b), nil, np.cos(b)]])
+    rz = np.array([[np.cos(c), -np.sin(c), nil], [np.sin(c), np.cos(c), nil], [nil, nil, one]])
+    rotation = np.einsum("ijn,jkn,kln->nil", rz, ry, rx)
+    tip = np.array(move.start) + u[:, None] * (np.array(move.end) - np.array(move.start))
+    return rotation, tip
+
+
+def test_the_orientation_is_rz_ry_rx():
+    rotation, _ = _dense_poses(TILT, 7)
+    u = np.linspace(0, 1, 7)[:, None]
+    assert np.allclose(orientation(u * np.array(TILT.rotary_end)), rotation, atol=1e-14)
+
+
+def _min_distance(points: np.ndarray, cutter: Cutter, poses) -> np.ndarray:
+    rotation, tip = poses
+    best = np.full(len(points), np.inf)
+    for r, x in zip(rotation, tip):
+        best = np.minimum(best, cutter.signed_distance((points - x) @ r))
+    return best
+
+
+def test_a_tilt_while_the_tip_moves_against_a_monte_carlo_of_dense_true_poses():
+    tolerance = 0.06  # mm (1e-2 of the diameter)
+    path = rotary_path(FLAT, TILT, tolerance)
+    assert not path.exact and len(path.screws) > 1 and path.bound <= tolerance / 4
+    mesh = trimesh_of(move_solid(FLAT, TILT, tolerance))
+    assert mesh.is_watertight
+    lower, upper = mesh.bounds[0] - 0.5, mesh.bounds[1] + 0.5
+    points = np.random.default_rng(7).uniform(lower, upper, (20_000, 3))
+    inside = _min_distance(points, FLAT, _dense_poses(TILT, 2001)) <= 0
+    box = float(np.prod(upper - lower))
+    share = inside.mean()
+    estimate, error = share * box, box * math.sqrt(share * (1 - share) / len(points))
+    assert error < 0.015 * estimate  # the standard error: about 27 mm^3 of 2300
+    assert abs(mesh.volume - estimate) <= 4 * error
+
+
+def test_membership_of_a_turning_move_against_the_true_poses():
+    rng = np.random.default_rng(3)
+    rotation, tip = _dense_poses(TILT, 2001)
+    local = rng.uniform([-3, -3, 0], [3, 3, 20], (6000, 3))
+    local = local[FLAT.signed_distance(local) < -1e-4][:1500]  # strictly in the cutter
+    pick = rng.integers(0, len(tip), len(local))  # random times of the true motion
+    swept = np.einsum("nij,nj->ni", rotation[pick], local) + tip[pick]
+    assert inside_program(swept, FLAT, (TILT,)).all()
+    near = rng.uniform([-4, -14, -3], [20, 4, 21], (20_000, 3))
+    gap = _min_distance(near, FLAT, (rotation, tip))
+    # between dense poses a point moves at most spin |p - P| + |P'| times half their step
+    reach = np.linalg.norm(near, axis=1) + 10.0
+    slack = (math.radians(50) * reach + 10.0) / (2 * 2000)
+    outside = near[(gap > slack + 1e-6) & (gap < slack + 0.3)]
+    assert len(outside) > 200
+    assert not inside_program(outside, FLAT, (TILT,)).any()
+
+
+def test_a_tilted_cutter_cuts_its_tilted_slot():
+    """Placed at A = 90 (the first move sweeps nothing), the flat mill lies along -y; a
+    line along x sweeps the hull of two copies: V(K) + 30 A_perp, the shadow along x of a
+    cylinder across it 2 R L."""
+    tilted = Machining("tilt", FLAT, parse_gcode("G0 X0 Y0 Z0 A90\nG1 X30\n"))
+    removal = machine(tilted, tolerance=1e-3)
+    truth = FLAT.volume + 30 * 2 * FLAT.R * FLAT.length
+    assert removal.certified and "rotary" not in removal.report
+    assert abs(removal.volume - truth) <= removal.volume_error
+    assert 0 < truth - removal.volume <= 2e-3 * truth
+    assert removal.swept.bounds[0][1] == pytest.approx(-20.0) and removal.swept.bounds[1][2] <= 3
+
+
+def test_a_three_axis_program_with_c_words_is_three_axis():
+    plain = machine(job("G1 X10\nG1 Y5\n", FLAT), tolerance=1e-3)
+    spun = machine(job("G1 X10 C45\nG1 Y5 C-30\n", FLAT), tolerance=1e-3)
+    assert spun.volume == plain.volume and "rotary" not in spun.report
+
+
+def test_a_rotary_arc_is_one_line_naming_the_line(tmp_path):
+    with pytest.raises(SpecError, match="line 2: rotary axes"):
+        parse_gcode("G0 X0 Y0 Z0\nG2 X2 I1 A10\n")
+    path = spec(tmp_path, CUTTER + GCODE, "G0 X0 Y0 Z0\nG1 A30\nG3 X2 I1 B5\n")
+    done = swept_cli(["run", str(path), "--out", "out"], tmp_path)
+    assert done.returncode == 2 and "line 3: rotary axes (A, B, C) that turn" in done.stderr
+    assert len(done.stderr.strip().splitlines()) == 1 and not (tmp_path / "out").exists()
+    path = spec(tmp_path, CUTTER + GCODE, "G0 X0 Y0 Z0\nG1 A2000000\n")
+    done = swept_cli(["run", str(path), "--out", "out"], tmp_path)
+    assert done.returncode == 2 and "line 2: A = 2e+06 degrees" in done.stderr
