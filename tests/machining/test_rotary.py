@@ -195,3 +195,7 @@ def test_a_rotary_arc_is_one_line_naming_the_line(tmp_path):
     path = spec(tmp_path, CUTTER + GCODE, "G0 X0 Y0 Z0\nG1 A2000000\n")
     done = swept_cli(["run", str(path), "--out", "out"], tmp_path)
     assert done.returncode == 2 and "line 2: A = 2e+06 degrees" in done.stderr
+    path = spec(tmp_path, CUTTER + GCODE, "G0 X0 Y0 Z0\nG1 X10 A300 B100\n")
+    done = swept_cli(["run", str(path), "--out", "out"], tmp_path)
+    assert done.returncode == 2 and "line 2: a rotary move that turns by 400" in done.stderr
+    assert len(done.stderr.strip().splitlines()) == 1 and not (tmp_path / "out").exists()

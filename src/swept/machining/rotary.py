@@ -160,6 +160,11 @@ def rotary_path(cutter: Cutter, move: Segment, tolerance: float) -> RotaryPath:
             screw = ScrewSegment(rotation, tip, rotation.T @ axis * angle, rotation.T @ path)
             return RotaryPath((screw,), 0.0, True)
     budget = FRACTION * tolerance
+    if motion.spin > 2 * math.pi:
+        raise BuildError(
+            f"line {move.line}: a rotary move that turns by {math.degrees(motion.spin):.6g} "
+            "degrees in all while it is not one screw; split it into moves of at most 360"
+        )
 
     def refuse(a: float, b: float) -> BuildError:
         return BuildError(
