@@ -18,7 +18,7 @@ from swept.polyhedral.trajectory import ArmTrajectory, Sampling
 
 ARM_CONTAINS = 1e-4  # an arm's default membership tolerance, of the diagonal
 
-KINDS = ("rotation", "translation", "screw", "keyframes", "trajectory")
+KINDS = ("rotation", "translation", "screw", "keyframes", "trajectory", "sampled")
 
 
 @dataclass(frozen=True, eq=False)
