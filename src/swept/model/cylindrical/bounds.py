@@ -34,11 +34,13 @@ def union(bounds: list[Bound]) -> Sources:
     return frozenset().union(*(b.sources for b in bounds))
 
 
-def bounds(state: State, w: sp.Symbol, points: np.ndarray):
+def bounds(
+    state: State, w: sp.Symbol, points: np.ndarray
+) -> tuple[list[Bound], list[Bound], list[Half]]:
     """Lower and upper bounds on w from each constraint on it; the other constraints."""
     lower: list[Bound] = []
     upper: list[Bound] = []
-    rest = []
+    rest: list[Half] = []
     for index, half in enumerate(state.halves):
         if w not in half.g.free_symbols:
             rest.append(half)

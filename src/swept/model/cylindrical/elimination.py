@@ -76,7 +76,7 @@ def eliminate_one(rng: np.random.Generator, state: State) -> State:
             "(linear, or quadratic with a constant leading coefficient); write such a "
             "solid as a parametric entity",
         )
-    points, state = region(state, rng, list(state.halves))
+    points, state = region(state, rng, state.halves)
     plans, failures = [], []
     for w in candidates:
         try:

@@ -8,6 +8,7 @@ metres); where the domain is too small for the samples, the box shrinks to it fi
 
 from __future__ import annotations
 
+from collections.abc import Callable, Sequence
 from dataclasses import replace
 from typing import NoReturn
 
@@ -43,19 +44,21 @@ def box_points(state: State, rng: np.random.Generator, count: int = SAMPLES) -> 
     return rng.uniform(lower, upper, size=(count, len(state.remaining)))
 
 
-def holds(state: State, halves: list[Half], points: np.ndarray) -> np.ndarray:
+def holds(state: State, halves: Sequence[Half], points: np.ndarray) -> np.ndarray:
     """(len(halves), n): each g >= 0 at each point, to 1e-9 of its size there."""
     g = values(state, [h.g for h in halves], points)
     slack = -TOLERANCE * magnitude(g, axis=1)[:, None]
     return np.nan_to_num(g, nan=-np.inf) >= slack
 
 
-def satisfied(state: State, halves: list[Half], points: np.ndarray) -> np.ndarray:
+def satisfied(state: State, halves: Sequence[Half], points: np.ndarray) -> np.ndarray:
     """(n,): every half holds at the point."""
     return holds(state, halves, points).all(axis=0)
 
 
-def region(state: State, rng: np.random.Generator, halves: list[Half]) -> tuple[np.ndarray, State]:
+def region(
+    state: State, rng: np.random.Generator, halves: Sequence[Half]
+) -> tuple[np.ndarray, State]:
     """Random points of the current domain (all ``halves`` hold), at least one, and the state
     with the sampling box they came from: a domain that fills under 1 % of the box first
     shrinks the box to its own extent."""
@@ -70,7 +73,7 @@ def region(state: State, rng: np.random.Generator, halves: list[Half]) -> tuple[
     return points[inside], state
 
 
-def still_open(state: State, rng: np.random.Generator, halves: list[Half]) -> tuple[Half, ...]:
+def still_open(state: State, rng: np.random.Generator, halves: Sequence[Half]) -> tuple[Half, ...]:
     """The halves that still have a remaining variable; a constant one must hold (else the
     domain is empty, raised)."""
     kept = []
@@ -82,7 +85,9 @@ def still_open(state: State, rng: np.random.Generator, halves: list[Half]) -> tu
     return tuple(kept)
 
 
-def margin(state: State, rng: np.random.Generator, halves: list[Half]):
+def margin(
+    state: State, rng: np.random.Generator, halves: Sequence[Half]
+) -> tuple[np.ndarray, np.ndarray, Callable[[np.ndarray], np.ndarray], np.ndarray]:
     """The point with the largest margin t, every g >= t |g| (|g| its size over the
     box), by SLSQP from a few starts in the box scaled to the unit cube; the scaled g
     there, and g as a function of unit coordinates. t < 0: D is empty; t = 0: D has
@@ -116,13 +121,13 @@ def margin(state: State, rng: np.random.Generator, halves: list[Half]):
     return lower + span * unit, g(unit), g, unit
 
 
-def empty(state: State, rng: np.random.Generator, halves: list[Half]) -> NoReturn:
+def empty(state: State, rng: np.random.Generator, halves: Sequence[Half]) -> NoReturn:
     """Raise the error of a domain with no sampled point: empty, or without interior."""
     x, scaled, _, _ = margin(state, rng, halves)
     refuse(state, halves, x, scaled)
 
 
-def refuse(state: State, halves: list[Half], x: np.ndarray, scaled: np.ndarray) -> NoReturn:
+def refuse(state: State, halves: Sequence[Half], x: np.ndarray, scaled: np.ndarray) -> NoReturn:
     """The error at the point of largest margin: empty (some g < 0 there), else no interior."""
     point = ", ".join(f"{s} = {np.round(v, 6) + 0:.4g}" for s, v in zip(state.remaining, x))
     worst = halves[int(np.argmin(scaled))]
@@ -137,7 +142,7 @@ def refuse(state: State, halves: list[Half], x: np.ndarray, scaled: np.ndarray) 
     )
 
 
-def tighten(state: State, rng: np.random.Generator, halves: list[Half]) -> State:
+def tighten(state: State, rng: np.random.Generator, halves: Sequence[Half]) -> State:
     """The state whose sampling box is the domain's extent (each variable's least and
     greatest value on it, by SLSQP from an interior point), so that sampling sees a small
     domain in a large box."""

@@ -3,6 +3,8 @@ rewritten, and phi(box) checked to lie in D before anything meshes it."""
 
 from __future__ import annotations
 
+from collections.abc import Mapping
+
 import numpy as np
 import sympy as sp
 
@@ -14,7 +16,7 @@ from swept.model.cylindrical.roots import simplify_roots, unroot
 from swept.model.cylindrical.sampling import SAMPLES, magnitude
 from swept.model.cylindrical.shells import shell
 from swept.model.cylindrical.state import Context, State, start
-from swept.model.domain import Constraint, Domain, outside
+from swept.model.domain import Constraint, Domain, Sources, outside
 from swept.model.parameter import Parameter
 
 
@@ -86,7 +88,9 @@ def check(context: Context, domain: Domain) -> None:
         )
 
 
-def unused(constraints: tuple[Constraint, ...], limits) -> tuple[str, ...]:
+def unused(
+    constraints: tuple[Constraint, ...], limits: Mapping[sp.Symbol, tuple[Sources, Sources]]
+) -> tuple[str, ...]:
     """Notes for the inequalities no limit of the box holds on (redundant or touching)."""
     used = {(sp.expand(b.f), b.value) for sides in limits.values() for side in sides for b in side}
     return tuple(
