@@ -1,4 +1,5 @@
-"""The membership test: seconds for 10^5 points, on the solid and in its bounding box.
+"""The membership test: seconds for 10^5 points, on the solid and in its bounding box,
+for three ground-truth solids and two robots (the built-in 3R arm and the 5-joint RRPRR).
 
 Baseline: scipy.optimize.least_squares(bounds=...) one point at a time on a subsample,
 extrapolated to the same count, printed as a ratio. Run: ``python benchmarks/bench_contains.py``.
@@ -15,11 +16,14 @@ from scipy.optimize import least_squares
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))
 
+import swept  # noqa: E402
 from cases import CASES  # noqa: E402
 from swept.mesh.contains import contains, membership  # noqa: E402
 
 COUNT = 100_000
 BASELINE = 200
+TRUTHS = ("capsule", "ball_torus", "hollow_ball")
+ROBOTS = ("arm-3r", "paper-robot-rrprr")
 
 
 def per_point(sweep, points: np.ndarray) -> float:
@@ -36,12 +40,13 @@ def per_point(sweep, points: np.ndarray) -> float:
 
 
 def main() -> None:
-    print(f"{'case':12} {'points':>10} {'seconds':>9} {'inside':>7} {'per-point x':>12}")
+    print(f"{'case':18} {'points':>10} {'seconds':>9} {'inside':>7} {'per-point x':>12}")
     rng = np.random.default_rng(0)
-    for name in ("capsule", "ball_torus", "hollow_ball"):
-        sweep = CASES[name].sweep()
+    cases = [(name, CASES[name].sweep(), np.array(CASES[name].bbox)) for name in TRUTHS]
+    cases += [(name, swept.load(name), None) for name in ROBOTS]
+    for name, sweep, box in cases:
         membership(sweep)  # the cached seed grid, built once
-        lo, hi = np.array(CASES[name].bbox)
+        lo, hi = sweep.bounds if box is None else box
         for label, points in (
             ("on solid", sweep.evaluate(sweep.sample(COUNT, seed=1))),
             ("in bbox", rng.uniform(lo, hi, (COUNT, 3))),
@@ -50,7 +55,7 @@ def main() -> None:
             inside = contains(sweep, points)
             seconds = time.perf_counter() - start
             ratio = per_point(sweep, points[:BASELINE]) * COUNT / seconds
-            print(f"{name:12} {label:>10} {seconds:9.2f} {inside.mean():7.3f} {ratio:11.0f}x")
+            print(f"{name:18} {label:>10} {seconds:9.2f} {inside.mean():7.3f} {ratio:11.0f}x")
 
 
 if __name__ == "__main__":

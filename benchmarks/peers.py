@@ -100,40 +100,50 @@ def volume(vertices: np.ndarray, faces: np.ndarray) -> float:
 
 def libigl(motion: Motion, grid: int, poses: int) -> float:
     """Stamping: min signed distance over the poses on a grid, then marching cubes."""
-    import igl
-
-    v, f = icosphere()
-    return volume(*igl.swept_volume(v, f, list(motion.transforms(poses)), grid_res=grid))
+    return igl_volume(*icosphere(), motion.transforms(poses), grid)
 
 
 def gpytoolbox(motion: Motion, eps: float, keyframes: int) -> float:
     """Spacetime numerical continuation; keyframes joined by Catmull-Rom and slerp."""
-    import gpytoolbox
-
-    v, f = icosphere()
-    u, g = gpytoolbox.swept_volume(
-        v, f, transformations=list(motion.transforms(keyframes)), eps=eps
-    )
-    return volume(u, g)
+    return gpytoolbox_volume(*icosphere(), motion.transforms(keyframes), eps)
 
 
 def warp(motion: Motion, grid: int, poses: int) -> float:
     """Brute-force stamping on the CPU (winding-number sign), then marching cubes."""
+    return warp_volume(*icosphere(), motion.transforms(poses), grid)
+
+
+# Any closed mesh (v, f) and (k, 4, 4) poses x -> R x + c along its motion, ends included:
+# the peers' own calls, shared by this file's ball and benchmarks/bench_mesh_peers.py.
+
+
+def igl_volume(v: np.ndarray, f: np.ndarray, poses: np.ndarray, grid: int) -> float:
+    import igl
+
+    return volume(*igl.swept_volume(v, f, list(poses), grid_res=grid))
+
+
+def gpytoolbox_volume(v: np.ndarray, f: np.ndarray, poses: np.ndarray, eps: float) -> float:
+    import gpytoolbox
+
+    u, g = gpytoolbox.swept_volume(v, f, transformations=list(poses), eps=eps)
+    return volume(u, g)
+
+
+def warp_volume(v: np.ndarray, f: np.ndarray, poses: np.ndarray, grid: int) -> float:
     import warp as wp
     import warp.geometry
+    from scipy.spatial.transform import Rotation
 
-    v, f = icosphere()
     with wp.ScopedDevice("cpu"):
         mesh = wp.Mesh(
-            wp.array(v, dtype=wp.vec3),
-            wp.array(f.ravel().astype(np.int32), dtype=wp.int32),
+            wp.array(np.asarray(v, dtype=np.float32), dtype=wp.vec3),
+            wp.array(np.asarray(f).ravel().astype(np.int32), dtype=wp.int32),
             support_winding_number=True,
         )
-        t = np.linspace(0, 1, poses)
-        half = motion.angle(t) / 2
-        pose = np.zeros((1, poses, 7), dtype=np.float32)
-        pose[0, :, :3] = motion.centre(t)
-        pose[0, :, 5], pose[0, :, 6] = np.sin(half), np.cos(half)  # quaternion xyzw about z
+        pose = np.zeros((1, len(poses), 7), dtype=np.float32)
+        pose[0, :, :3] = poses[:, :3, 3]
+        pose[0, :, 3:] = Rotation.from_matrix(poses[:, :3, :3]).as_quat()  # x y z w
         points, indices = warp.geometry.swept_volume_mesh([mesh], pose, resolution=(grid,) * 3)
         return volume(points.numpy(), indices.numpy().reshape(-1, 3))
 
