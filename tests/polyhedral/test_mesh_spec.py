@@ -12,6 +12,7 @@ import swept
 from polyhedral.meshes import CUBE
 from swept.cli import main
 from swept.errors import SpecError
+from swept.model.solid_file import closure_problem, shape_problem
 from swept.polyhedral.job import MeshSweep
 
 TURN = '[parameters]\nt = [0, 1]\n[[motions]]\ntype = "rotation"\naxis = [0, 0, 1]\nangle = "t"\n'
@@ -95,6 +96,28 @@ def test_an_inconsistent_orientation_says_how_many_faces(spec_in, capsys):
     faces[[0, 5]] = faces[[0, 5]][:, ::-1]
     flipped = trimesh.Trimesh(CUBE.vertices, faces, process=False)
     refused(spec_in(TURN, flipped), capsys, "entity.file: ", "part.stl", "2 of 12 faces")
+
+
+def test_a_self_intersecting_mesh_is_refused(spec_in, capsys):
+    """Two overlapping cubes in one file: closed and consistently oriented, yet no solid's
+    boundary (the overlap is wrapped twice); repair cannot mend it, so it is not offered."""
+    overlapping = trimesh.util.concatenate([CUBE, CUBE.copy().apply_translation([0.5, 0, 0])])
+    line = refused(spec_in(TURN, overlapping), capsys, "part.stl: self-intersecting", "2 times")
+    assert "repair" not in line
+
+
+def test_degenerate_faces_are_counted() -> None:
+    """A face of zero area (three points on a line) closing a mesh has no normal to cut a
+    sweep along. The cube's face (a, b, c) is split at the midpoint m of ab, and the
+    needle (a, b, m) closes the gap to the unsplit face across ab."""
+    vertices = np.vstack([CUBE.vertices, CUBE.vertices[CUBE.faces[0][:2]].mean(axis=0)])
+    a, b, c = CUBE.faces[0]
+    m = len(vertices) - 1
+    faces = np.vstack([CUBE.faces[1:], [[a, m, c], [m, b, c], [a, b, m]]])
+    assert closure_problem(faces) == ""  # closed and consistently oriented
+    mesh = trimesh.Trimesh(vertices, faces, process=False)
+    assert shape_problem(mesh) == "1 degenerate face (of zero area)"
+    assert shape_problem(CUBE) == ""
 
 
 def test_keyframes_without_a_header_list_the_accepted_ones(spec_in, capsys):

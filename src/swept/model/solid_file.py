@@ -43,9 +43,10 @@ def read_solid_mesh(path: Path, key: str, scale: float = 1.0, repair: bool | Non
         raise SpecError(f"{key}: {path}: vertices that are not finite numbers")
     if repair:
         mesh = _repaired(mesh, key, path)
-    problem = closure_problem(np.asarray(mesh.faces))
+    problem = closure_problem(np.asarray(mesh.faces)) or shape_problem(mesh)
     if problem:
-        fix = "; repair = true lets trimesh try to mend it" if repair is False else ""
+        mendable = repair is False and not problem.startswith("self-intersecting")
+        fix = "; repair = true lets trimesh try to mend it" if mendable else ""
         raise SpecError(f"{key}: {path}: {problem}{fix}")
     if mesh.volume < 0:
         mesh.invert()
@@ -54,6 +55,40 @@ def read_solid_mesh(path: Path, key: str, scale: float = 1.0, repair: bool | Non
     if scale != 1.0:
         mesh.apply_scale(scale)
     return mesh
+
+
+def shape_problem(mesh, points: int = 4096) -> str:
+    """Why a closed, consistently oriented mesh still bounds no solid (empty when it does):
+    degenerate faces (no normal for a sweep to cut along), or a surface that passes through
+    itself, found where it wraps sample points twice or -1 times (points of its box and
+    points a little inside each face: a valid mesh wraps each once or not at all)."""
+    from swept.mesh.winding import winding_numbers
+
+    vertices, faces = np.asarray(mesh.vertices, dtype=float), np.asarray(mesh.faces)
+    size = float(np.linalg.norm(np.ptp(vertices, axis=0)))
+    corners = vertices[faces]
+    normals = np.cross(corners[:, 1] - corners[:, 0], corners[:, 2] - corners[:, 0])
+    areas = np.linalg.norm(normals, axis=1)
+    degenerate = int((areas <= 1e-12 * size**2).sum())
+    if degenerate:
+        return f"{degenerate} degenerate face{'s' if degenerate != 1 else ''} (of zero area)"
+    rng = np.random.default_rng(5)
+    step = max(1, len(faces) // points)
+    sign = 1.0 if float(mesh.volume) >= 0 else -1.0  # inward is -normal for an outward mesh
+    inward = corners[::step].mean(axis=1) - sign * 1e-4 * size * (
+        normals[::step] / areas[::step, None]
+    )
+    box = rng.uniform(vertices.min(axis=0), vertices.max(axis=0), (points, 3))
+    samples = np.concatenate([box, inward])
+    winding = sign * winding_numbers(vertices, faces, samples)
+    odd = ~np.isin(winding, (0.0, 1.0))
+    if odd.any():
+        times = "/".join(str(int(v)) for v in np.unique(winding[odd])[:3])
+        return (
+            f"self-intersecting: the surface wraps {int(odd.sum())} of {len(samples)} sample "
+            f"points {times} times (a solid's wraps each once or not at all)"
+        )
+    return ""
 
 
 def closure_problem(faces: np.ndarray) -> str:

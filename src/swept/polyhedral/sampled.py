@@ -25,7 +25,7 @@ import numpy as np
 import trimesh
 
 from swept.errors import ArgumentError, BuildError
-from swept.model.solid_file import closure_problem
+from swept.model.solid_file import closure_problem, shape_problem
 from swept.polyhedral.job import MeshSweep
 from swept.polyhedral.sampling import FRACTION, PoseFunction, sampled_screws
 from swept.polyhedral.solve import MeshResult, Progress, sweep_mesh
@@ -87,7 +87,7 @@ def _closed(mesh: trimesh.Trimesh) -> trimesh.Trimesh:
         raise ArgumentError("mesh: a trimesh.Trimesh with triangles is needed")
     if not np.isfinite(mesh.vertices).all():
         raise ArgumentError("mesh: vertices that are not finite numbers")
-    problem = closure_problem(np.asarray(mesh.faces))
+    problem = closure_problem(np.asarray(mesh.faces)) or shape_problem(mesh)
     if problem:
         raise ArgumentError(f"mesh: {problem}")
     mesh = mesh.copy()
