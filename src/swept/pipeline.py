@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import time
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from functools import cached_property
 from pathlib import Path
 from typing import TYPE_CHECKING
@@ -17,6 +17,7 @@ from swept.machining.job import Machining
 from swept.machining.removal import Removal, machine
 from swept.mesh.certify import Check, certify
 from swept.mesh.classify import boundary_shares, on_boundary
+from swept.mesh.hull import hull_solid
 from swept.mesh.patch import Patch
 from swept.mesh.solid import Solid, assemble
 from swept.mesh.staged import staged_solid
@@ -232,9 +233,15 @@ def solve(
                 )
             except BuildError as staged_exc:
                 exc = BuildError(f"{exc}; stage by stage: {staged_exc}")
-        timings["classify"] = time.perf_counter() - start
-        notes += (f"{exc}; strata.stl holds the candidate strata (no volume)",)
-        return Result(sweep, analysis.strata, patches, notes, timings, absolute)
+        hull = None
+        if method == "jacobian":
+            hull = hull_solid(sweep, analysis.strata, patches, absolute, refinement)
+        if hull is None:
+            timings["classify"] = time.perf_counter() - start
+            notes += (f"{exc}; strata.stl holds the candidate strata (no volume)",)
+            return Result(sweep, analysis.strata, patches, notes, timings, absolute)
+        refused = str(exc).removesuffix("; no solid built")
+        body = replace(hull, notes=(f"no union of 3-face regions: {refused}", *hull.notes))
     timings["solid"] = time.perf_counter() - start
     return _finished(sweep, analysis.strata, patches, notes, timings, absolute, body, progress)
 

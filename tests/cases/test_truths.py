@@ -42,10 +42,7 @@ def describe(got: dict) -> str:
 
 # Sweeps swept cannot build a solid for yet, and says so ("no solid" and a note): the
 # accuracy test fails for them until it can (strict: it then says to drop the entry).
-GAPS = {
-    "implicit_ball_over_triangle": "issue 10: 5 parameters with a coupled domain, "
-    "12 % of x(Q) outside the union of the 3-face images",
-}
+GAPS: dict[str, str] = {}
 
 
 @pytest.mark.parametrize("name", NAMES)

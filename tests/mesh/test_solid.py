@@ -134,20 +134,22 @@ def test_arm_3r_with_joint_limits():
     assert result.solid.volume == pytest.approx(np.pi * moment, rel=2e-3)
 
 
-def test_uncovered_five_parameter_sweep_is_refused_not_wrong():
+def test_uncovered_five_parameter_sweep_is_the_hull_of_its_strata():
     """A ball over a triangle of translations (s + t <= 1): no 3-face reaches the slab's
-    middle, so the union of their images misses ~10 % of the volume. The solid is refused
-    with a note; membership still gets the Steiner volume 2 r A + pi r^2 P / 2 + 4 pi r^3 / 3."""
+    middle, so the union of their images would miss ~10 % of the volume; x(Q) is convex
+    (a Minkowski sum of convex sets), so the solid is the hull of its strata instead, and
+    it and membership both get the Steiner volume 2 r A + pi r^2 P / 2 + 4 pi r^3 / 3."""
     sweep = swept.load(DIRECTORY / "ball_over_triangle.toml")
     result = swept.solve(sweep)
-    assert result.solid is None
-    assert any("outside the union of the 3-face images" in note for note in result.notes)
+    assert result.certified
+    assert any("convex hull of its strata" in note for note in result.notes)
     envelope = [
         s for s in result.strata if "s + t = 1" in s.equations and "x - y = 0" in s.equations
     ]
     assert len(envelope) == 2 and all(s.closed_form for s in envelope)
     r, area, perimeter = 0.2, 0.5, 2 + np.sqrt(2)
     exact = 2 * r * area + np.pi * r**2 / 2 * perimeter + 4 / 3 * np.pi * r**3
+    assert result.volume == pytest.approx(exact, rel=2e-3)
     lo, hi = np.array([-r, -r, -r]), np.array([1 + r, 1 + r, r])
     points = np.random.default_rng(3).uniform(lo, hi, (20_000, 3))
     p = result.contains(points).mean()
