@@ -215,8 +215,16 @@ def solve(
     start = time.perf_counter()
     if progress:
         progress("solid", 0, 1)
+    # With 5 or more parameters no union of 3-face images is sure to cover x(Q) (a point's
+    # preimage can miss every 3-face): where x(Q) is convex its strata's hull is, first.
+    first = method == "jacobian" and len(sweep.parameters) >= 5
+    hull = hull_solid(sweep, analysis.strata, patches, absolute, refinement) if first else None
     try:
-        body = BUILDERS[method](sweep, analysis, patches, absolute, refinement)
+        body = (
+            hull
+            if hull is not None
+            else BUILDERS[method](sweep, analysis, patches, absolute, refinement)
+        )
     except BuildError as exc:
         if staged:  # four parameters: the union of the 3-face regions first, then stages
             try:
@@ -233,8 +241,7 @@ def solve(
                 )
             except BuildError as staged_exc:
                 exc = BuildError(f"{exc}; stage by stage: {staged_exc}")
-        hull = None
-        if method == "jacobian":
+        if method == "jacobian" and not first:
             hull = hull_solid(sweep, analysis.strata, patches, absolute, refinement)
         if hull is None:
             timings["classify"] = time.perf_counter() - start

@@ -4,8 +4,10 @@ The boundary of x(Q) lies in the union of its strata (MATH.md A.4), and every st
 in x(Q). So where x(Q) is convex, hull(strata) = x(Q): the hull is inside the convex x(Q),
 which holds every stratum, and it holds x(Q) = hull(boundary of x(Q)). The strata's
 tessellations are inscribed within the chordal tolerance, so the hull of their vertices
-is x(Q) within it, from inside; built at the tolerance and at four times it (twice the
-spacing), its volume extrapolates as a union's does.
+is x(Q) within it, from inside; built at a quarter of the tolerance and at the tolerance
+(twice the spacing), its volume extrapolates as a union's does (a ball of radius 0.1 over
+a triangle of legs 1.45 and 1.8: -0.42 % at the tolerance alone, -2e-5 extrapolated from
+a quarter of it, where extrapolating from the tolerance and four times it left -0.33 %).
 
 This is for sweeps the union of 3-face regions cannot take: with five parameters and a
 coupled domain, a point's preimage can miss every 3-face (a ball carried over a triangle
@@ -29,7 +31,7 @@ from swept.model.sweep import Sweep
 from swept.singular.stratum import Stratum
 
 MIDPOINTS = 512  # pairs of random points whose midpoints must lie in x(Q)
-COARSE = 4.0  # the coarse hull's tolerance, in fine ones (twice the spacing)
+FINER = 4.0  # the fine hull's tolerance is the strata's over this (half the spacing)
 
 
 def convex_image(sweep: Sweep, pairs: int = MIDPOINTS) -> bool:
@@ -53,8 +55,8 @@ def hull_solid(
     None; ``patches`` are the strata meshed at the absolute ``tolerance``."""
     if not convex_image(sweep):
         return None
-    coarse = [tessellate(s, COARSE * tolerance) for s in strata]
-    fine, rough = _hull(patches), _hull(coarse)
+    finer = [tessellate(s, tolerance / FINER) for s in strata]
+    fine, rough = _hull(finer), _hull(patches)
     if fine is None or rough is None:
         return None
     note = (
