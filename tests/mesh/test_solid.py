@@ -149,7 +149,7 @@ def test_uncovered_five_parameter_sweep_is_the_hull_of_its_strata():
     assert len(envelope) == 2 and all(s.closed_form for s in envelope)
     r, area, perimeter = 0.2, 0.5, 2 + np.sqrt(2)
     exact = 2 * r * area + np.pi * r**2 / 2 * perimeter + 4 / 3 * np.pi * r**3
-    assert result.volume == pytest.approx(exact, rel=2e-3)
+    assert result.volume == pytest.approx(exact, rel=1e-4)
     lo, hi = np.array([-r, -r, -r]), np.array([1 + r, 1 + r, r])
     points = np.random.default_rng(3).uniform(lo, hi, (20_000, 3))
     p = result.contains(points).mean()
