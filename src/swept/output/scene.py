@@ -9,6 +9,7 @@ import numpy as np
 
 from swept.mesh.patch import Patch
 from swept.output.decimate import decimate
+from swept.output.shells import compact
 from swept.singular.stratum import Stratum
 
 
@@ -38,9 +39,7 @@ def finite_part(vertices: np.ndarray, faces: np.ndarray) -> tuple[np.ndarray, np
     finite = np.isfinite(vertices).all(axis=1)
     if finite.all():
         return vertices, faces
-    faces = faces[finite[faces].all(axis=1)]
-    used, renumbered = np.unique(faces, return_inverse=True)
-    return vertices[used], renumbered.reshape(faces.shape)
+    return compact(vertices, faces[finite[faces].all(axis=1)])
 
 
 def face_budgets(counts: Sequence[int], max_triangles: int) -> list[int]:
