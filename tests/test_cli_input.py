@@ -2,6 +2,7 @@
 
 import subprocess
 import sys
+import time
 from pathlib import Path
 
 import pytest
@@ -72,6 +73,30 @@ def test_the_time_limit_stops_a_long_run_with_one_line(tmp_path):
     assert done.stderr == (
         f"swept: error: {REPRO / 'many-dh-rows.toml'}: stopped at the time limit of 8 s "
         "(--time-limit); nothing was written\n"
+    )
+    assert list(tmp_path.iterdir()) == []
+
+
+STUCK = """
+import time
+import swept.deadline
+from swept.cli import time_limited
+swept.deadline.GRACE = 0.5
+with time_limited(0.5, "spec.toml"):
+    time.sleep(60)  # a kernel call that no interrupt reaches
+"""
+
+
+def test_a_run_stuck_in_a_kernel_call_still_ends_soon_after_the_limit(tmp_path):
+    start = time.monotonic()
+    done = subprocess.run(
+        [sys.executable, "-c", STUCK], cwd=tmp_path, capture_output=True, text=True, timeout=50
+    )
+    assert time.monotonic() - start < 30
+    assert done.returncode == 2
+    assert done.stderr.strip() == (
+        "swept: error: spec.toml: stopped at the time limit of 0.5 s (--time-limit); nothing "
+        "was written (a geometry kernel call had not returned 0.5 s later)"
     )
     assert list(tmp_path.iterdir()) == []
 

@@ -54,6 +54,18 @@ def test_symbolic_budgets_inside_do_not_cancel_it():
     assert time.monotonic() - started < 2
 
 
+def test_a_block_stuck_in_a_call_that_frees_the_gil_is_reported(monkeypatch):
+    """The interrupt reaches Python only between bytecodes; a C++ call that frees the GIL
+    (manifold3d's booleans) can hold the main thread for minutes. ``stuck`` is called
+    from the watchdog GRACE seconds after the limit, while the call still runs."""
+    monkeypatch.setattr("swept.deadline.GRACE", 0.3)
+    called = []
+    start = time.monotonic()
+    with pytest.raises(TimeLimit), deadline(0.2, stuck=lambda: called.append(time.monotonic())):
+        time.sleep(1.5)  # a simulated interrupt does not wake a sleep: a stuck call
+    assert len(called) == 1 and 0.45 <= called[0] - start < 1.4
+
+
 def test_a_finished_block_is_never_interrupted_later():
     with deadline(0.1):
         pass

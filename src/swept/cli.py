@@ -99,13 +99,19 @@ def positive(value: float, option: str, most: float) -> float:
 def time_limited(seconds: float, label: object) -> Iterator[None]:
     """The block under ``--time-limit`` (wall clock, loading included): past it, one line
     that names ``label`` (the spec or file being worked on)."""
-    from swept.deadline import deadline
+    from swept.deadline import GRACE, deadline
 
     positive(seconds, "--time-limit", MAX_TIME)
     message = (
         f"{label}: stopped at the time limit of {seconds:g} s (--time-limit); nothing was written"
     )
-    with deadline(seconds, error=lambda: TimeLimitError(message)):
+
+    def stuck() -> None:  # the main thread is in a C++ call: end the process from here
+        line = f"{message} (a geometry kernel call had not returned {GRACE:g} s later)"
+        os.write(2, f"\nswept: error: {line}\n".encode())  # no lock a stuck thread may hold
+        os._exit(2)
+
+    with deadline(seconds, error=lambda: TimeLimitError(message), stuck=stuck):
         yield
 
 

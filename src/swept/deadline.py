@@ -25,6 +25,7 @@ from contextlib import contextmanager
 
 SIGNAL = getattr(signal, "SIGUSR2", None)
 REPEAT = 0.05
+GRACE = 10.0  # seconds past a limit after which a block still running is stuck
 
 
 class TimeLimit(BaseException):
@@ -36,18 +37,25 @@ class TimeLimit(BaseException):
 
 
 class _Limit:
-    def __init__(self, seconds: float):
+    def __init__(self, seconds: float, stuck: Callable[[], None] | None = None):
         self.seconds = seconds
         self.end = time.monotonic() + seconds
         self.ended = threading.Event()
+        self.stuck = stuck
 
     def watch(self) -> None:
-        """Interrupt the main thread from the end of the limit until the block has left."""
+        """Interrupt the main thread from the end of the limit until the block has left;
+        past :data:`GRACE` more seconds, call ``stuck`` (the main thread is in a C++ call,
+        which no interrupt reaches until it returns)."""
         if self.ended.wait(self.seconds):
             return
         while not self.ended.is_set():
             _thread.interrupt_main(SIGNAL)
             self.ended.wait(REPEAT * random.uniform(0.5, 1.5))
+            if self.stuck is not None and time.monotonic() > self.end + GRACE:
+                if not self.ended.is_set():
+                    self.stuck()
+                return
 
 
 _active: list[_Limit] = []
@@ -62,14 +70,20 @@ def _expire(signum, frame) -> None:
 
 
 @contextmanager
-def deadline(seconds: float, error: Callable[[], BaseException] | None = None) -> Iterator[None]:
+def deadline(
+    seconds: float,
+    error: Callable[[], BaseException] | None = None,
+    stuck: Callable[[], None] | None = None,
+) -> Iterator[None]:
     """Raise :class:`TimeLimit` inside the block after ``seconds`` of wall-clock time; with
-    ``error``, this limit's expiry leaves the block as ``error()`` instead."""
+    ``error``, this limit's expiry leaves the block as ``error()`` instead. ``stuck`` is
+    called from the watchdog thread where the block has not left :data:`GRACE` seconds
+    after that (a command ends the process there: a kernel call can run for minutes)."""
     usable = SIGNAL is not None and threading.current_thread() is threading.main_thread()
     if not usable:
         yield
         return
-    limit = _Limit(seconds)
+    limit = _Limit(seconds, stuck)
     if not _active:
         _previous[:] = [signal.signal(SIGNAL, _expire)]
     _active.append(limit)
