@@ -24,6 +24,9 @@ from swept.model import Sweep
 from swept.singular.analysis import Fold, faces
 
 INSIDE = 1e-6  # of a box's side: where its faces' one-sided limits are taken from
+START_COUNT = 9  # grid points per axis a region's box starts from, before refinement
+REFINEMENTS = 4  # rounds of refinement of a region's grid towards its chordal tolerance
+SAFETY = 1.5  # the h^2 law's count, enlarged: the error is measured at the grid's midpoints
 
 
 @dataclass(frozen=True, eq=False)
@@ -253,6 +256,55 @@ def counts_for(region: Region, spacing: np.ndarray) -> tuple[int, int, int]:
         max(2, int(np.ceil((hi - lo) / spacing[axis])) + 1)
         for axis, lo, hi in zip(region.axes, region.lower, region.upper)
     )
+
+
+def chordal_counts(
+    evaluate: Callable, region: Region, tolerance: float, most: tuple[int, int, int]
+) -> tuple[int, int, int]:
+    """Grid points per axis for the region's box surface whose chords stay within
+    ``tolerance`` of its image, at most ``most``.
+
+    As :func:`swept.mesh.tessellate.tessellate` does for a stratum: the error along an
+    axis is the largest distance between the image of an edge's midpoint and the chord's,
+    over the four box faces that axis runs along; the worst axis is doubled until none is
+    over. A region needs its own curvature's grid, not the finest any stratum of the
+    sweep chose (a stratum whose domain is partly invalid starts at 65 points).
+    """
+    counts = [min(START_COUNT, n) for n in most]
+    for _ in range(REFINEMENTS):
+        errors = _box_chordal_errors(evaluate, region, counts)
+        over = [a for a in range(3) if errors[a] > tolerance and counts[a] < most[a]]
+        if not over:
+            break
+        for a in over:  # the chordal error falls as h^2
+            wanted = 1 + (counts[a] - 1) * np.sqrt(errors[a] / tolerance) * SAFETY
+            counts[a] = min(max(int(np.ceil(wanted)), counts[a] + 1), most[a])
+    return tuple(counts)
+
+
+def _box_chordal_errors(evaluate: Callable, region: Region, counts: list[int]) -> np.ndarray:
+    """The largest chordal error along each of the box's three axes, on its six faces."""
+    errors = np.zeros(3)
+    for d in range(3):
+        e1, e2 = (d + 1) % 3, (d + 2) % 3
+        n1, n2 = 2 * counts[e1] - 1, 2 * counts[e2] - 1
+        u1, u2 = np.meshgrid(np.linspace(0, 1, n1), np.linspace(0, 1, n2), indexing="ij")
+        for side in (0.0, 1.0):
+            unit = np.empty((n1 * n2, 3))
+            unit[:, d], unit[:, e1], unit[:, e2] = side, u1.ravel(), u2.ravel()
+            with np.errstate(all="ignore"):
+                x = np.asarray(evaluate(region.points(unit)), dtype=float).reshape(n1, n2, 3)
+            coarse = x[::2, ::2]
+            along = [
+                x[1::2, ::2] - 0.5 * (coarse[:-1] + coarse[1:]),
+                x[::2, 1::2] - 0.5 * (coarse[:, :-1] + coarse[:, 1:]),
+            ]
+            for axis, gap in zip((e1, e2), along):
+                distances = np.linalg.norm(gap, axis=-1)
+                finite = distances[np.isfinite(distances)]
+                if finite.size:
+                    errors[axis] = max(errors[axis], float(finite.max()))
+    return errors
 
 
 def parameter_spacing(sweep: Sweep, strata, patches) -> np.ndarray:

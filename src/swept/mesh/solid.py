@@ -27,6 +27,7 @@ from swept.mesh.manifold import arrays_of, solid_of, trimesh_of, unite
 from swept.mesh.regions import (
     Region,
     box_surface,
+    chordal_counts,
     counts_for,
     parameter_spacing,
     regions,
@@ -174,6 +175,7 @@ def union_pair(
             f"the union would take {len(boxes)} pieces, over the limit of {MAX_PIECES}; "
             "no solid built"
         )
+    spacing = _chordal_spacing(sweep, boxes, tolerance / refinement**2, spacing)
     fine_counts = [_even(counts_for(box, spacing)) for box in boxes]
     triangles = sum(_triangles(counts) for counts in fine_counts)
     if triangles > max_triangles:
@@ -195,6 +197,25 @@ def union_pair(
         _union(sweep, boxes, inward, coarse_counts, 4 * tolerance),
         tuple(notes),
     )
+
+
+def _chordal_spacing(
+    sweep: Sweep, boxes: list[Region], chord: float, spacing: np.ndarray
+) -> np.ndarray:
+    """The parameter step along each axis at which every box's surface is within
+    ``chord`` of its image (:func:`chordal_counts`), at least ``spacing``.
+
+    One step per axis for all boxes, so that neighbours share the lattice of a common wall
+    (walls on different lattices leave slivers). The strata's own spacing is often finer
+    than the regions need: a stratum whose domain is partly invalid starts at 65 points.
+    """
+    needed = np.array(sweep.upper - sweep.lower, dtype=float)
+    for box in boxes:
+        counts = chordal_counts(sweep.evaluate, box, chord, counts_for(box, spacing))
+        for axis, lo, hi, n in zip(box.axes, box.lower, box.upper, counts):
+            if hi > lo:
+                needed[axis] = min(needed[axis], (hi - lo) / (n - 1))
+    return needed
 
 
 def extrapolated(pair: Pair, thin: float) -> Solid:
