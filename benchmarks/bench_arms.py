@@ -18,10 +18,8 @@ from __future__ import annotations
 
 import argparse
 import math
-import resource
-import time
 
-import swept
+from growth import growth_table
 
 ARM = [
     '{ theta = "q1", d = 0, a = 0, alpha = "pi/2" }',
@@ -72,34 +70,11 @@ def spec(n: int) -> str:
     return "\n".join(lines)
 
 
-def peak_gb() -> float:
-    return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 2**20
-
-
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--max-n", type=int, default=7)
     args = parser.parse_args()
-    print(
-        f"{'N':>2} {'seconds':>8} {'x prev':>7} {'peak GB':>7} {'volume':>10} {'off':>9} certified"
-    )
-    previous = None
-    for n in range(3, args.max_n + 1):
-        start = time.perf_counter()
-        result = swept.solve(swept.load(spec(n)))
-        seconds = time.perf_counter() - start
-        ratio = f"{seconds / previous:7.1f}" if previous else f"{'':7}"
-        if result.volume is None:
-            print(f"{n:2d} {seconds:8.1f} {ratio} {peak_gb():7.2f} no solid: {result.notes[-1]}")
-        else:
-            exact = TRUTHS.get(n)
-            off = f"{(result.volume - exact) / exact:+9.3%}" if exact else f"{'':9}"
-            print(
-                f"{n:2d} {seconds:8.1f} {ratio} {peak_gb():7.2f} {result.volume:10.6g} {off} "
-                f"{result.certified}",
-                flush=True,
-            )
-        previous = seconds
+    growth_table(range(3, args.max_n + 1), spec, TRUTHS.get)
 
 
 if __name__ == "__main__":

@@ -4,8 +4,9 @@ The solid is the Minkowski sum of the ball (radius r) and the zonotope Z of the
 translation vectors g_i, whose volume is Steiner's polynomial in closed form
 (tests/cases ``steiner_zonotope``, which the N = 6 truth there uses too). From
 N = 5 the solid is built in stages (issue 10: the cost should grow with N, not 2^N).
-Printed per N: seconds of ``swept.solve``, the ratio to the previous N, volume against
-the closed form, whether certified. Baseline: the N = 4 run of the same process.
+Printed per N (benchmarks/growth.py): seconds of ``swept.solve``, the ratio to the
+previous N, peak memory, volume against the closed form, whether certified. Baseline:
+the N = 4 run of the same process.
 
     python benchmarks/bench_scaling.py [--max-n 7]
 """
@@ -14,10 +15,9 @@ from __future__ import annotations
 
 import argparse
 import sys
-import time
 from pathlib import Path
 
-import swept
+from growth import growth_table
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))
 
@@ -56,26 +56,7 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--max-n", type=int, default=7)
     args = parser.parse_args()
-    print(
-        f"{'N':>2} {'seconds':>8} {'x prev':>7} {'volume':>10} {'truth':>10} {'off':>9} certified"
-    )
-    previous = None
-    for n in range(4, args.max_n + 1):
-        start = time.perf_counter()
-        result = swept.solve(swept.load(spec(n)))
-        seconds = time.perf_counter() - start
-        exact = truth(n)
-        ratio = f"{seconds / previous:7.1f}" if previous else f"{'':7}"
-        if result.volume is None:
-            print(f"{n:2d} {seconds:8.1f} {ratio} no solid: {result.notes[-1]}")
-        else:
-            off = (result.volume - exact) / exact
-            print(
-                f"{n:2d} {seconds:8.1f} {ratio} {result.volume:10.6g} {exact:10.6g} "
-                f"{off:+9.3%} {result.certified}",
-                flush=True,
-            )
-        previous = seconds
+    growth_table(range(4, args.max_n + 1), spec, truth)
 
 
 if __name__ == "__main__":
