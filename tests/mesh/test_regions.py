@@ -69,3 +69,34 @@ def test_a_wall_on_a_box_face_is_the_one_sided_limit_despite_rounding():
     (below,) = [r for r in cover.regions if r.layer == 0 and r.upper[1] == 0]
     unit = np.array([[1.0, 1.0, 0.5]])  # top of the layer, on the face q = 0
     assert below.points(unit)[0, 0] == pytest.approx(0.8 - np.pi / 10, abs=1e-9)
+
+
+CYLINDER = """
+name = "cylinder"
+[parameters]
+r = [1, 2]
+phi = [0, "pi"]
+z = [0, 1]
+[entity]
+type = "parametric"
+point = ["r*cos(phi)", "r*sin(phi)", "z"]
+"""
+
+
+def test_a_region_grid_follows_its_own_chordal_error():
+    """A half shell 1 <= r <= 2 about z: the chords of its outer arc (radius 2) err by
+    2 (1 - cos(h / 2)) at angle step h, its r and z edges are straight. The grid meets the
+    tolerance with no more points along phi than the h^2 law and its margin ask for, and the
+    fewest points along r and z; a cap of points is kept."""
+    from swept.mesh.regions import SAFETY, START_COUNT, Region, chordal_counts
+
+    sweep = load(CYLINDER)
+    box = Region((0, 1, 2), (1.0, 0.0, 0.0), (2.0, np.pi, 1.0), (1.0, 0.0, 0.0))
+    tolerance = 1e-3
+    nr, nphi, nz = chordal_counts(sweep.evaluate, box, tolerance, (1000, 1000, 1000))
+    assert (nr, nz) == (START_COUNT, START_COUNT)
+    error = 2 * (1 - np.cos(np.pi / (nphi - 1) / 2))
+    assert error <= tolerance
+    fewest = next(n for n in range(2, 1000) if 2 * (1 - np.cos(np.pi / (n - 1) / 2)) <= tolerance)
+    assert nphi <= 2 + (fewest - 1) * SAFETY
+    assert chordal_counts(sweep.evaluate, box, tolerance, (5, 20, 5)) == (5, 20, 5)
