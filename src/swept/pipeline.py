@@ -265,10 +265,8 @@ def _staged(
     timings: dict[str, float] | None = None,
 ) -> Result:
     """The solid built stage by stage (swept.mesh.staged), classified and certified."""
-    if progress:
-        progress("stages", 0, 1)
     start = time.perf_counter()
-    built = staged_solid(sweep, stages, absolute, refinement, budget, resolution)
+    built = staged_solid(sweep, stages, absolute, refinement, budget, resolution, progress)
     timings = {**(timings or {}), "stages": time.perf_counter() - start}
     return _finished(
         sweep,

@@ -15,6 +15,7 @@ single union's.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass, replace
 
 import numpy as np
@@ -53,12 +54,18 @@ def staged_solid(
     refinement: float = 1.5,
     budget: float = 3.0,
     resolution: int | None = None,
+    progress: Callable[[str, int, int], None] | None = None,
 ) -> Staged:
     """The solid of ``sweep`` by its ``stages``; ``tolerance`` is absolute (chordal).
+    ``progress(label, i, n)`` is told of each stage's three-parameter sweeps as they end.
 
     Raises :class:`BuildError` where a stage cannot be built this way (a stratum solved as
     a function of both its free parameters, folds with no closed form).
     """
+    count = 1 + len(stages.outer)
+    first_label = f"stage 1 of {count} ({', '.join(p.name for p in stages.inner.parameters)})"
+    if progress:
+        progress(first_label, -1, 1)
     analysis = analyze(stages.inner, budget, diagonal=sweep.diagonal)
     strata = list(analysis.strata)
     patches = [tessellate(s, tolerance, resolution) for s in strata]
@@ -66,6 +73,8 @@ def staged_solid(
     thin = tolerance / refinement
     solid = _solid_of(pair, thin, strata)
     first = "a solid" if solid is not None else "a surface"
+    if progress:
+        progress(first_label, 0, 1)
     notes = list(analysis.notes) + list(pair.notes)
     for k, stage in enumerate(stages.outer):
         after = stages.sweep_after(k + 1)
@@ -79,10 +88,15 @@ def staged_solid(
                 fine.append(_moved(pair.fine, stage, value))
                 coarse.append(_moved(pair.coarse, stage, value))
         swept: list[Stratum] = []
-        for stratum in kept:
+        plans = [(stratum, _sweeps(sweep, stratum, stage)) for stratum in kept]
+        label, done = f"stage {k + 2} of {count} ({stage.parameter.name})", 0
+        total = sum(len(subs) for _, subs in plans)
+        for stratum, subs in plans:
             for limit in (stage.parameter.lower, stage.parameter.upper):
                 swept.append(_extended(stratum, {stage.parameter.symbol: limit}, after))
-            for sub in _sweeps(sweep, stratum, stage):
+            for sub in subs:
+                if progress:
+                    progress(label, done - 1, total)
                 sub_analysis = analyze(sub, budget, diagonal=sweep.diagonal)
                 _closed(sub_analysis, stratum)
                 sub_patches = [tessellate(s, tolerance, resolution) for s in sub_analysis.strata]
@@ -94,7 +108,10 @@ def staged_solid(
                     for s in sub_analysis.strata
                     if stage.parameter.symbol not in s.fixed  # M(lo) s, M(hi) s: above
                 ]
+                done += 1
         pair = Pair(union_meshes(fine), union_meshes(coarse), pair.notes)
+        if progress:
+            progress(label, total - 1, total)
         strata = [replace(s, id=f"S{i + 1}") for i, s in enumerate(distinct(swept, sweep.diagonal))]
         if k + 1 < len(stages.outer):
             patches = [tessellate(s, tolerance, resolution) for s in strata]

@@ -1,0 +1,42 @@
+"""The solid built stage by stage (swept.mesh.staged): what a user watches while it runs."""
+
+import swept
+from cases import steiner_zonotope
+
+BALL_OVER_A_PARALLELOGRAM = """
+name = "ball-parallelogram"
+[parameters]
+rho = [0, 0.3]
+theta = [0, "pi"]
+phi = [0, "2*pi"]
+s = [0, 1]
+t = [0, 1]
+[entity]
+type = "parametric"
+point = ["rho*sin(theta)*cos(phi)", "rho*sin(theta)*sin(phi)", "rho*cos(theta)"]
+[[motions]]
+type = "translation"
+offset = ["s", 0, 0]
+[[motions]]
+type = "translation"
+offset = ["3/10*t", "9/10*t", 0]
+"""
+
+
+def test_each_stage_has_a_bar_that_fills_in_turn():
+    """The ball, then its sweep along s, then along t: three bars, each from 0 to its total
+    (the last stage's four three-parameter sweeps one by one), and the volume is Steiner's
+    of the ball and the parallelogram."""
+    calls = []
+    result = swept.solve(swept.load(BALL_OVER_A_PARALLELOGRAM), progress=lambda *a: calls.append(a))
+    stages = [c for c in calls if c[0].startswith("stage")]
+    labels = list(dict.fromkeys(label for label, _, _ in stages))
+    assert labels == ["stage 1 of 3 (rho, theta, phi)", "stage 2 of 3 (s)", "stage 3 of 3 (t)"]
+    for label in labels:
+        steps = [(i, n) for name, i, n in stages if name == label]
+        assert steps[0][0] == -1 and steps[-1][0] == steps[-1][1] - 1  # empty, then full
+        assert [i for i, _ in steps] == sorted(i for i, _ in steps)
+    assert max(n for name, _, n in stages if name == labels[-1]) > 1
+    exact = steiner_zonotope([(1.0, 0.0, 0.0), (0.3, 0.9, 0.0)], 0.3)[0]
+    assert result.certified
+    assert abs(result.volume - exact) <= result.solid.volume_bound
