@@ -26,7 +26,14 @@ def test_demo_writes_everything(tmp_path):
     assert done.returncode == 0, done.stderr
     folder = tmp_path / "swept-out" / "paper-rotated-surface"
     names = {p.name for p in folder.iterdir()}
-    assert names == {".swept-output", "report.json", "boundary.stl", "view.html", "view.png"}
+    assert names == {
+        ".swept-output",
+        "report.json",
+        "boundary.stl",
+        "view.html",
+        "plotly.min.js",
+        "view.png",
+    }
     report = json.loads((folder / "report.json").read_text())
     assert report["name"] == "paper-rotated-surface"
     assert {s["kind"] for s in report["strata"]} == {"face", "interior"}

@@ -30,7 +30,8 @@ def test_run_writes_the_part_the_removed_material_and_the_report(tmp_path):
     done = swept_cli(["run", str(path), "--out", "out", "--tolerance", "1e-4"], tmp_path)
     assert done.returncode == 0, done.stderr
     files = {p.name for p in (tmp_path / "out").iterdir()}
-    assert {"part.stl", "removed.stl", "swept.stl", "view.html", "view.png", "report.json"} <= files
+    views = {"view.html", "plotly.min.js", "view.png"}
+    assert {"part.stl", "removed.stl", "swept.stl", "report.json"} | views <= files
     report = json.loads((tmp_path / "out" / "report.json").read_text())
     stock = report["stock"]
     assert stock["volume"] == pytest.approx(50 * 20 * 5)

@@ -88,3 +88,9 @@ def patches(strata: list[Stratum]) -> list[Patch]:
 def fine_patches(strata: list[Stratum], patches: list[Patch]) -> list[Patch]:
     """The same strata with a sphere of 239,202 triangles: above the views' budgets."""
     return [make_patch(strata[0], 400, 300), *patches[1:]]
+
+
+@pytest.fixture(scope="session")
+def big_patches(strata: list[Stratum]) -> list[Patch]:
+    """Every stratum on a 260 x 260 grid (134,162 triangles each): above the views' budgets."""
+    return [make_patch(s, 260, 260) for s in strata]

@@ -22,7 +22,7 @@ def test_save_writes_the_whole_folder(tmp_path: Path, report, strata, patches) -
     target = tmp_path / "swept-out" / "demo"
     paths = save(target, report, strata, patches, formats=("stl", "GLB", "stl"))
     # no solid: the candidate strata as strata.<fmt> (a soup is not a boundary)
-    names = ["strata.stl", "strata.glb", "view.html", "view.png", "report.json"]
+    names = ["strata.stl", "strata.glb", "view.html", "plotly.min.js", "view.png", "report.json"]
     assert paths == [target / n for n in names]
     assert sorted(p.name for p in target.iterdir()) == sorted([MARKER, *names])
     assert [p.name for p in target.parent.iterdir()] == ["demo"]

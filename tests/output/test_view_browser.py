@@ -1,4 +1,5 @@
-"""Open view.html in headless Chromium and check that WebGL draws every stratum, offline.
+"""Open view.html in headless Chromium and check that WebGL draws every stratum, offline
+(plotly.js loaded from the plotly.min.js written beside the page).
 
 The browser is driven over the DevTools protocol on a pipe (``--remote-debugging-pipe``:
 JSON messages ending in NUL on fds 3 and 4), so only the standard library is needed.
@@ -22,7 +23,7 @@ import numpy as np
 import pytest
 
 from swept.output.colours import KIND_COLOURS, hex_to_rgb
-from swept.output.viewer import write_view_html
+from swept.output.viewer import PLOTLY_SCRIPT, write_view_html
 
 CHROMIUM = Path("/usr/bin/chromium")
 WIDTH, HEIGHT = 1000, 800
@@ -236,6 +237,7 @@ def test_view_renders_in_chromium(tmp_path: Path, strata, patches) -> None:
     assert seen.traces == len(strata)
     offline = ("file:", "data:", "blob:")
     assert [u for u in seen.urls if not u.startswith(offline)] == [], "the view went online"
+    assert html.with_name(PLOTLY_SCRIPT).as_uri() in seen.urls  # plotly.js from beside it
     image = seen.image
     assert image.shape == (HEIGHT, WIDTH, 3)
     # The 3-D scene: below the title, left of the legend.

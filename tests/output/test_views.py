@@ -10,12 +10,13 @@ import numpy as np
 import pytest
 import trimesh
 from PIL import Image
+from plotly.offline import get_plotlyjs
 
 from swept.output.colours import DIMMED_OPACITY, KIND_COLOURS, ROLE_COLOURS, hex_to_rgb
 from swept.output.picture import write_view_png
 from swept.output.scene import face_budgets
 from swept.output.shells import solid_parts, void_faces
-from swept.output.viewer import VIEW_MAX_TRIANGLES, view_figure, write_view_html
+from swept.output.viewer import PLOTLY_SCRIPT, VIEW_MAX_TRIANGLES, view_figure, write_view_html
 
 
 def test_one_trace_per_stratum_in_its_kind_colour(strata, patches) -> None:
@@ -109,15 +110,18 @@ def test_big_patches_are_decimated_for_the_view_only(strata, fine_patches) -> No
     np.testing.assert_array_equal(fine_patches[0].faces, before)
 
 
-def test_html_is_self_contained(tmp_path: Path, strata, fine_patches) -> None:
+def test_html_loads_plotly_from_beside_it(tmp_path: Path, strata, fine_patches) -> None:
     path = write_view_html(tmp_path / "view.html", strata, fine_patches, "demo <1>")
     text = path.read_text(encoding="utf-8")
     assert "<html>" in text[:100] and text.rstrip().endswith("</html>")
-    assert re.search(r"<script[^>]*\bsrc=", text) is None  # plotly.js is inline, not fetched
-    assert len(text) > 3e6  # ... and that is where its few megabytes went
+    sources = re.findall(r"<script[^>]*\bsrc=\"([^\"]+)\"", text)
+    assert sources == [PLOTLY_SCRIPT]  # one script, a relative path: offline, no CDN
+    script = tmp_path / PLOTLY_SCRIPT
+    assert script.read_text(encoding="utf-8") == get_plotlyjs()
     assert "Plotly.newPlot" in text and "demo &lt;1&gt;" in text
-    assert path.stat().st_size < 20e6
-    assert [p.name for p in tmp_path.iterdir()] == ["view.html"]
+    assert '"bdata"' in text  # the meshes' arrays as base64 typed arrays, not JSON numbers
+    assert path.stat().st_size < 2e6
+    assert sorted(p.name for p in tmp_path.iterdir()) == [PLOTLY_SCRIPT, "view.html"]
 
 
 def colour_share(image: np.ndarray, colour: str) -> float:
@@ -166,3 +170,19 @@ def test_picture_draws_internal_strata_faint(tmp_path: Path, strata, patches) ->
         return colour_share(np.asarray(Image.open(path)), KIND_COLOURS["mixed"])
 
     assert mixed_share({"S3": "none"}) < 0.2 * mixed_share(None)
+
+
+def test_a_big_solid_and_big_strata_keep_the_page_under_2_mb(
+    tmp_path: Path, strata, big_patches
+) -> None:
+    """Both budgets full (strata and solid, each above VIEW_MAX_TRIANGLES): the page stays
+    small, and the solid is shown coarser while the exported mesh is not touched."""
+    big = big_patches
+    solid = trimesh.creation.icosphere(subdivisions=7)  # 327 680 triangles
+    faces = solid.faces.copy()
+    path = write_view_html(tmp_path / "view.html", strata, big, "big", solid=solid)
+    assert path.stat().st_size < 2e6
+    figure = view_figure(strata, big, "big", solid=solid)
+    solid_trace = [t for t in figure.data if t.name.startswith("solid")]
+    assert 0.5 * VIEW_MAX_TRIANGLES < sum(len(t.i) for t in solid_trace) <= VIEW_MAX_TRIANGLES
+    np.testing.assert_array_equal(solid.faces, faces)

@@ -26,6 +26,7 @@ def test_the_bracket_example_runs_from_any_folder(tmp_path):
         ".swept-output",
         "boundary.stl",
         "view.html",
+        "plotly.min.js",
         "view.png",
         "report.json",
     }

@@ -19,7 +19,7 @@ from swept.output.export import MESH_FORMATS, concatenate_patches, export_mesh
 from swept.output.folder import write_folder
 from swept.output.picture import write_view_png
 from swept.output.report import format_summary, stratum_entries, to_json, write_report
-from swept.output.viewer import view_figure, write_view_html
+from swept.output.viewer import PLOTLY_SCRIPT, view_figure, write_view_html
 from swept.singular.stratum import Stratum
 
 __all__ = [
@@ -64,7 +64,8 @@ def save(
     on_boundary: Mapping[str, str] | None = None,
     solid: trimesh.Trimesh | None = None,
 ) -> list[Path]:
-    """Write ``directory`` with report.json, boundary.<fmt> per format, view.html, view.png.
+    """Write ``directory`` with report.json, boundary.<fmt> per format, view.html (and the
+    plotly.min.js it loads), view.png.
 
     The boundary mesh is ``solid``; without one, the candidate strata are written
     together as strata.<fmt> instead (a soup of surfaces is no boundary). The folder is
@@ -84,6 +85,6 @@ def save(
         png = write_view_png(
             work / "view.png", strata, patches, title, on_boundary=on_boundary, solid=solid
         )
-        return [html, png]
+        return [html, html.with_name(PLOTLY_SCRIPT), png]  # the script: beside the page
 
     return write_folder(directory, report, {stem: mesh}, formats, views if view else None, start)

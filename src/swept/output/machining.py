@@ -20,7 +20,7 @@ from swept.output.atomic import write_bytes_atomic, write_text_atomic
 from swept.output.decimate import drawable
 from swept.output.folder import write_folder
 from swept.output.picture import camera_direction, cube_axes, shade
-from swept.output.viewer import mesh_trace
+from swept.output.viewer import mesh_trace, plotly_page, write_plotly_script
 
 VIEW_TRIANGLES = 150_000
 PICTURE_TRIANGLES = 120_000
@@ -127,8 +127,9 @@ def save_removal(
     formats: tuple[str, ...] | list[str] = ("stl",),
     view: bool = True,
 ) -> list[Path]:
-    """Write ``directory``: part/removed/swept meshes per format, view.html, view.png and
-    report.json (last), as one atomic folder. Returns the final paths, in order."""
+    """Write ``directory``: part/removed/swept meshes per format, view.html (and the
+    plotly.min.js it loads), view.png and report.json (last), as one atomic folder. Returns
+    the final paths, in order."""
     start = time.perf_counter()
     report = removal.report
     meshes = {"swept": removal.swept}
@@ -138,6 +139,7 @@ def save_removal(
     def views(work: Path) -> list[Path]:
         return [
             write_text_atomic(work / "view.html", machining_html(removal)),
+            write_plotly_script(work),
             write_bytes_atomic(work / "view.png", machining_png(removal)),
         ]
 
@@ -187,7 +189,7 @@ def machining_html(removal: Removal) -> str:
     figure.update_layout(
         title=title, scene={"aspectmode": "data"}, margin={"l": 0, "r": 0, "t": 40, "b": 0}
     )
-    return figure.to_html(include_plotlyjs=True, full_html=True, config={"displaylogo": False})
+    return plotly_page(figure)  # loads plotly.min.js, written beside it
 
 
 def _title(report: dict) -> str:

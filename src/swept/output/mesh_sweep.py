@@ -21,7 +21,7 @@ from swept.output.colours import hex_to_rgb
 from swept.output.decimate import drawable
 from swept.output.folder import write_folder
 from swept.output.picture import camera_direction, cube_axes, shade
-from swept.output.viewer import mesh_trace
+from swept.output.viewer import mesh_trace, plotly_page, write_plotly_script
 from swept.polyhedral.trajectory import FRACTION
 
 if TYPE_CHECKING:
@@ -133,13 +133,15 @@ def save_mesh_sweep(
     formats: tuple[str, ...] | list[str] = ("stl",),
     view: bool = True,
 ) -> list[Path]:
-    """Write ``directory``: boundary.<fmt> per format, view.html, view.png and report.json
-    (last), as one atomic folder. Returns the final paths, in order."""
+    """Write ``directory``: boundary.<fmt> per format, view.html (and the plotly.min.js it
+    loads), view.png and report.json (last), as one atomic folder. Returns the final paths,
+    in order."""
     start = time.perf_counter()
 
     def views(work: Path) -> list[Path]:
         return [
             write_text_atomic(work / "view.html", mesh_sweep_html(result)),
+            write_plotly_script(work),
             write_bytes_atomic(work / "view.png", mesh_sweep_png(result)),
         ]
 
@@ -206,7 +208,7 @@ def mesh_sweep_html(result: MeshResult) -> str:
         scene={"aspectmode": "data"},
         margin={"l": 0, "r": 0, "t": 40, "b": 0},
     )
-    return figure.to_html(include_plotlyjs=True, full_html=True, config={"displaylogo": False})
+    return plotly_page(figure)  # loads plotly.min.js, written beside it
 
 
 def outline(mesh: trimesh.Trimesh, angle: float = FEATURE) -> np.ndarray:

@@ -1,4 +1,7 @@
-"""The interactive view: one self-contained HTML file (plotly.js inlined) that works offline."""
+"""The interactive view: view.html and, beside it, the plotly.js it loads (plotly.min.js,
+the copy that the installed plotly ships), so it works offline and the page itself stays
+small: the bundle is a file of its own, the meshes' arrays are binary (base64 typed arrays)
+and meshes above :data:`VIEW_MAX_TRIANGLES` are shown coarser."""
 
 from __future__ import annotations
 
@@ -20,8 +23,12 @@ from swept.output.scene import Piece, face_budgets, view_pieces
 from swept.output.shells import compact, void_faces
 from swept.singular.stratum import Stratum
 
-# Above this many triangles in all, the view gets a coarser copy (the file stays a few MB).
-VIEW_MAX_TRIANGLES = 200_000
+# Above this many triangles in all (the strata, and the solid apart), the view gets a coarser
+# copy: about 20 bytes a triangle in the page, so both within about 1.5 MB.
+VIEW_MAX_TRIANGLES = 40_000
+# The plotly.js bundle beside view.html (the name plotly's include_plotlyjs="directory" loads).
+PLOTLY_SCRIPT = "plotly.min.js"
+PAGE_CONFIG = {"displaylogo": False, "responsive": True}
 _HOVER_WIDTH = 70
 _HOVER_MAX_CHARS = 400
 _LIGHTING = {"ambient": 0.55, "diffuse": 0.65, "specular": 0.1, "roughness": 0.6, "fresnel": 0.1}
@@ -47,14 +54,15 @@ def hover_text(piece: Piece) -> str:
 def mesh_trace(
     vertices: np.ndarray, faces: np.ndarray, face_rgb: np.ndarray | None = None, **style: object
 ) -> go.Mesh3d:
-    """A Mesh3d of float32 vertices and int32 faces (plotly stores them as compact base64).
+    """A Mesh3d of float32 vertices and integer faces, as base64 typed arrays in the page
+    (int64 indices: plotly stores them in the smallest integer type that holds them).
 
     ``face_rgb`` ((n, 3) in [0, 1], shaded by the caller) colours each face as given, with
     plotly's lighting off: its per-vertex normals darken long thin triangles (a machined
     part's floor) where faces meet at sharp edges.
     """
     v = np.asarray(vertices, dtype=np.float32)
-    f = np.asarray(faces, dtype=np.int32)
+    f = np.asarray(faces, dtype=np.int64)
     if face_rgb is not None:
         rgb = np.round(255 * np.clip(face_rgb, 0, 1)).astype(int)
         style |= {"facecolor": [f"rgb({r},{g},{b})" for r, g, b in rgb], "flatshading": True}
@@ -144,6 +152,32 @@ def _solid_traces(solid: trimesh.Trimesh, max_triangles: int) -> list[go.Mesh3d]
     return traces
 
 
+def plotly_page(figure: go.Figure, config: Mapping[str, object] = PAGE_CONFIG) -> str:
+    """The full HTML page of ``figure``, loading plotly.js from :data:`PLOTLY_SCRIPT` beside it
+    (see :func:`write_plotly_script`); the plot fills the window."""
+    page = figure.to_html(include_plotlyjs="directory", full_html=True, config=dict(config))
+    return page.replace("</head>", _PAGE_STYLE + "</head>", 1)
+
+
+def write_plotly_script(folder: str | os.PathLike[str]) -> Path:
+    """Write :data:`PLOTLY_SCRIPT` (the installed plotly's own bundle) into ``folder``,
+    atomically; returns its path."""
+    from plotly.offline import get_plotlyjs
+
+    return write_text_atomic(Path(folder) / PLOTLY_SCRIPT, get_plotlyjs())
+
+
+def write_plotly_page(
+    path: str | os.PathLike[str],
+    figure: go.Figure,
+    config: Mapping[str, object] = PAGE_CONFIG,
+) -> list[Path]:
+    """Write ``figure`` as the page ``path`` and the plotly.js it loads beside it; returns
+    both paths (the page first)."""
+    path = Path(path)
+    return [write_text_atomic(path, plotly_page(figure, config)), write_plotly_script(path.parent)]
+
+
 def write_view_html(
     path: str | os.PathLike[str],
     strata: Sequence[Stratum],
@@ -155,19 +189,15 @@ def write_view_html(
     max_triangles: int = VIEW_MAX_TRIANGLES,
 ) -> Path:
     """Write the interactive view: a Mesh3d per stratum in its kind's colour and the solid's
-    by role, legend toggles.
+    by role, legend toggles; and :data:`PLOTLY_SCRIPT` beside it, which the page loads.
 
     ``on_boundary`` (stratum id -> all | part | none) dims the strata off the true boundary;
     ``solid`` is shown by its roles (outer and void boundaries), the strata then in the
     legend only (they lie on it: drawn together, both would fight for the same pixels).
-    Patches above ``max_triangles`` in all are shown coarser; exported mesh files never are.
+    Patches above ``max_triangles`` in all are shown coarser, and so is a solid above it;
+    exported mesh files never are. Returns the page's path.
     """
     figure = view_figure(
         strata, patches, title, on_boundary=on_boundary, solid=solid, max_triangles=max_triangles
     )
-    page = figure.to_html(
-        include_plotlyjs=True,
-        full_html=True,
-        config={"displaylogo": False, "responsive": True},
-    )
-    return write_text_atomic(path, page.replace("</head>", _PAGE_STYLE + "</head>", 1))
+    return write_plotly_page(path, figure)[0]
