@@ -23,6 +23,27 @@ def test_fires_through_handlers_of_ordinary_errors():
     assert time.monotonic() - started < 2
 
 
+def test_a_limit_that_a_library_wraps_in_its_own_error_is_still_the_limit():
+    def wrapping() -> None:  # as pydantic does while it builds a validator
+        try:
+            spin()
+        except BaseException as exc:
+            raise RuntimeError(f"SchemaError: {type(exc).__name__}: {exc}") from None
+
+    with pytest.raises(ValueError, match="stopped"), deadline(0.2, lambda: ValueError("stopped")):
+        wrapping()
+    with pytest.raises(TimeLimit), deadline(0.2):
+        wrapping()
+    with (  # the outer limit's, wrapped inside an inner block that has not fired
+        pytest.raises(ValueError, match="outer"),
+        deadline(0.3, lambda: ValueError("outer")),
+        deadline(30, lambda: ValueError("inner")),
+    ):
+        wrapping()
+    with pytest.raises(RuntimeError, match="not a limit"), deadline(30):
+        raise RuntimeError("not a limit")
+
+
 def test_nested_limits_each_raise_their_own_error():
     with (
         pytest.raises(ValueError, match="outer"),

@@ -131,8 +131,12 @@ def run_sweep(
     strict: bool = False,
     workers: int | None = None,
     scheduler: str | None = None,
-) -> None:
-    """Check the options, then load, solve and save within ``time_limit`` seconds."""
+    under: Path | None = None,
+    claimed: set[str] | None = None,
+):
+    """Check the options, then load, solve and save within ``time_limit`` seconds; the
+    result. With ``under``, the folder is ``under``/NAME (the spec's name), which must not
+    be in ``claimed`` (the names an earlier run of the same command took; it is added)."""
     if workers is not None and not 1 <= workers <= MAX_WORKERS:
         raise BadArguments(f"--workers: must be between 1 and {MAX_WORKERS}, got {workers}")
     if resolution is not None and not 2 <= resolution <= MAX_RESOLUTION:
@@ -148,7 +152,7 @@ def run_sweep(
     positive(budget, "--budget", MAX_BUDGET)
     names = parse_formats(formats)
     with time_limited(time_limit, spec):
-        solve_and_save(
+        result, target = solve_and_save(
             spec,
             out_dir,
             names,
@@ -157,10 +161,15 @@ def run_sweep(
             budget,
             view,
             method,
-            strict,
             workers,
             scheduler,
+            under,
+            claimed,
         )
+    if strict and not result.certified:
+        reason = (result.check.reason if result.check else "") or "no certified solid was built"
+        raise NotCertified(f"{target}: not certified: {reason}")
+    return result
 
 
 def solve_and_save(
@@ -172,14 +181,25 @@ def solve_and_save(
     budget: float,
     view: bool,
     method: str,
-    strict: bool,
     workers: int | None = None,
     scheduler: str | None = None,
-) -> None:
+    under: Path | None = None,
+    claimed: set[str] | None = None,
+) -> tuple[object, Path]:
+    """Load, solve and write; (the result, its folder)."""
     from swept.pipeline import solve
 
     sweep = load_spec(spec)
+    if under is not None:
+        out_dir = under / sweep.name
+        if claimed is not None and sweep.name in claimed:
+            raise BadArguments(
+                f"{spec}: named {sweep.name!r} as an earlier spec of this command: both "
+                f"would write {out_dir}; rename one"
+            )
     target = output_folder(out_dir, sweep.name)
+    if claimed is not None:
+        claimed.add(sweep.name)
     with Progress(
         TextColumn("{task.description}"),
         BarColumn(),
@@ -211,9 +231,7 @@ def solve_and_save(
     for note in result.notes:
         out.print(f"note: {note}", highlight=False)
     out.print(f"wrote {', '.join(p.name for p in paths)} to {target}", highlight=False)
-    if strict and not result.certified:
-        reason = (result.check.reason if result.check else "") or "no certified solid was built"
-        raise NotCertified(f"{target}: not certified: {reason}")
+    return result, target
 
 
 FormatOption = Annotated[str, typer.Option("--format", help="Mesh formats: stl,ply,obj,glb.")]
@@ -265,7 +283,8 @@ def run(
 ) -> None:
     """Compute the strata of a sweep (or what a G-code program removes) and write report,
     meshes and views. Several specs (or --all) go each into its own folder under --out
-    (default swept-out), and a table of their outcomes ends the output."""
+    (default swept-out) named by the spec's name, each within --time-limit, and a table of
+    their outcomes ends the output."""
     names = examples.names() if every else list(specs or [])
     if every and specs:
         raise BadArguments("give spec files or --all, not both")
@@ -274,10 +293,10 @@ def run(
             "Missing argument SPEC: give a spec file or built-in example name, or --all"
         )
 
-    def one(spec: str, target: Path | None) -> None:
-        run_sweep(
+    def one(spec: str, strict: bool, under: Path | None = None, claimed: set[str] | None = None):
+        return run_sweep(
             spec,
-            target,
+            out_dir if under is None else None,
             formats,
             resolution,
             tolerance,
@@ -288,39 +307,80 @@ def run(
             strict,
             workers,
             scheduler or os.environ.get("SWEPT_SCHEDULER"),
+            under,
+            claimed,
         )
 
     if len(names) == 1 and not every:
-        one(names[0], out_dir)
+        one(names[0], strict)
     else:
-        run_several(names, out_dir or Path("swept-out"), one)
+        run_several(names, out_dir or Path("swept-out"), one, strict)
 
 
-def run_several(names: list[str], parent: Path, one) -> None:
-    """Run each spec into ``parent``/NAME (its stem for a file), on after a failure; the
-    table of outcomes at the end; the exit status is the worst run's."""
-    targets = [parent / (Path(spec).stem if spec.endswith(".toml") else spec) for spec in names]
-    if len(set(targets)) < len(targets):
-        twice = next(t for t in targets if targets.count(t) > 1)
-        raise BadArguments(f"two specs would both write {twice}: rename one")
-    rows, worst = [], 0
-    for spec, target in zip(names, targets):
+def volume_text(report: dict) -> str:
+    """The volume and its error for the table: the solid's, a machining job's removed
+    volume (or, without stock, its swept one); ``-`` where none was built."""
+    boundary = report.get("boundary") or {}
+    stock = report.get("stock") or {}
+    swept = report.get("swept") if isinstance(report.get("swept"), dict) else {}
+    for value, error in (
+        (boundary.get("volume"), boundary.get("volume_error")),
+        (stock.get("removed_volume"), stock.get("removed_volume_error")),
+        (swept.get("volume"), None),
+    ):
+        if value is not None:
+            return f"{value:.6g}" + ("" if error is None else f" ± {error:.2g}")
+    return "-"
+
+
+def run_several(names: list[str], parent: Path, one, strict: bool) -> None:
+    """Run each spec into ``parent``/NAME (the spec's name), on after a failure (an internal
+    one too); the table of outcomes at the end (name, seconds, volume ± error, certified or
+    the error); the exit status is the highest of the runs' (0, 1, 2, 3). A spec given
+    twice is refused before any work; two specs of the same name, when the second is loaded
+    (that run fails, exit status 2)."""
+    seen: dict[Path | str, str] = {}  # a spec file, or an example's name
+    for spec in names:
+        key = Path(spec).resolve() if Path(spec).is_file() else spec  # a missing one: its row
+        if key in seen:
+            raise BadArguments(
+                f"{spec}: given twice ({seen[key]} and {spec}): both would write one folder"
+            )
+        seen[key] = spec
+    rows, worst, claimed = [], 0, set()
+    for spec in names:
         start = time.perf_counter()
         out.print(f"[bold]== {spec}[/bold]", highlight=False)
+        name, volume = spec, "-"
         try:
-            one(spec, target)
-            status, outcome = 0, "ok"
-        except NotCertified as exc:
-            status, outcome = 3, f"not certified: {exc}"
+            result = one(spec, False, parent, claimed)
+            name, volume = result.report.get("name", spec), volume_text(result.report)
+            if result.certified:
+                status, outcome = 0, "certified"
+            else:
+                reason = (result.check.reason if result.check else "") or "no solid was built"
+                status, outcome = (3 if strict else 0), f"not certified: {reason}"
         except (SpecError, BadArguments, OutputError, TimeLimitError, BuildError) as exc:
-            status, outcome = 2, f"error: {exc}"
-            err.print(f"swept: error: {' '.join(str(exc).split())}", highlight=False, markup=False)
+            status, outcome = 2, f"error: {' '.join(str(exc).split())}"
+            err.print(f"swept: {outcome}", highlight=False, markup=False)
+        except Exception as exc:  # a bug met by one spec: the others still run
+            text = " ".join(f"internal error: {type(exc).__name__}: {exc}".split())
+            status, outcome = 1, f"error: {text}"
+            err.print(f"swept: {outcome}", highlight=False, markup=False)
         worst = max(worst, status)
-        rows.append((spec, outcome, time.perf_counter() - start))
-    width = max(len(spec) for spec, _, _ in rows)
-    out.print("\n" + f"{'spec':<{width}}  {'seconds':>8}  outcome", highlight=False)
-    for spec, outcome, seconds in rows:
-        out.print(f"{spec:<{width}}  {seconds:8.1f}  {outcome}", highlight=False, markup=False)
+        rows.append((name, time.perf_counter() - start, volume, outcome))
+    header = ("name", "seconds", "volume", "outcome")
+    width = [max(len(h), *(len(r[i]) for r in rows)) for i, h in ((0, "name"), (2, "volume"))]
+    out.print(
+        "\n" + f"{header[0]:<{width[0]}}  {header[1]:>8}  {header[2]:<{width[1]}}  {header[3]}",
+        highlight=False,
+    )
+    for name, seconds, volume, outcome in rows:
+        out.print(
+            f"{name:<{width[0]}}  {seconds:8.1f}  {volume:<{width[1]}}  {outcome}",
+            highlight=False,
+            markup=False,
+        )
     if worst:
         raise typer.Exit(worst)
 

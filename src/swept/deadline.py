@@ -40,6 +40,7 @@ class _Limit:
         self.seconds = seconds
         self.end = time.monotonic() + seconds
         self.ended = threading.Event()
+        self.fired = False  # a TimeLimit of this limit has been raised
 
     def watch(self) -> None:
         """Interrupt the main thread from the end of the limit until the block has left."""
@@ -58,13 +59,18 @@ def _expire(signum, frame) -> None:
     now = time.monotonic()
     for limit in _active:
         if now >= limit.end - 1e-3 and not limit.ended.is_set():
+            limit.fired = True
             raise TimeLimit(limit)
 
 
 @contextmanager
 def deadline(seconds: float, error: Callable[[], BaseException] | None = None) -> Iterator[None]:
     """Raise :class:`TimeLimit` inside the block after ``seconds`` of wall-clock time; with
-    ``error``, this limit's expiry leaves the block as ``error()`` instead."""
+    ``error``, this limit's expiry leaves the block as ``error()`` instead.
+
+    An ordinary exception that leaves the block once this limit has fired is taken for the
+    limit too: a library that catches everything and raises its own error (pydantic
+    building a validator: ``SchemaError: ... TimeLimit: ...``) has wrapped it."""
     usable = SIGNAL is not None and threading.current_thread() is threading.main_thread()
     if not usable:
         yield
@@ -81,6 +87,13 @@ def deadline(seconds: float, error: Callable[[], BaseException] | None = None) -
         if exc.limit is limit and error is not None:
             raise error() from None
         raise
+    except Exception as exc:
+        limit.ended.set()
+        if not limit.fired:
+            raise
+        if error is not None:
+            raise error() from None
+        raise TimeLimit(limit) from exc
     finally:
         limit.ended.set()
         _active.remove(limit)
