@@ -51,7 +51,12 @@ def motion_analysis(spec: str | None, keyframes: str | None, markers: str | None
             },
         }
     return MotionAnalysis(
-        Path(given[0]).stem, analysis.entries, analysis.composed, analysis.points, extra
+        Path(given[0]).stem,
+        analysis.entries,
+        analysis.composed,
+        analysis.points,
+        extra,
+        analysis.shape,
     )
 
 
@@ -65,7 +70,7 @@ def run_motion_command(
     title = f"{analysis.name}: {entry.kind}"
     if entry.sweep_type is not None:
         title += f", type {entry.sweep_type.type}"
-    picture = motion_png(entry, analysis.points, title)
+    picture = motion_png(entry, analysis.points, title, analysis.shape)
     report = json.dumps(analysis.report, indent=2) + "\n"
     out = Path(out)
     with atomic_directory(out, kind="motion") as work:

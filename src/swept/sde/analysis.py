@@ -84,6 +84,7 @@ class MotionAnalysis:
     composed: MotionEntry | None = None
     points: np.ndarray | None = field(default=None, repr=False)
     extra: dict = field(default_factory=dict)
+    shape: tuple[int, ...] | None = None  # the grid ``points`` come in (see entity_grid)
 
     @property
     def whole(self) -> MotionEntry | None:
@@ -105,15 +106,24 @@ class MotionAnalysis:
         return "\n".join(parts)
 
 
-def entity_points(sweep: Sweep, per_axis: int = 7) -> np.ndarray:
-    """A grid of the entity's points over its parameter box (for pictures)."""
+def entity_grid(sweep: Sweep, per_axis: int | None = None) -> tuple[np.ndarray, tuple[int, ...]]:
+    """A grid of the entity's points over its parameter box (for pictures), row-major, and
+    its shape: ``per_axis`` points along each parameter the entity depends on (default 13
+    for a curve or a surface, 9 for a solid)."""
     symbols = set().union(*(c.free_symbols for c in sweep.entity_point))
     params = [p for p in sweep.parameters if p.symbol in symbols]
     if not params:
-        return np.array([[float(c) for c in sweep.entity_point]])
+        return np.array([[float(c) for c in sweep.entity_point]]), ()
+    per_axis = per_axis or (13 if len(params) <= 2 else 9)
     axes = [np.linspace(*p.bounds, per_axis) for p in params]
     grid = np.stack(np.meshgrid(*axes, indexing="ij"), -1).reshape(-1, len(params))
-    return vectorise(list(sweep.entity_point), tuple(p.symbol for p in params))(grid)
+    points = vectorise(list(sweep.entity_point), tuple(p.symbol for p in params))(grid)
+    return points, (per_axis,) * len(params)
+
+
+def entity_points(sweep: Sweep, per_axis: int | None = 7) -> np.ndarray:
+    """A grid of the entity's points over its parameter box (for pictures)."""
+    return entity_grid(sweep, per_axis)[0]
 
 
 def analyze_motion(source: Sweep | TimeMotion, tol: float | None = None) -> MotionAnalysis:
@@ -128,7 +138,7 @@ def analyze_motion(source: Sweep | TimeMotion, tol: float | None = None) -> Moti
         region = region.moved(*whole.start) if whole.start is not None else region
     entries = tuple(analyze_time_motion(m, region if m is whole else None, tol) for m in motions)
     entry = analyze_time_motion(composed, region, tol) if composed is not None else None
-    points = entity_points(source)
+    points, shape = entity_grid(source)
     if whole is not None:
         points = whole.placed(points)
-    return MotionAnalysis(source.name, entries, entry, points)
+    return MotionAnalysis(source.name, entries, entry, points, shape=shape)
