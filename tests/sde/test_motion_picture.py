@@ -11,7 +11,13 @@ from PIL import Image
 
 import swept
 from swept.output.motion import run_motion_command
-from swept.output.motion_picture import SECTIONS, axis_line, equal_limits, motion_figure
+from swept.output.motion_picture import (
+    SECTIONS,
+    _coordinates,
+    axis_line,
+    equal_limits,
+    motion_figure,
+)
 from swept.sde import analyze_motion
 
 W = 3.0 * np.array([1.0, 1.0, 1.0]) / np.sqrt(3.0)  # |w| = 3 rad per unit time
@@ -89,3 +95,10 @@ def test_motion_png_is_a_sensible_picture(tmp_path):
     crimson = (pixels[:, 0] > 180) & (pixels[:, 1] < 60) & (pixels[:, 2] < 90)
     assert crimson.sum() > 200  # the screw axis and its arrow are drawn
     assert len(np.unique(pixels // 16, axis=0)) > 50  # not a blank canvas
+
+
+def test_one_point_gets_a_unit_box_and_coordinates_have_no_minus_zero():
+    lo, hi = equal_limits(np.array([[1e-12, 2.0, 0.0]] * 3))
+    np.testing.assert_allclose(hi - lo, 1.1)  # a unit box and its margins
+    assert _coordinates(np.array([3.0, -0.0, -1e-17])) == "3, 0, 0"
+    assert _coordinates(np.array([-2.5, 1 / 3, 1e-5])) == "-2.5, 0.333, 1e-05"

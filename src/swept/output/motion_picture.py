@@ -57,23 +57,31 @@ def axis_line(screw: ScrewForm, lo: np.ndarray, hi: np.ndarray) -> AxisLine | No
         half = float(np.linalg.norm(hi - lo)) / 2
         first, last = -half, half
     segment = base + np.outer([first, last], u)
-    along = ", ".join(f"{c:.3g}" for c in u)
+    along = _coordinates(u)
     if screw.kind == "translation":
         label = f"translation, direction ({along})"
     else:
-        through = ", ".join(f"{c:.3g}" for c in screw.axis_point)
+        through = _coordinates(screw.axis_point)
         label = f"screw axis through ({through}), along ({along})"
         if screw.kind == "twist":
             label += f", pitch {screw.pitch:.3g}"
     return AxisLine(segment, u, label)
 
 
+def _coordinates(x: np.ndarray) -> str:
+    """``1, 0, -2.5``: three significant digits, no ``-0`` for a rounding error's sign."""
+    return ", ".join(f"{c:.3g}" for c in np.round(np.asarray(x, dtype=float), 12) + 0.0)
+
+
 def equal_limits(points: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """(lo, hi): the limits of a box about ``points`` (n, dim) drawn at one scale on all
-    axes: each axis at least :data:`FLOOR` of the longest, a margin around."""
+    axes: each axis at least :data:`FLOOR` of the longest, a margin around (a unit box
+    about a single point)."""
     lo, hi = points.min(axis=0), points.max(axis=0)
-    longest = max(float((hi - lo).max()), 1e-9)
-    extent = np.maximum(hi - lo, FLOOR * longest) * (1 + 2 * MARGIN)
+    longest = float((hi - lo).max())
+    single = longest <= 1e-9 * (1.0 + float(np.abs(points).max()))
+    floor = 1.0 if single else FLOOR * longest  # one point: a unit box about it
+    extent = np.maximum(hi - lo, floor) * (1 + 2 * MARGIN)
     centre = (lo + hi) / 2
     return centre - extent / 2, centre + extent / 2
 
@@ -107,6 +115,7 @@ def motion_figure(entry, points: np.ndarray | None, title: str, shape=None):
     from matplotlib import colormaps
     from matplotlib.backends.backend_agg import FigureCanvasAgg
     from matplotlib.figure import Figure
+    from matplotlib.ticker import MaxNLocator
 
     motion = entry.motion
     dim = motion.dim
@@ -122,8 +131,9 @@ def motion_figure(entry, points: np.ndarray | None, title: str, shape=None):
     screws = [entry.screw] if entry.screw is not None else [s for _, s in entry.instantaneous]
     lines = [line.segment for s in screws if (line := axis_line(s, lo, hi)) is not None]
     centres = [s.axis_point[None] for s in screws if s.dim == 2 and s.kind == "rotation"]
-    if lines or centres:  # an axis that misses the box, a centre off it: the box grows
-        lo, hi = equal_limits(np.concatenate([everything, *lines, *centres]))
+    extra = np.concatenate([np.empty((0, dim)), *lines, *centres])
+    if np.any((extra < lo) | (extra > hi)):  # an axis that misses the box, a centre off it
+        lo, hi = equal_limits(np.concatenate([everything, extra, [lo, hi]]))
     fig = Figure(figsize=(8, 7), dpi=110)
     FigureCanvasAgg(fig)
     box = (0.02, 0.06, 0.96, 0.86) if dim == 3 else (0.1, 0.1, 0.86, 0.8)
@@ -145,6 +155,9 @@ def motion_figure(entry, points: np.ndarray | None, title: str, shape=None):
         ax.set_zlim(lo[2], hi[2])
         ax.set_zlabel("z")
         ax.set_box_aspect(hi - lo)  # one scale on all three axes
+        for axis, extent in zip((ax.xaxis, ax.yaxis, ax.zaxis), hi - lo, strict=True):
+            bins = max(2, round(8 * extent / float((hi - lo).max())))  # short axes: few ticks
+            axis.set_major_locator(MaxNLocator(nbins=bins))
     else:
         ax.set_aspect("equal")
     fig.suptitle(title, fontsize=10)
@@ -195,7 +208,7 @@ def _draw_axis(ax, screw: ScrewForm, lo, hi, *, whole: bool, first: bool) -> Non
             ax.quiver(*start, *(length * line.direction), color=colour, zorder=5, **arrow)
     elif screw.dim == 2 and screw.kind == "rotation":
         sense = "counter-clockwise" if screw.axis_direction[-1] > 0 else "clockwise"
-        where = ", ".join(f"{c:.3g}" for c in screw.axis_point)
+        where = _coordinates(screw.axis_point)
         label = f"rotation centre ({where}), {sense}" if whole else None
         label = label or ("instantaneous rotation centres" if first else None)
         ax.scatter(*screw.axis_point, marker="x", s=60, color=colour, label=label, zorder=4)
