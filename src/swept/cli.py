@@ -262,7 +262,9 @@ def run(
     resolution: ResolutionOption = None,
     tolerance: ToleranceOption = 1e-3,
     budget: BudgetOption = 3.0,
-    no_view: Annotated[bool, typer.Option("--no-view", help="Skip view.html/view.png.")] = False,
+    no_view: Annotated[
+        bool, typer.Option("--no-view", help="Skip view.html, plotly.min.js, view.png.")
+    ] = False,
     method: Annotated[
         str, typer.Option("--method", help="Solid from 'jacobian' regions or the 'envelope'.")
     ] = "jacobian",

@@ -111,7 +111,8 @@ class Result:
     def save(
         self, directory: str | Path | None = None, formats=("stl",), view: bool = True
     ) -> list[Path]:
-        """Write report.json, boundary.<fmt>, view.html and view.png into ``directory``."""
+        """Write report.json, boundary.<fmt>, view.html (and its plotly.min.js) and view.png
+        into ``directory``."""
         from swept.output import save
 
         target = Path(directory) if directory else Path("swept-out") / self.sweep.name

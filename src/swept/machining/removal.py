@@ -278,7 +278,8 @@ class Removal:
     def save(
         self, directory: str | Path | None = None, formats=("stl",), view: bool = True
     ) -> list[Path]:
-        """Write part, removed and swept meshes, view.html, view.png and report.json."""
+        """Write part, removed and swept meshes, view.html (and its plotly.min.js), view.png
+        and report.json."""
         from swept.output.machining import save_removal
 
         target = Path(directory) if directory else Path("swept-out") / self.job.name

@@ -67,7 +67,7 @@ class MeshResult:
     def save(
         self, directory: str | Path | None = None, formats=("stl",), view: bool = True
     ) -> list[Path]:
-        """Write boundary.<fmt>, view.html, view.png and report.json."""
+        """Write boundary.<fmt>, view.html (and its plotly.min.js), view.png and report.json."""
         from swept.output.mesh_sweep import save_mesh_sweep
 
         target = Path(directory) if directory else Path("swept-out") / self.job.name
