@@ -6,8 +6,14 @@ from __future__ import annotations
 
 import json
 import re
+from types import SimpleNamespace
+
+import pytest
+import typer
 
 from swept import examples
+from swept.cli import run_several
+from swept.errors import SpecError
 from test_cli import run
 
 ROW = re.compile(r"^(?P<name>\S+)\s+(?P<seconds>\d+\.\d)\s+(?P<volume>.+?)\s{2,}(?P<outcome>.+)$")
@@ -96,3 +102,59 @@ def test_all_runs_every_example_each_under_its_own_time_limit(tmp_path):
     assert all("stopped at the time limit of 0.05 s" in r["outcome"] for r in rows)
     assert len(done.stderr.strip().splitlines()) == len(names)
     assert not (tmp_path / "out").exists() or not any((tmp_path / "out").iterdir())
+
+
+def fake_run(outcomes):
+    """A ``one`` for run_several: each spec's result, or the error it raises."""
+
+    def one(spec, strict, parent, claimed):
+        outcome = outcomes[spec]
+        if isinstance(outcome, Exception):
+            raise outcome
+        return outcome
+
+    return one
+
+
+def result(name, certified, volume=1.5, error=0.01):
+    check = SimpleNamespace(reason=None if certified else "the membership test disagrees")
+    report = {"name": name, "boundary": {"volume": volume, "volume_error": error}}
+    return SimpleNamespace(report=report, certified=certified, check=check)
+
+
+@pytest.mark.parametrize(
+    ("specs", "strict", "status"),
+    [
+        (["ok", "uncertified"], False, 0),
+        (["ok", "uncertified"], True, 3),
+        (["uncertified", "bug"], True, 1),
+        (["bug", "bad", "uncertified"], True, 2),
+    ],
+)
+def test_the_exit_status_of_several_runs(tmp_path, capsys, specs, strict, status):
+    outcomes = {
+        "ok": result("ok", True),
+        "uncertified": result("uncertified", False),
+        "bad": SpecError("bad.toml: entity.point: Field required"),
+        "bug": ZeroDivisionError("division by zero"),
+    }
+    if status:
+        with pytest.raises(typer.Exit) as stopped:
+            run_several(specs, tmp_path, fake_run(outcomes), strict)
+        assert stopped.value.exit_code == status
+    else:
+        run_several(specs, tmp_path, fake_run(outcomes), strict)
+    rows = {r["name"]: r for r in table(capsys.readouterr().out, len(specs))}
+    assert list(rows) == [
+        outcomes[s].report["name"] if s in ("ok", "uncertified") else s for s in specs
+    ]
+    if "ok" in rows:
+        assert rows["ok"]["volume"] == "1.5 ± 0.01" and rows["ok"]["outcome"] == "certified"
+    if "uncertified" in rows:
+        assert rows["uncertified"]["outcome"] == "not certified: the membership test disagrees"
+    if "bug" in rows:
+        assert (
+            rows["bug"]["outcome"] == "error: internal error: ZeroDivisionError: division by zero"
+        )
+    if "bad" in rows:
+        assert rows["bad"]["outcome"] == "error: bad.toml: entity.point: Field required"

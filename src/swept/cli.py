@@ -335,12 +335,18 @@ def volume_text(report: dict) -> str:
     return "-"
 
 
+SEVERAL_STATUSES = (2, 1, 3)  # the exit status of several runs: the first any of them had
+
+
 def run_several(names: list[str], parent: Path, one, strict: bool) -> None:
     """Run each spec into ``parent``/NAME (the spec's name), on after a failure (an internal
     one too); the table of outcomes at the end (name, seconds, volume ± error, certified or
-    the error); the exit status is the highest of the runs' (0, 1, 2, 3). A spec given
-    twice is refused before any work; two specs of the same name, when the second is loaded
-    (that run fails, exit status 2)."""
+    the error). The exit status is 2 if any run had bad input (or met the time limit),
+    else 1 if one failed inside swept, else 3 if one was not certified under ``--strict``
+    (:data:`SEVERAL_STATUSES`), else 0. A spec given twice is refused before any work; of
+    two specs of the same name, the second fails when it is loaded (exit status 2).
+
+    ``one(spec, strict, parent, claimed)`` runs one spec and returns its result."""
     seen: dict[Path | str, str] = {}  # a spec file, or an example's name
     for spec in names:
         key = Path(spec).resolve() if Path(spec).is_file() else spec  # a missing one: its row
@@ -349,7 +355,7 @@ def run_several(names: list[str], parent: Path, one, strict: bool) -> None:
                 f"{spec}: given twice ({seen[key]} and {spec}): both would write one folder"
             )
         seen[key] = spec
-    rows, worst, claimed = [], 0, set()
+    rows, statuses, claimed = [], set(), set()
     for spec in names:
         start = time.perf_counter()
         out.print(f"[bold]== {spec}[/bold]", highlight=False)
@@ -369,7 +375,7 @@ def run_several(names: list[str], parent: Path, one, strict: bool) -> None:
             text = " ".join(f"internal error: {type(exc).__name__}: {exc}".split())
             status, outcome = 1, f"error: {text}"
             err.print(f"swept: {outcome}", highlight=False, markup=False)
-        worst = max(worst, status)
+        statuses.add(status)
         rows.append((name, time.perf_counter() - start, volume, outcome))
     header = ("name", "seconds", "volume", "outcome")
     width = [max(len(h), *(len(r[i]) for r in rows)) for i, h in ((0, "name"), (2, "volume"))]
@@ -383,8 +389,9 @@ def run_several(names: list[str], parent: Path, one, strict: bool) -> None:
             highlight=False,
             markup=False,
         )
-    if worst:
-        raise typer.Exit(worst)
+    status = next((s for s in SEVERAL_STATUSES if s in statuses), 0)
+    if status:
+        raise typer.Exit(status)
 
 
 @app.command()
