@@ -7,16 +7,24 @@ import time
 from pathlib import Path
 
 import numpy as np
+import plotly.graph_objects as go
 import pytest
 import trimesh
 from PIL import Image
 from plotly.offline import get_plotlyjs
 
 from swept.output.colours import DIMMED_OPACITY, KIND_COLOURS, ROLE_COLOURS, hex_to_rgb
-from swept.output.picture import write_view_png
+from swept.output.picture import camera_direction, shade, write_view_png
 from swept.output.scene import face_budgets
 from swept.output.shells import solid_parts, void_faces
-from swept.output.viewer import PLOTLY_SCRIPT, VIEW_MAX_TRIANGLES, view_figure, write_view_html
+from swept.output.viewer import (
+    PLOTLY_SCRIPT,
+    VIEW_MAX_TRIANGLES,
+    mesh_trace,
+    plotly_page,
+    view_figure,
+    write_view_html,
+)
 
 
 def test_one_trace_per_stratum_in_its_kind_colour(strata, patches) -> None:
@@ -186,3 +194,29 @@ def test_a_big_solid_and_big_strata_keep_the_page_under_2_mb(
     solid_trace = [t for t in figure.data if t.name.startswith("solid")]
     assert 0.5 * VIEW_MAX_TRIANGLES < sum(len(t.i) for t in solid_trace) <= VIEW_MAX_TRIANGLES
     np.testing.assert_array_equal(solid.faces, faces)
+
+
+def test_one_shaded_hue_goes_in_as_intensities_and_stays_small() -> None:
+    sphere = trimesh.creation.icosphere(subdivisions=5)  # 20,480 triangles, 10,242 vertices
+    light = camera_direction(30.0, -60.0)
+    rgb = shade(sphere.vertices[sphere.faces], hex_to_rgb("#0072B2"), light)
+    trace = mesh_trace(sphere.vertices, sphere.faces, rgb, name="solid")
+    assert trace.facecolor is None and trace.intensitymode == "cell"
+    (low, foot), (high, top) = trace.colorscale
+    assert (low, high) == (0.0, 1.0)
+    ends = [np.array([int(c) for c in re.findall(r"\d+", text)]) for text in (foot, top)]
+    level = (np.asarray(trace.intensity, dtype=float) - trace.cmin) / (trace.cmax - trace.cmin)
+    shown = ends[0] + np.outer(level, ends[1] - ends[0])  # what plotly draws for each face
+    assert np.abs(shown - 255 * rgb).max() <= 1.0  # as the 8-bit colour strings were
+    page = plotly_page(go.Figure([trace]))
+    # base64 of float32 vertices, int16 indices and an 8-bit intensity: about 18 bytes a face
+    assert (len(page) - len(plotly_page(go.Figure()))) / len(sphere.faces) < 20
+    assert '"bdata"' in page and "rgb(" in page[:200_000] and page.count("rgb(") < 10
+
+
+def test_faces_of_several_hues_keep_a_colour_each() -> None:
+    box = trimesh.creation.box()
+    rgb = np.tile([[0.9, 0.1, 0.1], [0.1, 0.1, 0.9]], (6, 1))
+    trace = mesh_trace(box.vertices, box.faces, rgb)
+    assert trace.intensity is None
+    assert list(trace.facecolor[:2]) == ["rgb(230,26,26)", "rgb(26,26,230)"]

@@ -22,7 +22,7 @@ from swept.output.folder import write_folder
 from swept.output.picture import camera_direction, cube_axes, shade
 from swept.output.viewer import mesh_trace, plotly_page, write_plotly_script
 
-VIEW_TRIANGLES = 150_000
+VIEW_TRIANGLES = 40_000  # view.html: about 20 bytes a triangle, so under 1 MB
 PICTURE_TRIANGLES = 120_000
 PATH_POINTS = 20_000  # points of the drawn tool path
 PART_COLOUR = np.array([0.72, 0.74, 0.78])

@@ -28,7 +28,8 @@ if TYPE_CHECKING:
     from swept.polyhedral.job import Body
     from swept.polyhedral.solve import MeshResult
 
-VIEW_TRIANGLES = 150_000
+VIEW_TRIANGLES = 40_000  # view.html: about 20 bytes a triangle, so under 1.5 MB
+POSE_TRIANGLES = 8_000  # each pose of the part in view.html
 PICTURE_TRIANGLES = 60_000
 SCREWS = 20  # segments described one by one in report.json
 PATH_POINTS = 2000
@@ -184,7 +185,8 @@ def mesh_sweep_html(result: MeshResult) -> str:
     shown = drawable(result.mesh, VIEW_TRIANGLES)
     rgb = shade(shown.vertices[shown.faces], hex_to_rgb(SWEPT_COLOUR), light)
     traces = [mesh_trace(shown.vertices, shown.faces, rgb, name="swept solid", showlegend=True)]
-    for label, part in zip(("part at the start", "part at the end"), _poses(result)):
+    for label, pose in zip(("part at the start", "part at the end"), _poses(result)):
+        part = drawable(pose, POSE_TRIANGLES)
         tint = shade(part.vertices[part.faces], hex_to_rgb(PART_COLOUR), light)
         traces.append(
             mesh_trace(

@@ -59,13 +59,15 @@ def mesh_trace(
 
     ``face_rgb`` ((n, 3) in [0, 1], shaded by the caller) colours each face as given, with
     plotly's lighting off: its per-vertex normals darken long thin triangles (a machined
-    part's floor) where faces meet at sharp edges.
+    part's floor) where faces meet at sharp edges. One hue shaded (each face's colour a
+    multiple of the brightest's, as :func:`swept.output.picture.shade` gives) goes in as
+    an 8-bit intensity per face, a base64 array on a linear scale of that colour (under 2
+    bytes a face; an ``rgb(r,g,b)`` string each is about 18).
     """
     v = np.asarray(vertices, dtype=np.float32)
     f = np.asarray(faces, dtype=np.int64)
     if face_rgb is not None:
-        rgb = np.round(255 * np.clip(face_rgb, 0, 1)).astype(int)
-        style |= {"facecolor": [f"rgb({r},{g},{b})" for r, g, b in rgb], "flatshading": True}
+        style |= {"flatshading": True, **_face_colours(np.clip(face_rgb, 0.0, 1.0))}
         lighting = {"ambient": 1.0, "diffuse": 0.0, "specular": 0.0, "fresnel": 0.0}
     else:
         style |= {"flatshading": False}
@@ -81,6 +83,33 @@ def mesh_trace(
         lightposition=_LIGHT_POSITION,
         **style,
     )
+
+
+def _rgb_text(rgb: np.ndarray) -> str:
+    r, g, b = np.round(255 * np.asarray(rgb)).astype(int)
+    return f"rgb({r},{g},{b})"
+
+
+def _face_colours(rgb: np.ndarray) -> dict[str, object]:
+    """Mesh3d style for per-face colours ``rgb`` (n, 3) in [0, 1]: where they are one
+    colour's multiples (to within half a step of 8 bits), an 8-bit intensity per face (one
+    byte, as the colour strings had 8 bits a channel) on a linear scale from the darkest
+    face's colour to the brightest's; else a colour string per face."""
+    brightest = rgb[int(np.argmax(rgb.sum(axis=1)))] if len(rgb) else np.zeros(3)
+    total = float(brightest.sum())
+    level = rgb.sum(axis=1) / total if total > 0 else np.zeros(len(rgb))
+    if total > 0 and np.abs(rgb - np.outer(level, brightest)).max(initial=0.0) <= 0.5 / 255:
+        steps = np.round(255 * level).astype(np.uint8)
+        foot = min(int(steps.min()), 254)  # the scale's foot (and the legend's colour)
+        return {
+            "intensity": steps,
+            "intensitymode": "cell",
+            "colorscale": [[0.0, _rgb_text(foot / 255 * brightest)], [1.0, _rgb_text(brightest)]],
+            "cmin": foot,
+            "cmax": 255,
+            "showscale": False,
+        }
+    return {"facecolor": [_rgb_text(c) for c in rgb]}
 
 
 def view_figure(
