@@ -42,6 +42,7 @@ class _Limit:
         self.end = time.monotonic() + seconds
         self.ended = threading.Event()
         self.stuck = stuck
+        self.fired = False  # a TimeLimit of this limit has been raised
 
     def watch(self) -> None:
         """Interrupt the main thread from the end of the limit until the block has left;
@@ -66,6 +67,7 @@ def _expire(signum, frame) -> None:
     now = time.monotonic()
     for limit in _active:
         if now >= limit.end - 1e-3 and not limit.ended.is_set():
+            limit.fired = True
             raise TimeLimit(limit)
 
 
@@ -78,7 +80,11 @@ def deadline(
     """Raise :class:`TimeLimit` inside the block after ``seconds`` of wall-clock time; with
     ``error``, this limit's expiry leaves the block as ``error()`` instead. ``stuck`` is
     called from the watchdog thread where the block has not left :data:`GRACE` seconds
-    after that (a command ends the process there: a kernel call can run for minutes)."""
+    after that (a command ends the process there: a kernel call can run for minutes).
+
+    An ordinary exception that leaves the block once this limit has fired is taken for the
+    limit too: a library that catches everything and raises its own error (pydantic
+    building a validator: ``SchemaError: ... TimeLimit: ...``) has wrapped it."""
     usable = SIGNAL is not None and threading.current_thread() is threading.main_thread()
     if not usable:
         yield
@@ -95,6 +101,13 @@ def deadline(
         if exc.limit is limit and error is not None:
             raise error() from None
         raise
+    except Exception as exc:
+        limit.ended.set()
+        if not limit.fired:
+            raise
+        if error is not None:
+            raise error() from None
+        raise TimeLimit(limit) from exc
     finally:
         limit.ended.set()
         _active.remove(limit)
