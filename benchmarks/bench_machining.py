@@ -8,14 +8,15 @@ pass around it, so a flat mill of radius 3 removes exactly the rectangle grown b
 40 x 30 rounded rectangle, corner radius 3) times the depth. The program is turned by
 20 degrees about z and the stock's floor is at an odd height, so that the voxel grid
 meets the pocket's walls and floor nowhere special (an axis-aligned box of whole cells
-is a voxel grid's best case, not a user's). The program is turned by
-20 degrees about z and the stock's floor is at an odd height, so that the voxel grid
-meets the pocket's walls and floor at no special place (an axis-aligned box of whole
-cells is a voxel grid's best case, not a user's). The ball mill's reference is
+is a voxel grid's best case, not a user's). The ball mill's reference is
 its own certified estimate (the membership check's), stated as such.
 
 Run: ``python benchmarks/bench_machining.py [--layers 98] [--voxels 0.4,0.2,0.1]
-[--shapes flat,ball]``.
+[--shapes flat,ball]``; ``--moves 10000,100000`` runs pockets of about those many moves
+instead (the layers to match; the stock's floor below the deepest) and prints one table
+of moves, workers, seconds, ms per move, peak memory (MB: this process's and its dask
+workers' high-water marks, ru_maxrss) and the error against the closed form, without the
+voxels (``--workers 1,2`` says which runs).
 """
 
 from __future__ import annotations
@@ -35,6 +36,7 @@ from swept.machining.removal import inside_move, machine, move_bounds
 STEP = 0.05  # mm per layer
 ROWS = np.arange(-12.0, 12.0 + 1e-9, 0.5)
 STOCK = Stock((-30.0, -26.0, -10.013), (30.0, 26.0, 0.0))
+MOVES_PER_LAYER = 103  # a layer's plunge, zig-zag (2 x 49 - 1 moves) and contour (5)
 TURN = math.radians(20.0)
 
 
@@ -99,6 +101,48 @@ def peak_mb() -> float:
     return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
 
 
+def workers_peak_mb() -> float:
+    """The largest high-water mark of a finished child process (the dask workers)."""
+    return resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss / 1024
+
+
+def stock_for(layers: int) -> Stock:
+    """STOCK, its floor 5.013 mm below the pocket's when the pocket is deeper than 5 mm."""
+    floor = min(STOCK.lower[2], -layers * STEP - 5.013)
+    return Stock(STOCK.lower[:2] + (floor,), STOCK.upper)
+
+
+def scaling(counts: list[int], shapes: list[str], workers: list[int], tolerance: float) -> None:
+    """One row per (pocket size, cutter, workers): the memory and time of ``machine``."""
+    print(
+        f"{'moves':>7} {'cutter':>6} {'workers':>7} {'seconds':>8} {'ms/move':>8} "
+        f"{'peak MB':>8} {'workers MB':>10} {'removed mm^3':>13} {'rel. error':>11} "
+        f"{'bound':>9} certified"
+    )
+    for count in counts:
+        layers = max(1, round(count / MOVES_PER_LAYER))
+        start = time.perf_counter()
+        program = parse_gcode(pocket(layers))
+        parse = time.perf_counter() - start
+        moves = len(program.segments)
+        stock = stock_for(layers)
+        for shape in shapes:
+            job = Machining("pocket", Cutter(shape, 6.0, 20.0), program, stock)
+            for n in workers:
+                start = time.perf_counter()
+                removal = machine(job, tolerance, workers=n)
+                spent = time.perf_counter() - start
+                truth = closed_form(layers) if shape == "flat" else removal.check.estimate
+                error = (removal.volume - truth) / truth
+                print(
+                    f"{moves:7d} {shape:>6} {n:7d} {spent:8.1f} {1e3 * spent / moves:8.2f} "
+                    f"{peak_mb():8.0f} {workers_peak_mb():10.0f} {removal.volume:13.6g} "
+                    f"{error:11.2e} {removal.volume_error / truth:9.1e} {removal.certified}",
+                    flush=True,
+                )
+        print(f"        (parsing the {moves}-move program took {parse:.1f} s)", flush=True)
+
+
 def main() -> None:
     parser = argparse.ArgumentParser()
     parser.add_argument("--layers", type=int, default=98)
@@ -106,7 +150,14 @@ def main() -> None:
     parser.add_argument("--tolerance", type=float, default=1e-3)
     parser.add_argument("--shapes", default="flat,ball")
     parser.add_argument("--placements", type=int, default=3, help="voxel grid shifts per h")
+    parser.add_argument("--moves", default="", help="e.g. 10000,100000: the scaling table")
+    parser.add_argument("--workers", default="1,2", help="dask workers of each run")
     args = parser.parse_args()
+    workers = [int(n) for n in args.workers.split(",")]
+    if args.moves:
+        counts = [int(float(n)) for n in args.moves.split(",")]
+        scaling(counts, args.shapes.split(","), workers, args.tolerance)
+        return
     program = parse_gcode(pocket(args.layers))
     moves = program.segments
     print(f"pocket: {len(moves)} moves, {args.layers} layers, tolerance {args.tolerance:g} x D")
@@ -118,19 +169,20 @@ def main() -> None:
         cutter = Cutter(shape, 6.0, 20.0)
         job = Machining("pocket", cutter, program, STOCK)
         times = {}
-        for workers in (1, 2):
+        for n in workers:
             start = time.perf_counter()
-            removal = machine(job, args.tolerance, workers=workers)
-            times[workers] = time.perf_counter() - start
+            removal = machine(job, args.tolerance, workers=n)
+            times[n] = time.perf_counter() - start
             truth = closed_form(args.layers) if shape == "flat" else removal.check.estimate
             error = (removal.volume - truth) / truth
             print(
-                f"{shape:>6} {workers:>7} {times[workers]:8.1f} "
-                f"{1e3 * times[workers] / len(moves):8.2f} {peak_mb():8.0f} "
+                f"{shape:>6} {n:>7} {times[n]:8.1f} "
+                f"{1e3 * times[n] / len(moves):8.2f} {peak_mb():8.0f} "
                 f"{removal.volume:13.6g} {error:11.2e} {removal.volume_error / truth:9.1e} "
                 f"{removal.certified}"
             )
-        print(f"{shape:>6} speed-up with 2 workers: {times[1] / times[2]:.2f}")
+        if 1 in times and 2 in times:
+            print(f"{shape:>6} speed-up with 2 workers: {times[1] / times[2]:.2f}")
         if shape != "flat":
             continue
         truth = closed_form(args.layers)

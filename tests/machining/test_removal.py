@@ -122,3 +122,91 @@ def test_a_level_run_sweeps_what_its_hulls_sweep():
     hulls = [move_solid(FLAT, m, 1e-3) for m in moves]
     united = manifold3d.Manifold.batch_boolean(hulls, manifold3d.OpType.Add).volume()
     assert extruded == pytest.approx(united, rel=1e-6)
+
+
+def _zigzag(rows: int, z: float = -2.0) -> str:
+    return f"G1 Z{z}\n" + "".join(
+        f"G1 X{30 * (i % 2)} Y{i * 0.7:.3f}\nG1 Y{i * 0.7 + 0.7:.3f}\n" for i in range(rows)
+    )
+
+
+def test_the_streamed_tree_is_the_level_by_level_tree(monkeypatch):
+    """united_locally reduces the tree as the chunks come; with tokens for solids it must
+    build exactly the groups of GROUP consecutive solids, level by level, that the dask
+    path builds, keeping fewer than GROUP solids waiting on each level."""
+    import swept.machining.removal as removal
+
+    alive, most = [0], [0]
+
+    def fake_chunk(cutter, moves, tolerance):
+        alive[0] += 1
+        most[0] = max(most[0], alive[0])
+        return tuple(m.line for m in moves)
+
+    def fake_united(parts, tolerance):
+        alive[0] -= len(parts) - 1
+        return tuple(parts)
+
+    def level_by_level(pieces, group):
+        while len(pieces) > 1:
+            pieces = [tuple(pieces[i : i + group]) for i in range(0, len(pieces), group)]
+        return pieces[0]
+
+    moves = parse_gcode(_zigzag(60), start=(0.0, 0.0, 5.0)).segments
+    monkeypatch.setattr(removal, "chunk_solid", fake_chunk)
+    monkeypatch.setattr(removal, "united", fake_united)
+    for chunk, group in ((3, 2), (5, 3), (7, 8), (200, 8), (1, 4)):
+        monkeypatch.setattr(removal, "CHUNK", chunk)
+        monkeypatch.setattr(removal, "GROUP", group)
+        alive[0] = most[0] = 0
+        leaves = [tuple(m.line for m in part) for part in removal.chunks(moves)]
+        tree = removal.united_locally(FLAT, moves, 1e-3, None)
+        assert tree == level_by_level(leaves, group)
+        depth = math.ceil(math.log(len(leaves), group)) if len(leaves) > 1 else 1
+        assert most[0] <= (group - 1) * depth + 1
+
+
+def test_the_compacted_tree_is_the_flat_union_of_the_moves(monkeypatch):
+    """Small chunks and groups (a deep tree, every node compacted) against one batch union
+    of every move's solid: the same region (their symmetric difference has no volume) in
+    far fewer triangles."""
+    import swept.machining.removal as removal
+
+    text = _zigzag(12) + "G1 Z-3\n" + _zigzag(12, -3.0) + "G2 X40 Y8.4 I5 J0\nG0 Z5\n"
+    program = parse_gcode(text, start=(0.0, 0.0, 5.0))
+    moves = program.segments
+    for cutter in (FLAT, BALL):
+        flat = manifold3d.Manifold.batch_boolean(
+            [move_solid(cutter, m, 6e-3) for m in moves], manifold3d.OpType.Add
+        )
+        monkeypatch.setattr(removal, "CHUNK", 4)
+        monkeypatch.setattr(removal, "GROUP", 3)
+        tree = removal._from_arrays(removal.united_locally(cutter, moves, 6e-3, None))
+        assert tree.volume() == pytest.approx(flat.volume(), rel=1e-9)
+        assert (tree ^ flat).volume() == pytest.approx(flat.volume(), rel=1e-9)
+        assert (tree - flat).volume() <= 1e-9 * flat.volume()
+        assert (flat - tree).volume() <= 1e-9 * flat.volume()
+        if cutter is FLAT:
+            assert tree.num_tri() < flat.num_tri() / 2
+
+
+def test_the_grid_of_inside_program_finds_what_every_move_finds(monkeypatch):
+    """inside_program's boxes (program_bounds, the lines' at once) and its grid of the
+    points left, rebuilt every few moves, against the plain OR of every move's exact
+    membership at every point."""
+    import swept.machining.removal as removal
+
+    text = _zigzag(6) + "G2 X40 Y4.2 I5 J0\nG3 X30 Y4.2 Z-1 I-5 J0\nG0 Z5\nG0 X-5\nG1 Z-1\n"
+    moves = parse_gcode(text, start=(0.0, 0.0, 5.0)).segments
+    for cutter in (FLAT, BALL):
+        boxes = removal.program_bounds(cutter, moves)
+        for box, move in zip(boxes, moves):
+            assert np.allclose(box, removal.move_bounds(cutter, move), rtol=0, atol=1e-12)
+        points = np.random.default_rng(3).uniform([-10, -5, -4], [45, 12, 6], (6000, 3))
+        plain = np.zeros(len(points), dtype=bool)
+        for move in moves:
+            plain |= removal.inside_move(points, cutter, move)
+        for rebuild in (1, 3, 256):
+            monkeypatch.setattr(removal, "REBUILD", rebuild)
+            assert np.array_equal(inside_program(points, cutter, moves), plain)
+        assert 500 < plain.sum() < 5500

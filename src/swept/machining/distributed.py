@@ -1,5 +1,6 @@
 """The tree of unions of :mod:`swept.machining.removal` as dask tasks: chunks of moves
-built and united on the workers, then their solids united in groups, level by level.
+built and united on the workers, then their solids united in groups, level by level (the
+same tree as the one reduced in process, so the same solid).
 
 ``scheduler`` is a dask.distributed address (``tcp://host:8786``; also ``SWEPT_SCHEDULER``)
 for a cluster; without one a LocalCluster of ``workers`` processes runs on this machine.
@@ -43,35 +44,24 @@ def united_on_dask(
     try:
         with Client(address or cluster, set_as_default=False) as client:
             parts = chunks(moves)
-            futures = client.map(
+            level = client.map(
                 chunk_solid, [cutter] * len(parts), parts, [tolerance] * len(parts), pure=False
             )
-            total = len(futures) + _unions(len(futures))
-            done = 0
-            level = futures
-            for _ in as_completed(futures, loop=client.loop):
-                done += 1
-                if progress:
-                    progress("moves", done - 1, total)
+            del parts
+            # The whole tree at once: a union runs when its group is in, and dask frees a
+            # solid once the union above it has it (only the top future is held here).
+            pending = as_completed(level, loop=client.loop)
             while len(level) > 1:
                 level = [
-                    client.submit(united, level[i : i + GROUP], pure=False)
+                    client.submit(united, level[i : i + GROUP], tolerance, pure=False)
                     for i in range(0, len(level), GROUP)
                 ]
-                for _ in as_completed(level, loop=client.loop):
-                    done += 1
-                    if progress:
-                        progress("moves", done - 1, total)
+                pending.update(level)
+            total = pending.count()
+            for done, _ in enumerate(pending):
+                if progress:
+                    progress("moves", done, total)
             return level[0].result()
     finally:
         if cluster is not None:
             cluster.close()
-
-
-def _unions(count: int) -> int:
-    """How many union tasks the tree above ``count`` chunks has."""
-    total = 0
-    while count > 1:
-        count = -(-count // GROUP)
-        total += count
-    return total

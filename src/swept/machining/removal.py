@@ -6,6 +6,11 @@ otherwise), meshed inscribed within the chordal tolerance. The moves are united 
 chunks of consecutive moves united at once (manifold3d's batch union), then the chunks'
 solids united in groups, so no boolean ever sees the whole program; with ``workers`` or a
 ``scheduler`` the chunks and groups are dask tasks (:mod:`swept.machining.distributed`).
+Every union is simplified (:func:`compact`: manifold3d drops the vertices its booleans
+leave on flat faces and straight edges, moving no surface by more than ``SIMPLIFY`` of the
+tolerance), and in this process the tree is reduced as the chunks come (at most GROUP
+solids wait on each level), so memory follows the swept region's shape, not the number of
+moves.
 Rapid moves are part of the sweep (the tool is there), and a rapid that meets material
 still present at its time is a collision. The removed volume is checked at run time
 against the exact membership of the moves (:func:`inside_program`) at random points of the
@@ -50,6 +55,7 @@ BY_SEGMENT = 20  # rows of removed_by_segment
 DISTRIBUTED_FROM = 5000  # moves from which the unions run on dask by default
 POINTS = 20_000  # the check's random points (the membership of moves is cheap)
 COLLISION_POINTS = 4096  # per rapid that meets the stock
+SIMPLIFY = 1e-6  # of the chordal tolerance: how far compact() may move a surface
 Progress = Callable[[str, int, int], None]
 Arrays = tuple[np.ndarray, np.ndarray]  # (vertices, faces): what crosses process borders
 
@@ -91,6 +97,17 @@ def _from_arrays(arrays: Arrays) -> manifold3d.Manifold:
     return solid_of(*arrays, "a union of moves")
 
 
+def compact(solid: manifold3d.Manifold, tolerance: float) -> manifold3d.Manifold:
+    """``solid`` with the vertices that a boolean leaves on its flat faces and straight
+    edges removed: as_original forgets which input each triangle came from (so coplanar
+    triangles of different moves form one face), then manifold3d's simplify collapses
+    what is flat or straight to within ``SIMPLIFY * tolerance`` (the result's vertices are
+    a subset of the solid's). Without it a pocket's walls keep a vertex for every row end
+    of every layer: the union of 4122 moves had 164,068 triangles, compacted 1,030 (the
+    volume moved by 3e-7 mm^3 of 26,310)."""
+    return solid.as_original().simplify(SIMPLIFY * tolerance)
+
+
 def chunk_solid(cutter: Cutter, moves: Sequence[Segment], tolerance: float) -> Arrays:
     """The union of the regions of ``moves`` (one task of the tree); a flat cutter's runs of
     level lines at one height as one extruded section (:func:`level_run_solid`)."""
@@ -100,7 +117,9 @@ def chunk_solid(cutter: Cutter, moves: Sequence[Segment], tolerance: float) -> A
             solids.append(level_run_solid(cutter, run, tolerance))
         else:
             solids.append(move_solid(cutter, run[0], tolerance))
-    return _arrays(unite(solids))
+    union = unite(solids)
+    del solids
+    return _arrays(compact(union, tolerance))
 
 
 def _runs(cutter: Cutter, moves: Sequence[Segment]) -> list[list[Segment]]:
@@ -150,29 +169,51 @@ def level_run_solid(
     )
 
 
-def united(parts: Sequence[Arrays]) -> Arrays:
-    """The union of solids (one task of the tree above the chunks)."""
-    solids = [_from_arrays(p) for p in parts]
-    return _arrays(unite(solids))
+def united(parts: Sequence[Arrays], tolerance: float) -> Arrays:
+    """The union of solids (one task of the tree above the chunks), compacted."""
+    union = unite([_from_arrays(p) for p in parts])
+    return _arrays(compact(union, tolerance))
 
 
-def chunks(moves: Sequence[Segment], size: int = CHUNK) -> list[Sequence[Segment]]:
+def chunks(moves: Sequence[Segment], size: int | None = None) -> list[Sequence[Segment]]:
+    """``moves`` in consecutive runs of ``size`` (CHUNK), the last the rest."""
+    size = size or CHUNK
     return [moves[i : i + size] for i in range(0, len(moves), size)]
 
 
 def united_locally(
     cutter: Cutter, moves: Sequence[Segment], tolerance: float, progress: Progress | None
 ) -> Arrays:
-    """The tree of unions in this process."""
-    pieces = []
-    parts = chunks(moves)
-    for i, part in enumerate(parts):
-        pieces.append(chunk_solid(cutter, part, tolerance))
+    """The tree of unions in this process, reduced as the chunks come: level k holds at
+    most GROUP - 1 solids waiting (each the union of GROUP^k chunks), so at most
+    (GROUP - 1) log_GROUP(chunks) solids are alive at once. The tree is the one the dask
+    path builds level by level (:mod:`swept.machining.distributed`): groups of GROUP
+    consecutive solids, the last group of a level the rest."""
+    levels: list[list[Arrays]] = [[]]
+    count = -(-len(moves) // CHUNK)
+    for i, part in enumerate(chunks(moves)):
+        levels[0].append(chunk_solid(cutter, part, tolerance))
+        _carry(levels, tolerance, full=True)
         if progress:
-            progress("moves", i, len(parts))
-    while len(pieces) > 1:
-        pieces = [united(pieces[i : i + GROUP]) for i in range(0, len(pieces), GROUP)]
-    return pieces[0]
+            progress("moves", i, count)
+    _carry(levels, tolerance, full=False)
+    return levels[-1][0]
+
+
+def _carry(levels: list[list[Arrays]], tolerance: float, full: bool) -> None:
+    """Unite each level's GROUP waiting solids into one on the level above; with ``full``
+    False (the last chunk is in) also the partial groups, bottom up, until one solid is
+    left: the last partial group of each level."""
+    k = 0
+    while k < len(levels):
+        level = levels[k]
+        top = k == len(levels) - 1
+        if len(level) == GROUP or (not full and level and not (top and len(level) == 1)):
+            if top:
+                levels.append([])
+            levels[k + 1].append(united(level, tolerance))
+            level.clear()
+        k += 1
 
 
 def inside_move(points: np.ndarray, cutter: Cutter, move: Segment) -> np.ndarray:
@@ -205,26 +246,101 @@ def move_bounds(cutter: Cutter, move: Segment) -> np.ndarray:
     return np.array([lower, upper])
 
 
-def inside_program(points: np.ndarray, cutter: Cutter, moves: Sequence[Segment]) -> np.ndarray:
-    """(n, 3) -> (n,) bool: whether any move's region holds each point (each move tests only
-    the points in its box, found by a sort on x)."""
+def program_bounds(cutter: Cutter, moves: Sequence[Segment]) -> np.ndarray:
+    """(n, 2, 3) the boxes of :func:`move_bounds` for every move: the upright lines' (a
+    2.5-D program's nearly every move) at once, the others one by one."""
+    out = np.empty((len(moves), 2, 3))
+    plain = np.array([m.kind != "arc" and upright(m) for m in moves], dtype=bool)
+    if plain.any():
+        ends = np.array([(m.start, m.end) for m, p in zip(moves, plain) if p], dtype=float)
+        out[plain, 0] = ends.min(axis=1) - [cutter.R, cutter.R, 0.0]
+        out[plain, 1] = ends.max(axis=1) + [cutter.R, cutter.R, cutter.length]
+    for i in np.flatnonzero(~plain):
+        out[i] = move_bounds(cutter, moves[i])
+    return out
+
+
+REBUILD = 256  # moves between rebuilds of inside_program's grid of the points left
+
+
+def inside_program(
+    points: np.ndarray,
+    cutter: Cutter,
+    moves: Sequence[Segment],
+    bounds: np.ndarray | None = None,
+) -> np.ndarray:
+    """(n, 3) -> (n,) bool: whether any move's region holds each point.
+
+    The moves are taken in order; each tests, by :func:`inside_move`, the points not yet
+    found inside that lie in its box (``bounds``, :func:`program_bounds`), found in a grid
+    of cells about one point each, rebuilt every REBUILD moves from the points still
+    left. A point is tested by the moves whose box holds it until one holds it, so a
+    pocket's points cost the few moves of the layer that cuts them, not every layer's."""
     points = np.asarray(points, dtype=float).reshape(-1, 3)
     inside = np.zeros(len(points), dtype=bool)
-    order = np.argsort(points[:, 0])
-    xs = points[order, 0]
-    for move in moves:
-        lower, upper = move_bounds(cutter, move)
-        a = np.searchsorted(xs, lower[0], side="left")
-        b = np.searchsorted(xs, upper[0], side="right")
-        candidates = order[a:b]
-        if not len(candidates):
+    if not len(points) or not len(moves):
+        return inside
+    if bounds is None:
+        bounds = program_bounds(cutter, moves)
+    grid = None
+    for i, move in enumerate(moves):
+        if i % REBUILD == 0:
+            grid = _Grid(points, np.flatnonzero(~inside))
+        lower, upper = bounds[i]
+        near = grid.near(lower, upper)
+        if not len(near):
             continue
-        box = points[candidates]
-        near = candidates[np.all((box >= lower) & (box <= upper), axis=1)]
-        near = near[~inside[near]]
+        box = points[near]
+        near = near[np.all((box >= lower) & (box <= upper), axis=1) & ~inside[near]]
         if len(near):
             inside[near] = inside_move(points[near], cutter, move)
     return inside
+
+
+class _Grid:
+    """The points of ``index`` binned in a box of cells (about one point a cell): the
+    points in the cells a box meets, by one gather."""
+
+    def __init__(self, points: np.ndarray, index: np.ndarray):
+        self.index = index
+        if not len(index):
+            return
+        p = points[index]
+        self.lo = p.min(axis=0)
+        extent = p.max(axis=0) - self.lo
+        wide = max(float(extent.max()), 1e-9)
+        side = float(np.prod(np.maximum(extent, 1e-3 * wide)) / len(p)) ** (1 / 3)
+        while True:  # about one point a cell, and never many more cells than points
+            shape = np.floor(extent / side).astype(np.int64) + 1
+            if int(np.prod(shape)) <= 8 * len(p) + 8:
+                break
+            side *= 2
+        self.side, self.shape = side, shape
+        cell = self._cell(p)
+        key = (cell[:, 0] * self.shape[1] + cell[:, 1]) * self.shape[2] + cell[:, 2]
+        order = np.argsort(key, kind="stable")
+        self.index = index[order]
+        self.starts = np.searchsorted(key[order], np.arange(int(np.prod(self.shape)) + 1))
+
+    def _cell(self, p: np.ndarray) -> np.ndarray:
+        return np.clip(((p - self.lo) / self.side).astype(np.int64), 0, self.shape - 1)
+
+    def near(self, lower: np.ndarray, upper: np.ndarray) -> np.ndarray:
+        if not len(self.index):
+            return self.index
+        hi_limit = self.lo + self.side * self.shape
+        if np.any(upper < self.lo) or np.any(lower > hi_limit):
+            return self.index[:0]
+        (i0, j0, k0), (i1, j1, k1) = self._cell(np.array([lower, upper]))
+        rows = np.arange(i0, i1 + 1)[:, None] * self.shape[1]
+        column = (rows + np.arange(j0, j1 + 1)).ravel() * self.shape[2]
+        first, last = self.starts[column + k0], self.starts[column + k1 + 1]
+        counts = last - first
+        total = int(counts.sum())
+        if not total:
+            return self.index[:0]
+        offsets = np.arange(total) - np.repeat(np.cumsum(counts) - counts, counts)
+        return self.index[np.repeat(first, counts) + offsets]
 
 
 @dataclass(frozen=True)
@@ -319,7 +435,7 @@ def machine(
     timings: dict[str, float] = {}
     start = time.perf_counter()
     cutter, moves = job.cutter, job.program.segments
-    reach = np.array([move_bounds(cutter, m) for m in moves])
+    reach = program_bounds(cutter, moves)
     extent = np.array([reach[:, 0].min(axis=0), reach[:, 1].max(axis=0)])
     absolute = tolerance * cutter.diameter
     notes: tuple[str, ...] = ()
@@ -360,7 +476,7 @@ def machine(
 
         def inside(p: np.ndarray) -> np.ndarray:
             within = stock_of.contains(p)
-            within[within] = inside_program(p[within], cutter, moves)
+            within[within] = inside_program(p[within], cutter, moves, reach)
             return within
 
         region = "the stock's swept part"
@@ -370,7 +486,7 @@ def machine(
     else:
 
         def inside(p: np.ndarray) -> np.ndarray:
-            return inside_program(p, cutter, moves)
+            return inside_program(p, cutter, moves, reach)
 
         region, limits = "the swept region", extent
     band = 3 * absolute
@@ -440,7 +556,7 @@ def _collisions(
             continue
         meets = np.all(reach[:i, 0] <= upper, axis=1) & np.all(reach[:i, 1] >= lower, axis=1)
         earlier = [moves[j] for j in np.flatnonzero(meets)]
-        uncut = int((~inside_program(y, cutter, earlier)).sum())
+        uncut = int((~inside_program(y, cutter, earlier, reach[:i][meets])).sum())
         volume = share * uncut
         if volume > threshold:
             found.append(Collision(move.line, volume))
