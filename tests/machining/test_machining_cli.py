@@ -55,7 +55,7 @@ def test_the_spec_loads_into_a_machining_job(tmp_path):
         (CUTTER + GCODE, "G1 X1\nG2 X10 Y0 I3 J0\n", "line 2"),
         (CUTTER + GCODE, "G1 X1\nG1 Q5 W3\n", "line 2"),
         (CUTTER + GCODE, "", "empty"),
-        (CUTTER + GCODE, "G1 X1\nG2 X2 I0.5 A90\n", "line 2: rotary axes"),
+        (CUTTER + GCODE, "G1 X1\nG2 X2 I0.5 A2000000\n", "line 2: A = 2e+06 degrees"),
         (CUTTER + GCODE + STOCK.replace("40", "-40"), PROGRAM, "stock.box: the lower corner"),
         (CUTTER + GCODE + "[stock]\n", PROGRAM, "stock: give exactly one of"),
         (CUTTER + GCODE + '[stock]\nfile = "none.stl"\n', PROGRAM, "stock.file: "),

@@ -1,7 +1,8 @@
 """5-axis moves (A, B, C turning, tool-centre-point) against truths derived here: a flat
 and a ball mill turned about the tip (quadrature of the turned sections), a tilt while the
-tip moves (a Monte Carlo of very dense true poses), the membership against those poses,
-and bad input in one line."""
+tip moves (a Monte Carlo of very dense true poses), turning arcs (a full circle whose
+region is a solid of revolution in closed form, a tilting helix against a Monte Carlo of
+dense true poses), the membership against those poses, and bad input in one line."""
 
 from __future__ import annotations
 
@@ -12,7 +13,6 @@ import pytest
 from scipy.integrate import quad
 
 from machining.test_machining_cli import CUTTER, GCODE, spec
-from swept.errors import SpecError
 from swept.machining.cutter import Cutter
 from swept.machining.gcode import Segment, parse_gcode
 from swept.machining.job import Machining, Stock
@@ -185,12 +185,10 @@ def test_a_three_axis_program_with_c_words_is_three_axis():
     assert spun.volume == plain.volume and "rotary" not in spun.report
 
 
-def test_a_rotary_arc_is_one_line_naming_the_line(tmp_path):
-    with pytest.raises(SpecError, match="line 2: rotary axes"):
-        parse_gcode("G0 X0 Y0 Z0\nG2 X2 I1 A10\n")
-    path = spec(tmp_path, CUTTER + GCODE, "G0 X0 Y0 Z0\nG1 A30\nG3 X2 I1 B5\n")
+def test_a_rotary_move_that_cannot_be_swept_is_one_line_naming_the_line(tmp_path):
+    path = spec(tmp_path, CUTTER + GCODE, "G0 X0 Y0 Z0\nG1 A30\nG3 X2 I1 A330 B100\n")
     done = swept_cli(["run", str(path), "--out", "out"], tmp_path)
-    assert done.returncode == 2 and "line 3: rotary axes (A, B, C) that turn" in done.stderr
+    assert done.returncode == 2 and "line 3: a rotary move that turns by 400" in done.stderr
     assert len(done.stderr.strip().splitlines()) == 1 and not (tmp_path / "out").exists()
     path = spec(tmp_path, CUTTER + GCODE, "G0 X0 Y0 Z0\nG1 A2000000\n")
     done = swept_cli(["run", str(path), "--out", "out"], tmp_path)
@@ -199,3 +197,76 @@ def test_a_rotary_arc_is_one_line_naming_the_line(tmp_path):
     done = swept_cli(["run", str(path), "--out", "out"], tmp_path)
     assert done.returncode == 2 and "line 2: a rotary move that turns by 400" in done.stderr
     assert len(done.stderr.strip().splitlines()) == 1 and not (tmp_path / "out").exists()
+
+
+def _arc_poses(
+    move: Segment, count: int, radius: float, theta0: float, turn: float, drop: float
+) -> tuple[np.ndarray, np.ndarray]:
+    """The true poses of a G17 turning arc about (0, 0) written out here: the rotations
+    of :func:`_dense_poses`, the tip radius (cos, sin)(theta0 + u turn) + u drop e_z."""
+    rotation, _ = _dense_poses(move, count)
+    theta = theta0 + np.linspace(0.0, 1.0, count) * turn
+    tip = np.column_stack(
+        [radius * np.cos(theta), radius * np.sin(theta), np.linspace(0.0, drop, count)]
+    )
+    return rotation, tip + [0.0, 0.0, move.start[2]]
+
+
+SHORT = Cutter("flat", 6.0, 8.0)
+HELIX = "G0 X10 Y0 Z0\nG3 X0 Y10 Z-2 I-10 J0 B30\n"  # a quarter helix, tilting by B 30
+
+
+def test_a_full_turning_circle_is_its_solid_of_revolution():
+    """At A = 90 the flat mill lies along -y from its tip at (r0, 0, 0); a full G3 circle
+    about the origin with C turning 360 with it is the rotation of that pose about z, so
+    its region is a solid of revolution. The section at height z is the rectangle
+    [r0 - w, r0 + w] x [-L, 0], w = sqrt(R^2 - z^2): the circle of radius rho meets it iff
+    r0 - w <= rho <= hypot(r0 + w, L), so V = pi int (hypot^2 - (r0 - w)^2) dz
+    = 2 pi^2 r0 R^2 + 2 pi R L^2 (r0 > R)."""
+    r0, R, L = 10.0, SHORT.R, SHORT.length
+    truth = 2 * math.pi**2 * r0 * R**2 + 2 * math.pi * R * L**2  # 2982.900 mm^3
+    text = f"G0 X{r0} Y0 Z0 A90 C0\nG3 X{r0} Y0 I{-r0} J0 C360\n"
+    removal = machine(Machining("circle", SHORT, parse_gcode(text)), tolerance=5e-3)
+    assert removal.certified and removal.swept.is_watertight
+    rotary = removal.report["rotary"]
+    assert rotary["moves"] == 1 and rotary["bound"] <= rotary["budget"]
+    assert abs(removal.volume - truth) <= removal.volume_error
+    assert 0 < truth - removal.volume <= 4e-3 * truth  # inscribed
+
+
+def test_a_tilting_helix_against_a_monte_carlo_of_dense_true_poses():
+    tolerance = 0.06  # mm (1e-2 of the diameter)
+    (move,) = parse_gcode(HELIX).segments
+    assert move.kind == "arc" and move.rotary_end == (0.0, 30.0, 0.0)
+    path = rotary_path(FLAT, move, tolerance)
+    assert not path.exact and len(path.screws) > 1 and path.bound <= tolerance / 4
+    mesh = trimesh_of(move_solid(FLAT, move, tolerance))
+    assert mesh.is_watertight
+    lower, upper = mesh.bounds[0] - 0.5, mesh.bounds[1] + 0.5
+    points = np.random.default_rng(11).uniform(lower, upper, (20_000, 3))
+    poses = _arc_poses(move, 2001, 10.0, 0.0, math.pi / 2, -2.0)
+    inside = _min_distance(points, FLAT, poses) <= 0
+    box = float(np.prod(upper - lower))
+    share = inside.mean()
+    estimate, error = share * box, box * math.sqrt(share * (1 - share) / len(points))
+    assert error < 0.02 * estimate  # the standard error: about 32 mm^3 of 2180
+    assert abs(mesh.volume - estimate) <= 4 * error
+
+
+def test_membership_of_a_turning_arc_against_the_true_poses():
+    (move,) = parse_gcode(HELIX).segments
+    rng = np.random.default_rng(5)
+    rotation, tip = _arc_poses(move, 2001, 10.0, 0.0, math.pi / 2, -2.0)
+    local = rng.uniform([-3, -3, 0], [3, 3, 8], (6000, 3))
+    local = local[SHORT.signed_distance(local) < -1e-4][:1500]  # strictly in the cutter
+    pick = rng.integers(0, len(tip), len(local))  # random times of the true motion
+    swept = np.einsum("nij,nj->ni", rotation[pick], local) + tip[pick]
+    assert inside_program(swept, SHORT, (move,)).all()
+    near = rng.uniform([-6, -4, -6], [16, 16, 10], (20_000, 3))
+    gap = _min_distance(near, SHORT, (rotation, tip))
+    # between dense poses a point moves at most spin |p - P| + |P'| times half their
+    # step, |p - P| <= |p| + 10 + 2, |P'| <= hypot(10 pi / 2, 2)
+    speed = math.radians(30) * (np.linalg.norm(near, axis=1) + 12.0) + math.hypot(5 * math.pi, 2)
+    outside = near[(gap > speed / (2 * 2000) + 1e-6) & (gap < speed / 4000 + 0.3)]
+    assert len(outside) > 200
+    assert not inside_program(outside, SHORT, (move,)).any()

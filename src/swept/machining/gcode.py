@@ -482,8 +482,6 @@ class _Reader:
         turned: Point,
         turns: Point,
     ) -> Segment:
-        if turns != turned:  # the 5-axis model interpolates the tip linearly (rotary.py)
-            self.fail(n, "rotary axes (A, B, C) that turn in an arc (G2, G3) are not supported")
         a, b, k = self.plane
         ccw = self.motion == "ccw"
         sa, sb, ea, eb = here[a], here[b], target[a], target[b]

@@ -13,7 +13,9 @@ inscribed mesh is swept by the general engine along screws (:mod:`swept.polyhedr
 One angle turning, with the tip still or moving along the turning axis (which is then a
 fixed world axis through the tip), is exactly one screw; any other turn is bisected into
 Chasles' screws within ``FRACTION`` of the tolerance of the true motion
-(:func:`swept.polyhedral.sampling.sampled_screws`). The membership test of a turning move
+(:func:`swept.polyhedral.sampling.sampled_screws`). A turning arc (G2, G3 with A, B or C
+changing) is such a motion too: the tip follows the arc or helix (``Segment.point``), the
+angles linear in the same fraction of the block. The membership test of a turning move
 (:func:`in_rotary_move`) uses the exact cutter along the true motion, not the screws.
 """
 
@@ -28,6 +30,7 @@ import numpy as np
 from scipy.spatial.transform import Rotation
 
 from swept.errors import BuildError
+from swept.frame import rotate
 from swept.machining.cutter import Cutter
 from swept.machining.gcode import Segment
 from swept.machining.segment_sweep import first_contact
@@ -113,24 +116,65 @@ def tilted_solid(rotation: np.ndarray, solid: manifold3d.Manifold) -> manifold3d
 
 class _Motion:
     """The true pose of a turning move at fractions u: R(u) of the linear angles, the tip
-    P(u) = s + u (e - s)."""
+    P(u) on the move's path: s + u (e - s) for a line, ``Segment.point`` for an arc (its
+    start turned by u times its angle about its normal, plus u times its advance along the
+    normal and the programmed end's small miss, ``drift``)."""
 
     def __init__(self, move: Segment):
+        self.move = move
         self.abc0 = np.array(move.rotary_start, dtype=float)
         self.turn = np.array(move.rotary_end, dtype=float) - self.abc0
         self.start = np.array(move.start, dtype=float)
         self.path = np.array(move.end, dtype=float) - self.start
+        self.arc = move.kind == "arc"
+        if self.arc:
+            normal = np.array(move.normal, dtype=float)
+            arm = self.start - np.array(move.centre, dtype=float)
+            self.axis_point = np.array(move.centre, dtype=float) + float(arm @ normal) * normal
+            perpendicular = self.start - self.axis_point
+            self.radius = float(np.linalg.norm(perpendicular))
+            turned = rotate(perpendicular[None], normal, np.array([move.angle]))[0]
+            # w, the part of P(u) linear in u: P(u) = a + (the arm turned by u angle) + u w
+            self.drift = np.array(move.end, dtype=float) - self.axis_point - turned
+
+    def tip(self, u: np.ndarray) -> np.ndarray:
+        if self.arc:
+            return self.move.point(u)
+        return self.start + u[:, None] * self.path
 
     def __call__(self, u: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         u = np.asarray(u, dtype=float).reshape(-1)
         rotation = orientation(self.abc0 + u[:, None] * self.turn)
-        return rotation, self.start + u[:, None] * self.path
+        return rotation, self.tip(u)
 
     @property
     def spin(self) -> float:
         """A bound of |omega| (rad per unit of u): |A'| + |B'| + |C'| (omega is
         C' e_z + B' Rz e_y + A' Rz Ry e_x)."""
         return float(np.radians(np.abs(self.turn)).sum())
+
+    @property
+    def tip_speed(self) -> float:
+        """A bound of |P'(u)| over [0, 1]: |e - s| for a line; for an arc
+        angle * radius + |w| (P' is the turning arm's velocity, of length angle * radius,
+        plus w)."""
+        if self.arc:
+            return self.move.angle * self.radius + float(np.linalg.norm(self.drift))
+        return float(np.linalg.norm(self.path))
+
+    def farthest(self, p: np.ndarray) -> np.ndarray:
+        """(n,) a bound of max_u |p - P(u)| over [0, 1]: max(|p - s|, |p - e|) for a line
+        (the distance is convex in u); for an arc |p - a| + radius + |w| (a the axis
+        point: P(u) - a is the turned arm, of length radius, plus u w), and never more
+        than |p - s| + the path's length (|P(u) - s| is at most the length travelled)."""
+        end = np.array(self.move.end, dtype=float)
+        ends = np.maximum(np.linalg.norm(p - self.start, axis=1), np.linalg.norm(p - end, axis=1))
+        if not self.arc:
+            return ends
+        around = np.linalg.norm(p - self.axis_point, axis=1) + self.radius
+        around += float(np.linalg.norm(self.drift))
+        along = np.linalg.norm(p - self.start, axis=1) + self.tip_speed
+        return np.minimum(around, along)
 
 
 @dataclass(frozen=True, eq=False)
@@ -150,7 +194,7 @@ def rotary_path(cutter: Cutter, move: Segment, tolerance: float) -> RotaryPath:
     motion = _Motion(move)
     (rotation,), (tip,) = motion(np.zeros(1))
     turning = _turning_axis(move)
-    if turning is not None:
+    if turning is not None and move.kind != "arc":
         axis, angle = turning
         path = motion.path
         across = float(np.linalg.norm(np.cross(path, axis)))
@@ -195,22 +239,29 @@ def rotary_solid(cutter: Cutter, move: Segment, tolerance: float) -> manifold3d.
 
 def rotary_bounds(cutter: Cutter, move: Segment) -> np.ndarray:
     """(2, 3) a box holding a turning move's region: the tip's path grown by the ball of
-    the cutter's reach about the tip."""
-    ends = np.array([move.start, move.end], dtype=float)
-    return np.array([ends.min(axis=0) - reach(cutter), ends.max(axis=0) + reach(cutter)])
+    the cutter's reach about the tip (an arc's path: 65 points of it, grown by the
+    sagitta of their spacing; the part linear in u is interpolated exactly)."""
+    if move.kind == "arc":
+        path = move.point(np.linspace(0.0, 1.0, 65))
+        slack = move.radius * (1 - math.cos(move.angle / 128))
+    else:
+        path, slack = np.array([move.start, move.end], dtype=float), 0.0
+    grow = reach(cutter) + slack
+    return np.array([path.min(axis=0) - grow, path.max(axis=0) + grow])
 
 
 def in_rotary_move(points: np.ndarray, cutter: Cutter, move: Segment) -> np.ndarray:
     """(n, 3) -> (n,) whether each point is in the region of a turning move, by the exact
     cutter along the true motion: p is inside iff f(u) = sd(R(u)^T (p - P(u))) <= 0 for
     some u in [0, 1], sd the cutter's exact signed distance (1-Lipschitz), and
-    |d/du R^T (p - P)| <= |omega| |p - P(u)| + |P'| <= spin max(|p - s|, |p - e|) + |e - s|
-    (|p - P(u)| is convex in u), a constant per point for the branch and bound."""
+    |d/du R^T (p - P)| <= |omega| |p - P(u)| + |P'| <= spin farthest(p) + tip_speed, a
+    constant per point for the branch and bound: for a line farthest is
+    max(|p - s|, |p - e|) (|p - P(u)| is convex in u) and tip_speed |e - s|; for an arc
+    see :meth:`_Motion.farthest` and :attr:`_Motion.tip_speed` (the tip's speed along the
+    arc, angle * radius, is part of the constant)."""
     p = np.asarray(points, dtype=float).reshape(-1, 3)
     motion = _Motion(move)
-    end = motion.start + motion.path
-    far = np.maximum(np.linalg.norm(p - motion.start, axis=1), np.linalg.norm(p - end, axis=1))
-    speed = motion.spin * far + float(np.linalg.norm(motion.path))
+    speed = motion.spin * motion.farthest(p) + motion.tip_speed
     pieces = min(MAX_PIECES, max(1, math.ceil(float(speed.max(initial=0.0)) / cutter.R)))
 
     def distance(i: np.ndarray, u: np.ndarray) -> np.ndarray:
