@@ -135,6 +135,7 @@ class RawGcode(_Raw):
     file: str
     strict: bool = True
     start: Triple | None = None
+    pivot_length: Scalar = 0
 
 
 class RawMesh(_Raw):
@@ -474,8 +475,13 @@ class _Builder:
                 float(self.constant(v, f"motions[0].start[{i}]"))
                 for i, v in enumerate(motion.start)
             )
+        pivot = float(self.constant(motion.pivot_length, "motions[0].pivot_length"))
+        if not 0 <= pivot <= 1e6:
+            raise self.fail("motions[0].pivot_length", f"must be in [0, 1e6] mm, got {pivot:g}")
         try:
-            program = read_gcode(self.relative(motion.file), strict=motion.strict, start=start)
+            program = read_gcode(
+                self.relative(motion.file), strict=motion.strict, start=start, pivot=pivot
+            )
         except SpecError as exc:
             raise self.fail("motions[0].file", str(exc)) from None
         for warning in program.warnings:

@@ -12,7 +12,9 @@ import numpy as np
 import pytest
 from scipy.integrate import quad
 
+import swept
 from machining.test_machining_cli import CUTTER, GCODE, spec
+from swept.errors import SpecError
 from swept.machining.cutter import Cutter
 from swept.machining.gcode import Segment, parse_gcode
 from swept.machining.job import Machining, Stock
@@ -270,3 +272,54 @@ def test_membership_of_a_turning_arc_against_the_true_poses():
     outside = near[(gap > speed / (2 * 2000) + 1e-6) & (gap < speed / 4000 + 0.3)]
     assert len(outside) > 200
     assert not inside_program(outside, SHORT, (move,)).any()
+
+
+def test_a_head_turning_about_its_pivot_is_the_tip_turn_mirrored():
+    """pivot_length L: X Y Z are the untilted tip, the head turns about the pivot L above
+    it. With L the flat mill's length, G1 A90 turns the cylinder about the centre of its
+    top; the reflection h -> L - h maps the cylinder to itself and that turn to the turn
+    by -90 about the tip, so the volume is the tip-turn's quadrature (2481.886 mm^3) and
+    the region reaches the far rim's distance hypot(R, L) from the pivot (0, 0, 20)."""
+    program = parse_gcode("G1 A90\n", start=(0.0, 0.0, 0.0), pivot=FLAT.length)
+    (move,) = program.segments
+    assert move.pivot == 20.0 and program.pivot == 20.0
+    truth = _turned_volume(FLAT, math.pi / 2)
+    removal = machine(Machining("pivot", FLAT, program), tolerance=3e-3)
+    assert removal.certified and removal.report["program"]["pivot_length"] == 20.0
+    assert abs(removal.volume - truth) <= removal.volume_error
+    assert 0 < truth - removal.volume <= 3e-3 * truth
+    far = math.hypot(FLAT.R, FLAT.length)
+    lower, upper = removal.swept.bounds
+    assert upper[1] == pytest.approx(far, abs=1e-2) and lower[2] == pytest.approx(
+        20 - far, abs=1e-2
+    )
+    assert upper[2] == pytest.approx(23.0, abs=1e-2) and lower[1] == pytest.approx(-3.0, abs=1e-2)
+    # the end pose's tip is X + L e_z - L R e_z = (0, 20, 20); (0, -19, 1) is in the
+    # tool-centre-point model's end pose (the mill along -y from the origin), not here
+    assert inside_program(np.array([[0.0, 19.9, 20.0]]), FLAT, (move,)).all()
+    assert not inside_program(np.array([[0.0, -19.0, 1.0]]), FLAT, (move,)).any()
+
+
+def test_a_tilted_head_with_a_pivot_cuts_the_slot_moved_by_its_offset():
+    """At A = 90 the tip is X + L (e_z - R e_z) = X + (0, L, L): the tilted slot of the
+    tool-centre-point model, moved by (0, 20, 20), the same volume."""
+    text = "G0 X0 Y0 Z0 A90\nG1 X30\n"
+    plain = machine(Machining("tcp", FLAT, parse_gcode(text)), tolerance=1e-3)
+    pivoted = machine(Machining("head", FLAT, parse_gcode(text, pivot=20.0)), tolerance=1e-3)
+    assert pivoted.certified and pivoted.volume == pytest.approx(plain.volume, rel=1e-12)
+    assert np.allclose(pivoted.swept.bounds, plain.swept.bounds + [0, 20, 20], atol=1e-9)
+
+
+def test_a_pivot_length_is_a_spec_key_and_bad_ones_are_one_line(tmp_path):
+    motion = GCODE.replace('file = "part.nc"', 'file = "part.nc"\npivot_length = 150')
+    assert motion != GCODE
+    path = spec(tmp_path, CUTTER + motion, "G0 X0 Y0 Z0\nG1 X10 A10\n")
+    job = swept.load(path)
+    assert job.program.pivot == 150.0 and job.program.segments[0].pivot == 150.0
+    for bad in ("-1", '"nan"', "true"):
+        path = spec(tmp_path, CUTTER + motion.replace("150", bad), "G0 X0 Y0 Z0\nG1 A10\n")
+        done = swept_cli(["run", str(path), "--out", "out"], tmp_path)
+        assert done.returncode == 2 and "motions[0].pivot_length" in done.stderr
+        assert len(done.stderr.strip().splitlines()) == 1 and not (tmp_path / "out").exists()
+    with pytest.raises(SpecError, match="pivot length -2"):
+        parse_gcode("G1 X1\n", pivot=-2.0)

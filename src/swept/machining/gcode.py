@@ -150,6 +150,7 @@ class Segment:
     angle: float = 0.0
     rotary_start: Point = (0.0, 0.0, 0.0)
     rotary_end: Point = (0.0, 0.0, 0.0)
+    pivot: float = 0.0  # mm: the head's pivot above the tip (0: tool-centre-point)
 
     def __post_init__(self) -> None:
         if self.kind not in KINDS:
@@ -208,9 +209,12 @@ class Program:
     source: str
     warnings: tuple[str, ...] = ()
     units: str = "mm"
+    pivot: float = 0.0  # mm: the head's pivot length (0: tool-centre-point)
 
 
-def read_gcode(path: Path, *, strict: bool = True, start: Point | None = None) -> Program:
+def read_gcode(
+    path: Path, *, strict: bool = True, start: Point | None = None, pivot: float = 0.0
+) -> Program:
     """The program in the file at ``path`` (UTF-8 text); see :func:`parse_gcode`."""
     path = Path(path)
     try:
@@ -231,24 +235,35 @@ def read_gcode(path: Path, *, strict: bool = True, start: Point | None = None) -
         raise SpecError(
             f"{path}: not UTF-8 text (byte {data[error.start]:#04x} at offset {error.start})"
         ) from None
-    return parse_gcode(text, str(path), strict=strict, start=start)
+    return parse_gcode(text, str(path), strict=strict, start=start, pivot=pivot)
 
 
 def parse_gcode(
-    text: str, source: str = "<gcode>", *, strict: bool = True, start: Point | None = None
+    text: str,
+    source: str = "<gcode>",
+    *,
+    strict: bool = True,
+    start: Point | None = None,
+    pivot: float = 0.0,
 ) -> Program:
     """The moves of the G-code ``text``, in mm. With ``start`` the tool starts there;
     without, its position is unknown until the first move, which places it (axes the move
     does not name at 0) and makes no segment. ``strict=False`` skips what the reader does not
-    support with a warning, except :data:`UNSAFE` codes and bad text, which are errors."""
-    return _Reader(source, strict, start).read(text)
+    support with a warning, except :data:`UNSAFE` codes and bad text, which are errors.
+    ``pivot`` (mm, >= 0) is a head's pivot length for a machine without tool-centre-point
+    control: X Y Z are then where the tip would be untilted, the head turns about the pivot
+    ``pivot`` above it (:mod:`swept.machining.rotary`); 0 is tool-centre-point control."""
+    if isinstance(pivot, bool) or not (isinstance(pivot, (int, float)) and 0 <= pivot <= LIMIT):
+        raise SpecError(f"{source}: pivot length {pivot!r}: a number of mm in [0, 1e6]")
+    return _Reader(source, strict, start, float(pivot)).read(text)
 
 
 class _Reader:
     """The controller's modal state while the program's blocks are read, one at a time."""
 
-    def __init__(self, source: str, strict: bool, start: Point | None):
+    def __init__(self, source: str, strict: bool, start: Point | None, pivot: float = 0.0):
         self.source = source
+        self.pivot = pivot
         self.strict = strict
         self.motion: str | None = None  # "rapid", "line", "cw", "ccw", "cycle"
         self.plane = PLANES[170]
@@ -307,7 +322,8 @@ class _Reader:
         if not self.segments:
             raise SpecError(f"{self.source}: no cutting or rapid moves")
         units = self.units_used.pop() if len(self.units_used) == 1 else "mixed"
-        return Program(tuple(self.segments), self.source, tuple(self.warnings), units)
+        segments, warned = tuple(self.segments), tuple(self.warnings)
+        return Program(segments, self.source, warned, units, self.pivot)
 
     def unsupported(self, n: int, what: str, code: str) -> None:
         """A whole line the reader cannot interpret: an error, or skipped with a warning."""
@@ -469,7 +485,9 @@ class _Reader:
                 self.segments.append(self.arc(n, values, scale, here, end, turned, turns))
             elif end != here or turns != turned:
                 kind = "rapid" if self.motion == "rapid" else "line"
-                self.segments.append(Segment(kind, here, end, n, None, None, 0.0, turned, turns))
+                self.segments.append(
+                    Segment(kind, here, end, n, None, None, 0.0, turned, turns, self.pivot)
+                )
         self.xyz, self.abc, self.known = end, turns, True
 
     def arc(
@@ -532,7 +550,8 @@ class _Reader:
         centre = list(here)
         centre[a], centre[b] = ca, cb
         normal = NORMALS[k] if ccw else NEGATIVE_NORMALS[k]
-        return Segment("arc", here, target, n, (*centre,), normal, angle, turned, turns)
+        centre_ = (*centre,)
+        return Segment("arc", here, target, n, centre_, normal, angle, turned, turns, self.pivot)
 
 
 @functools.lru_cache(maxsize=1024)

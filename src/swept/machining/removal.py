@@ -38,6 +38,7 @@ from swept.machining.rotary import (
     in_rotary_move,
     keeps_axis,
     orientation,
+    pivot_offset,
     rotary_bounds,
     rotary_solid,
     rotary_summary,
@@ -238,6 +239,7 @@ def move_bounds(cutter: Cutter, move: Segment) -> np.ndarray:
     rotation = orientation(np.array(move.rotary_start))[0] if not upright(move) else np.eye(3)
     corners = np.array([[x, y, z] for x in (-1, 1) for y in (-1, 1) for z in (0, 1)])
     box = (corners * [cutter.R, cutter.R, cutter.length]) @ rotation.T
+    box = box + pivot_offset(rotation, move.pivot)  # the tip's constant shift (rotary.py)
     u = np.linspace(0.0, 1.0, 65)
     path = move.point(u) if move.kind == "arc" else np.array([move.start, move.end])
     slack = move.radius * (1 - math.cos(move.angle / 128)) if move.kind == "arc" else 0.0

@@ -4,6 +4,10 @@ The machine model (LinuxCNC TCP / Fanuc G43.4): X Y Z are the tool tip in the wo
 frame, and the tool's orientation is ``R = Rz(C) Ry(B) Rx(A)`` (A about X first, then B
 about Y, then C about Z, all workpiece axes) applied about the tip to the cutter (tip at
 the origin, axis +z). Within a block the tip moves linearly and the three angles linearly.
+With a pivot length L (``Segment.pivot``; a head-rotary machine without tool-centre-point
+control) X Y Z are instead where the tip is when the head is untilted, and the head turns
+about the pivot L above that point: the tip is X + L (e_z - R e_z) (:func:`pivot_offset`),
+and it is the pivot that moves linearly (on the arc) while the angles turn.
 
 A cutter is a solid of revolution about its axis, so what it occupies depends on its axis
 ``R e_z`` only. A move that keeps the axis (no turn, or a turn about the tool's own axis)
@@ -88,23 +92,36 @@ def upright(move: Segment) -> bool:
     return keeps_axis(move) and start[0] % 360.0 == 0.0 and start[1] % 360.0 == 0.0
 
 
+def pivot_offset(rotation: np.ndarray, pivot: float) -> np.ndarray:
+    """(n, 3) the tip minus the programmed point for (n, 3, 3) orientations: the head turns
+    about the pivot ``pivot`` above the untilted tip, so the tip is at
+    X + pivot e_z - pivot R e_z (0 at R = I, and for every R when ``pivot`` is 0)."""
+    rotation = np.asarray(rotation, dtype=float).reshape(-1, 3, 3)
+    return pivot * (AXES[2] - rotation[:, :, 2])
+
+
 def tool_frame(move: Segment) -> tuple[np.ndarray, Segment]:
     """(R, the move in the tool's frame) for a move that keeps its axis: K moved by
     R (the orientation at its start) along the path P is R (K + R^T P), so the 3-axis
-    forms apply to the path turned by R^T and the result is turned back by R."""
+    forms apply to the path turned by R^T and the result is turned back by R; with a pivot
+    length the path is first shifted by the constant :func:`pivot_offset` of R e_z."""
     rotation = orientation(np.array(move.rotary_start))[0]
+    offset = pivot_offset(rotation, move.pivot)[0]
 
     def back(point):
-        return None if point is None else tuple(float(v) for v in rotation.T @ point)
+        if point is None:
+            return None
+        return tuple(float(v) for v in rotation.T @ (np.asarray(point) + offset))
 
     local = replace(
         move,
         start=back(move.start),
         end=back(move.end),
         centre=back(move.centre),
-        normal=back(move.normal),
+        normal=tuple(float(v) for v in rotation.T @ move.normal) if move.normal else None,
         rotary_start=UPRIGHT,
         rotary_end=UPRIGHT,
+        pivot=0.0,
     )
     return rotation, local
 
@@ -145,7 +162,10 @@ class _Motion:
     def __call__(self, u: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         u = np.asarray(u, dtype=float).reshape(-1)
         rotation = orientation(self.abc0 + u[:, None] * self.turn)
-        return rotation, self.tip(u)
+        tip = self.tip(u)
+        if self.move.pivot:
+            tip = tip + pivot_offset(rotation, self.move.pivot)
+        return rotation, tip
 
     @property
     def spin(self) -> float:
@@ -157,24 +177,31 @@ class _Motion:
     def tip_speed(self) -> float:
         """A bound of |P'(u)| over [0, 1]: |e - s| for a line; for an arc
         angle * radius + |w| (P' is the turning arm's velocity, of length angle * radius,
-        plus w)."""
+        plus w); with a pivot length L plus L spin (the offset -L R e_z turns at |omega|)."""
         if self.arc:
-            return self.move.angle * self.radius + float(np.linalg.norm(self.drift))
-        return float(np.linalg.norm(self.path))
+            speed = self.move.angle * self.radius + float(np.linalg.norm(self.drift))
+        else:
+            speed = float(np.linalg.norm(self.path))
+        return speed + self.move.pivot * self.spin
 
     def farthest(self, p: np.ndarray) -> np.ndarray:
         """(n,) a bound of max_u |p - P(u)| over [0, 1]: max(|p - s|, |p - e|) for a line
         (the distance is convex in u); for an arc |p - a| + radius + |w| (a the axis
         point: P(u) - a is the turned arm, of length radius, plus u w), and never more
-        than |p - s| + the path's length (|P(u) - s| is at most the length travelled)."""
+        than |p - s| + the path's length (|P(u) - s| is at most the length travelled); with
+        a pivot length L the tip is L from the pivot X(u) + L e_z, so the bound of the
+        programmed path at p - L e_z, plus L."""
+        pivot = self.move.pivot
+        if pivot:
+            p = p - [0.0, 0.0, pivot]
         end = np.array(self.move.end, dtype=float)
         ends = np.maximum(np.linalg.norm(p - self.start, axis=1), np.linalg.norm(p - end, axis=1))
-        if not self.arc:
-            return ends
-        around = np.linalg.norm(p - self.axis_point, axis=1) + self.radius
-        around += float(np.linalg.norm(self.drift))
-        along = np.linalg.norm(p - self.start, axis=1) + self.tip_speed
-        return np.minimum(around, along)
+        if self.arc:
+            around = np.linalg.norm(p - self.axis_point, axis=1) + self.radius
+            around += float(np.linalg.norm(self.drift))
+            travelled = self.tip_speed - self.move.pivot * self.spin
+            ends = np.minimum(around, np.linalg.norm(p - self.start, axis=1) + travelled)
+        return ends + pivot
 
 
 @dataclass(frozen=True, eq=False)
@@ -194,7 +221,7 @@ def rotary_path(cutter: Cutter, move: Segment, tolerance: float) -> RotaryPath:
     motion = _Motion(move)
     (rotation,), (tip,) = motion(np.zeros(1))
     turning = _turning_axis(move)
-    if turning is not None and move.kind != "arc":
+    if turning is not None and move.kind != "arc" and move.pivot == 0:
         axis, angle = turning
         path = motion.path
         across = float(np.linalg.norm(np.cross(path, axis)))
@@ -221,9 +248,10 @@ def rotary_path(cutter: Cutter, move: Segment, tolerance: float) -> RotaryPath:
     return RotaryPath(tuple(s for _, s, _ in found), max(b for _, _, b in found), False)
 
 
-def reach(cutter: Cutter) -> float:
-    """The farthest point of the cutter from its tip."""
-    return math.hypot(cutter.R, cutter.length)
+def reach(cutter: Cutter, pivot: float = 0.0) -> float:
+    """The farthest point of the cutter from the point ``pivot`` above its tip on its
+    axis (the tip itself by default): a rim at h = 0 or h = length."""
+    return math.hypot(cutter.R, max(pivot, abs(cutter.length - pivot)))
 
 
 def rotary_solid(cutter: Cutter, move: Segment, tolerance: float) -> manifold3d.Manifold:
@@ -238,15 +266,18 @@ def rotary_solid(cutter: Cutter, move: Segment, tolerance: float) -> manifold3d.
 
 
 def rotary_bounds(cutter: Cutter, move: Segment) -> np.ndarray:
-    """(2, 3) a box holding a turning move's region: the tip's path grown by the ball of
-    the cutter's reach about the tip (an arc's path: 65 points of it, grown by the
-    sagitta of their spacing; the part linear in u is interpolated exactly)."""
+    """(2, 3) a box holding a turning move's region. The cutter turns about the pivot
+    (the programmed point + L e_z, L the pivot length: the tip itself when L is 0), so a
+    point of it is within ``reach(cutter, L)`` of the pivot's path: the box of that path
+    (an arc's: 65 points of it, grown by the sagitta of their spacing; the part linear in
+    u is interpolated exactly) grown by that reach."""
     if move.kind == "arc":
         path = move.point(np.linspace(0.0, 1.0, 65))
         slack = move.radius * (1 - math.cos(move.angle / 128))
     else:
         path, slack = np.array([move.start, move.end], dtype=float), 0.0
-    grow = reach(cutter) + slack
+    path = path + [0.0, 0.0, move.pivot]
+    grow = reach(cutter, move.pivot) + slack
     return np.array([path.min(axis=0) - grow, path.max(axis=0) + grow])
 
 

@@ -48,6 +48,7 @@ def machining_report(removal: Removal) -> dict:
         "program": {
             "source": program.source,
             "units": program.units,
+            "pivot_length": program.pivot,
             "moves": len(program.segments),
             "rapid": kinds["rapid"],
             "line": kinds["line"],
