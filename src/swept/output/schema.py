@@ -105,6 +105,7 @@ class Cutter(_Fields):
 class Program(_Fields):
     source: str
     units: str
+    pivot_length: float  # mm: a head's pivot length; 0 is tool-centre-point
     moves: int
     rapid: int
     line: int
