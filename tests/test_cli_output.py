@@ -71,11 +71,13 @@ def test_a_previous_output_is_replaced(tmp_path):
     ],
 )
 def test_bad_out_is_exit_2_before_any_work(tmp_path, out, problem):
+    """Refused before the solve: with a time limit of 60 s on a spec whose solve takes
+    minutes, a refusal after it would be the time limit's line (a wall-clock bound on the
+    test itself failed on a loaded machine, where starting Python took seconds)."""
     (tmp_path / "afile").write_text("x")
-    started = time.perf_counter()
-    done = swept(["run", "paper-robot-rrprr", "--out", out, "--no-view"], tmp_path)
+    args = ["run", "paper-robot-rrprr", "--out", out, "--no-view", "--time-limit", "60"]
+    done = swept(args, tmp_path)
     one_line_exit_2(done, problem)
-    assert time.perf_counter() - started < 10  # refused before the long solve
     assert sorted(p.name for p in tmp_path.iterdir()) == ["afile"]
 
 
