@@ -48,6 +48,7 @@ from swept.model.sweep import MapError
 from swept.polyhedral.job import MeshSweep
 from swept.polyhedral.motion import SUPPORTED, keyframe_segments, parametric_segments
 from swept.polyhedral.trajectory import ArmTrajectory, Chain, Link, read_joint_table
+from swept.polyhedral.workspace import ArmWorkspace, JointRange
 
 Scalar = float | int | str
 IDENTIFIER = r"[A-Za-z_][A-Za-z0-9_]*"  # ASCII only: Python would fold look-alike letters
@@ -552,12 +553,15 @@ class _Builder:
         joints linear between rows, sub-sampled into screws (swept.polyhedral.trajectory)."""
         raw = self.raw
         robot = raw.robot
+        if robot.links is not None and robot.trajectory is None and raw.parameters:
+            return self.arm_workspace()
         if robot.links is None or robot.trajectory is None:
             given = "links" if robot.links is not None else next(iter(_arm_keys(robot)))
             raise self.fail(
                 f"robot.{given}",
-                "an arm's link meshes are swept along a joint trajectory: give robot.links "
-                "(one mesh per dh row) and robot.trajectory (a CSV of t and the joints)",
+                "an arm's link meshes are swept along a joint trajectory or over joint ranges: "
+                "give robot.links (one mesh per dh row) and robot.trajectory (a CSV of t and "
+                "the joints) or the joints' ranges in [parameters]",
             )
         for key, given in (
             ("parameters", raw.parameters),
@@ -587,18 +591,7 @@ class _Builder:
             self.claim(name, "robot.trajectory")
             symbols.append(self.names.setdefault(name, sp.Symbol(name, real=True)))
         _, rows = self.robot(robot, set(symbols))
-        files = [(f"robot.links[{i}]", f, i + 1) for i, f in enumerate(robot.links)]
-        if robot.base is not None:
-            files.insert(0, ("robot.base", robot.base, 0))
-        links = tuple(
-            Link(
-                Path(name).stem,
-                name,
-                read_solid_mesh(self.relative(name), f"{self.label}: {key}", scale, robot.repair),
-                frame,
-            )
-            for key, name, frame in files
-        )
+        links = self.arm_links(robot, scale)
         arm = ArmTrajectory(
             robot.trajectory, table, Chain(tuple(rows[::-1]), tuple(symbols)), links
         )
@@ -611,6 +604,120 @@ class _Builder:
             scale=scale,
             repaired=robot.repair,
         )
+
+    def arm_links(self, robot: RawRobot, scale: float) -> tuple[Link, ...]:
+        """The link meshes (and the base, frame 0, first), each in its DH frame."""
+        files = [(f"robot.links[{i}]", f, i + 1) for i, f in enumerate(robot.links)]
+        if robot.base is not None:
+            files.insert(0, ("robot.base", robot.base, 0))
+        return tuple(
+            Link(
+                Path(name).stem,
+                name,
+                read_solid_mesh(self.relative(name), f"{self.label}: {key}", scale, robot.repair),
+                frame,
+            )
+            for key, name, frame in files
+        )
+
+    def arm_workspace(self) -> MeshSweep:
+        """A serial arm's link meshes (and base) over the box of its joints' ranges
+        (swept.polyhedral.workspace): each row's joint must enter theta and d affinely."""
+        raw = self.raw
+        robot = raw.robot
+        for key, given in (("constraints", raw.constraints), ("motions", raw.motions)):
+            if given:
+                raise self.fail(key, "an arm over joint ranges takes none: the box is the motion")
+        if any(float(self.constant(v, f"robot.tool[{i}]")) for i, v in enumerate(robot.tool)):
+            raise self.fail("robot.tool", "an arm over joint ranges sweeps its links, not a tool")
+        if len(robot.links) != len(robot.dh):
+            raise self.fail(
+                "robot.links",
+                f"{len(robot.links)} link meshes for {len(robot.dh)} dh rows; give one per row "
+                "(link i rides the frame after rows 1..i)",
+            )
+        scale = float(self.constant(robot.scale, "robot.scale"))
+        if not scale > 0:
+            raise self.fail("robot.scale", f"must be positive, got {scale:g}")
+        joints = self.joint_names(robot)
+        for name in raw.parameters:
+            if name not in joints:
+                raise self.fail(
+                    f"parameters.{name}",
+                    "is no joint variable of robot.dh (the names its rows use: "
+                    f"{', '.join(joints)})",
+                )
+        missing = [name for name in joints if name not in raw.parameters]
+        if missing:
+            raise self.fail(
+                "parameters",
+                f"no range for the joint {missing[0]!r} of robot.dh; give "
+                f'{missing[0]} = ["lower", "upper"] (or make it a constant)',
+            )
+        parameters = self.parameters_ = self.bounded(raw.parameters, "parameters")
+        symbols = {p.symbol: p for p in parameters}
+        _, rows = self.robot(robot, set(symbols))
+        rows = rows[::-1]
+        ranges, owner = [], {}
+        for i, joint in enumerate(rows):
+            ranges.append(self.joint_range(i, joint, symbols, owner))
+        chain = Chain(tuple(rows), tuple(symbols))
+        workspace = ArmWorkspace(self.label, chain, tuple(ranges), self.arm_links(robot, scale))
+        if not workspace.moving:
+            raise self.fail("parameters", "no joint moves over its range: the arm is still")
+        return MeshSweep.of_workspace(
+            raw.name,
+            workspace,
+            description=raw.description,
+            source=self.label,
+            scale=scale,
+            repaired=robot.repair,
+        )
+
+    def joint_range(self, i: int, joint, symbols: dict, owner: dict) -> JointRange:
+        """Row i's joint: its variable and range, the rates of theta and d in it (affine),
+        a and the largest |d| over the range."""
+        key = f"robot.dh[{i}]"
+        used = [
+            s
+            for s in symbols
+            if any(s in getattr(joint, f).free_symbols for f in ("theta", "d", "a", "alpha"))
+        ]
+        a = float(joint.a) if not joint.a.free_symbols else None
+        if not used:
+            d = float(joint.d)
+            return JointRange(None, 0.0, 0.0, 0.0, 0.0, float(joint.a), abs(d))
+        (symbol,) = used
+        if symbol in owner:
+            raise self.fail(
+                key,
+                f"the joint {symbol} also moves robot.dh[{owner[symbol]}]; over ranges each "
+                "joint moves one row",
+            )
+        owner[symbol] = i
+        for field_name in ("a", "alpha"):
+            if symbol in getattr(joint, field_name).free_symbols:
+                raise self.fail(
+                    f"{key}.{field_name}",
+                    f"the joint {symbol} moves a or alpha; over ranges a joint turns theta or "
+                    "slides d (affinely) only",
+                )
+        rates = []
+        for field_name in ("theta", "d"):
+            expr = getattr(joint, field_name)
+            rate = sp.diff(expr, symbol)
+            if rate.free_symbols:
+                raise self.fail(
+                    f"{key}.{field_name}",
+                    f"{expr} is not affine in the joint {symbol} (its rate {rate} varies); over "
+                    "ranges a row moves by one screw",
+                )
+            rates.append(float(rate))
+        parameter = symbols[symbol]
+        lower, upper = (float(v) for v in parameter.bounds)
+        d_ends = [float(joint.d.subs(symbol, v)) for v in (lower, upper)]
+        assert a is not None
+        return JointRange(str(symbol), lower, upper, rates[0], rates[1], a, max(map(abs, d_ends)))
 
     def joint_names(self, robot: RawRobot) -> list[str]:
         """The names the dh rows use that are not constants or built-ins: the joint

@@ -16,7 +16,7 @@ KINDS = {"cutter": "machining", "mesh": "mesh"}  # entity type -> kind; "sweep" 
 def names(kind: str | None = None) -> list[str]:
     """Names of the built-in examples, sorted; ``kind`` "sweep", "machining" (a cutter
     along G-code) or "mesh" (triangle meshes moved by screws: a part, or an arm's links
-    along a joint trajectory) keeps those of that kind."""
+    along a joint trajectory or over joint ranges) keeps those of that kind."""
     every = sorted(p.name[: -len(".toml")] for p in _folder().iterdir() if p.name.endswith(".toml"))
     if kind is None:
         return every
@@ -29,7 +29,7 @@ def _kind(name: str) -> str:
     spec = path(name)
     data = tomllib.loads(spec.read_text(encoding="utf-8")) if spec else {}
     entity, robot = data.get("entity"), data.get("robot")
-    if isinstance(robot, dict) and "trajectory" in robot:
+    if isinstance(robot, dict) and ("trajectory" in robot or "links" in robot):
         return "mesh"
     return KINDS.get(entity.get("type") if isinstance(entity, dict) else "", "sweep")
 

@@ -42,6 +42,8 @@ FEATURE = 0.35  # radians between faces that make an edge of the drawn outline
 def mesh_report(result: MeshResult) -> dict:
     """The dict of report.json for a mesh sweep (docs/meshes.md)."""
     job = result.job
+    if job.workspace is not None:
+        return _workspace_report(result)
     segments = [s for body in job.bodies for s in body.segments]
     motion = {
         "kind": job.motion,
@@ -77,6 +79,45 @@ def mesh_report(result: MeshResult) -> dict:
     }
 
 
+def _workspace_report(result: MeshResult) -> dict:
+    """report.json of an arm over joint ranges: ``motion.workspace`` holds the joints'
+    ranges and what each stage took (docs/meshes.md)."""
+    job = result.job
+    arm = job.workspace
+    segments = [s for row in arm.moving for s in arm.segments(row)]
+    ranges = {j.name: [j.lower, j.upper] for j in arm.joints if j.name is not None}
+    motion = {
+        "kind": "workspace",
+        "source": None,
+        "parameter": ranges,
+        "segments": len(segments),
+        "turn": float(sum(abs(s.angle) for s in segments)),
+        "centroid_path": float(
+            np.linalg.norm(np.diff(centroid_path(result), axis=0), axis=1).sum()
+        ),
+        "steps": result.steps,
+        "pieces": result.pieces,
+        "exact": result.exact,
+        "screws": [s.describe() for s in segments[:SCREWS]],
+        "workspace": {
+            "joints": list(ranges),
+            "stage_tolerance": arm.share(result.tolerance),
+            "hausdorff_bound": result.tolerance,
+            "stages": [stage.describe() for stage in arm.stages],
+        },
+    }
+    return {
+        "name": job.name,
+        "description": job.description,
+        "entity": job.describe_entity(),
+        "motion": motion,
+        "tolerance": result.tolerance,
+        "boundary": result.solid.describe(),
+        "notes": list(result.notes),
+        "timings": dict(result.timings),
+    }
+
+
 def _centroid_path(body: Body) -> float:
     """The length of the path of the body's centroid (the turn of its segments for a still
     one: none)."""
@@ -88,7 +129,22 @@ def mesh_summary(report: dict) -> str:
     """The lines ``swept run`` prints for a mesh sweep."""
     entity, motion, boundary = report["entity"], report["motion"], report["boundary"]
     segments = motion["segments"]
-    if entity["type"] == "arm":
+    if motion["kind"] == "workspace":
+        space, links = motion["workspace"], entity["links"]
+        ranges = ", ".join(
+            f"{n} in [{a:.4g}, {b:.4g}]" for n, (a, b) in motion["parameter"].items()
+        )
+        stages = "; ".join(
+            f"{s['joint'] or 'fixed'}: {s['body_triangles']} -> {s['triangles']} triangles, "
+            f"{s['pieces']} pieces, {s['seconds']:.2f} s"
+            for s in space["stages"]
+        )
+        lines = [
+            f"{report['name']}: an arm of {len(links)} meshes ({entity['faces']} faces: "
+            f"{', '.join(link['file'] for link in links)}) over {ranges}, stage by stage "
+            f"(innermost first, each within {space['stage_tolerance']:.3g}: {stages})",
+        ]
+    elif entity["type"] == "arm":
         path = motion["trajectory"]
         links = entity["links"]
         lines = [
@@ -149,7 +205,14 @@ def save_mesh_sweep(
 
 def centroid_path(result: MeshResult) -> np.ndarray:
     """(k, 3) the path of the centroid of the part (of an arm's last link) through every
-    segment."""
+    segment; over joint ranges, as every joint goes from its lower bound to its upper."""
+    arm = result.job.workspace
+    if arm is not None:
+        link = arm.links[-1]
+        u = np.linspace(0.0, 1.0, PATH_POINTS // 10)[:, None]
+        q = arm.corner(0.0) + u * (arm.corner(1.0) - arm.corner(0.0))
+        rotation, shift = arm.chain.frame(link.frame, q)
+        return rotation @ np.asarray(link.mesh.centroid, dtype=float) + shift
     body = result.job.bodies[-1]
     centroid = np.asarray(body.mesh.centroid, dtype=float)[None]
     per = max(2, min(64, PATH_POINTS // max(1, len(body.segments))))
@@ -158,7 +221,19 @@ def centroid_path(result: MeshResult) -> np.ndarray:
 
 
 def _poses(result: MeshResult) -> list[trimesh.Trimesh]:
-    """The part (every body) at its first and its last pose."""
+    """The part (every body) at its first and its last pose; an arm over joint ranges at
+    its joints' lower and upper bounds."""
+    arm = result.job.workspace
+    if arm is not None:
+        shown = []
+        for which in (0.0, 1.0):
+            placed = []
+            for link in arm.links:
+                rotation, shift = arm.chain.frame(link.frame, arm.corner(which))
+                vertices = np.asarray(link.mesh.vertices, dtype=float) @ rotation[0].T + shift[0]
+                placed.append(trimesh.Trimesh(vertices, link.mesh.faces, process=False))
+            shown.append(trimesh.util.concatenate(placed))
+        return shown
     shown = []
     for end, t in ((0, 0.0), (-1, 1.0)):
         placed = [

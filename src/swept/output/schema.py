@@ -207,6 +207,29 @@ class Trajectory(_Fields):
     interpolation_bound: float  # the screws' sweep within this of the true one (Hausdorff)
 
 
+class WorkspaceStage(_Fields):
+    """One stage of an arm over joint ranges (innermost first in the build, listed by row)."""
+
+    row: int
+    joint: str | None  # None: a fixed row, its transform only
+    body_triangles: int  # the link and the stage after it, united
+    steps: int
+    pieces: int
+    piece_triangles: int
+    triangles: int  # of the stage's solid
+    seconds: float
+    volume: float  # of the stage's (fine) solid, in its frame
+
+
+class Workspace(_Fields):
+    """An arm's links over the box of its joints' ranges, built stage by stage."""
+
+    joints: list[str]
+    stage_tolerance: float  # each moving stage's chordal share
+    hausdorff_bound: float  # the shares added: the solid's distance from the true one
+    stages: list[WorkspaceStage]
+
+
 class ScrewEntry(_Fields):
     """One segment: its turn about the axis through ``point`` (the start pose's frame),
     and its advance along it (a translation's length where the axis is null)."""
@@ -220,7 +243,7 @@ class ScrewEntry(_Fields):
 class MeshMotion(_Fields):
     """The motion as constant-twist segments, and the grid and pieces the solid took."""
 
-    kind: Literal["rotation", "translation", "screw", "keyframes", "trajectory"]
+    kind: Literal["rotation", "translation", "screw", "keyframes", "trajectory", "workspace"]
     source: str | None
     parameter: dict[str, list[float]] | None
     segments: int
@@ -231,6 +254,7 @@ class MeshMotion(_Fields):
     exact: bool
     screws: list[ScrewEntry]
     trajectory: Trajectory | None = None  # an arm's only
+    workspace: Workspace | None = None  # an arm's over joint ranges only
 
 
 class MeshSweepReport(_Fields):

@@ -15,10 +15,11 @@ import trimesh
 
 from swept.polyhedral.screw import ScrewSegment
 from swept.polyhedral.trajectory import ArmTrajectory, Sampling
+from swept.polyhedral.workspace import ArmWorkspace
 
 ARM_CONTAINS = 1e-4  # an arm's default membership tolerance, of the diagonal
 
-KINDS = ("rotation", "translation", "screw", "keyframes", "trajectory", "sampled")
+KINDS = ("rotation", "translation", "screw", "keyframes", "trajectory", "sampled", "workspace")
 
 
 @dataclass(frozen=True, eq=False)
@@ -43,7 +44,8 @@ class MeshSweep:
     along its segments: one body for a mesh moved by a motion of the spec (``parameter``
     its name and range) or along a ``keyframes`` file (a segment per pair of rows); an
     arm's links (and base) along a joint ``trajectory``, sub-sampled into screws for a
-    chordal tolerance (``sampling``, :meth:`sampled`)."""
+    chordal tolerance (``sampling``, :meth:`sampled`); an arm's links over the box of its
+    joints' ranges (``workspace``: no bodies, built stage by stage)."""
 
     name: str
     bodies: tuple[Body, ...] = field(repr=False)
@@ -57,6 +59,7 @@ class MeshSweep:
     notes: tuple[str, ...] = ()
     trajectory: ArmTrajectory | None = field(default=None, repr=False)
     sampling: Sampling | None = field(default=None, repr=False)
+    workspace: ArmWorkspace | None = field(default=None, repr=False)
 
     @classmethod
     def of_mesh(
@@ -78,6 +81,11 @@ class MeshSweep:
         lower, upper = trajectory.rough_bounds
         job = cls(name, (), "trajectory", trajectory=trajectory, **rest)
         return job.sampled(tolerance * float(np.linalg.norm(upper - lower)))
+
+    @classmethod
+    def of_workspace(cls, name: str, workspace: ArmWorkspace, **rest) -> MeshSweep:
+        """An arm's links over the box of its joints' ranges."""
+        return cls(name, (), "workspace", workspace=workspace, **rest)
 
     def sampled(self, tolerance: float) -> MeshSweep:
         """This sweep with its links' screws within FRACTION of the absolute chordal
@@ -120,6 +128,8 @@ class MeshSweep:
 
         if self.trajectory is not None:  # the true motion's, as the sampling's scale
             return self.trajectory.rough_bounds
+        if self.workspace is not None:
+            return self.workspace.rough_bounds
         boxes = np.array([swept_bounds(b.mesh, b.segments) for b in self.bodies])
         return np.array([boxes[:, 0].min(axis=0), boxes[:, 1].max(axis=0)])
 
@@ -133,6 +143,8 @@ class MeshSweep:
         body's."""
         from swept.polyhedral.membership import AnyMembership
 
+        if self.workspace is not None:
+            return self.workspace.membership()
         members = [body.membership() for body in self.bodies]
         return members[0] if len(members) == 1 else AnyMembership(tuple(members))
 
@@ -141,6 +153,9 @@ class MeshSweep:
         1e-6 of the swept solid's diagonal, 1e-4 for an arm, whose links are then sampled
         within FRACTION of it and searched within the rest)."""
         points = np.asarray(points, dtype=float)
+        if self.workspace is not None:
+            tolerance = ARM_CONTAINS * self.diagonal if tolerance is None else tolerance
+            return self.membership().contains(points, tolerance)
         if self.trajectory is None:
             tolerance = 1e-6 * self.diagonal if tolerance is None else tolerance
             return self.membership().contains(points, tolerance)
@@ -151,6 +166,8 @@ class MeshSweep:
     def describe_entity(self, volumes: Sequence[float | None] = ()) -> dict:
         """report.json's ``entity``: the mesh as read, or the arm's links (``volumes``:
         the volume each body sweeps on its own, where known)."""
+        if self.workspace is not None:
+            return self._describe_workspace()
         if self.trajectory is None:
             mesh = self.mesh
             return {
@@ -188,5 +205,31 @@ class MeshSweep:
                     self.sampling.bounds,
                     [*volumes, *[None] * (len(self.bodies) - len(volumes))],
                 )
+            ],
+        }
+
+    def _describe_workspace(self) -> dict:
+        """report.json's ``entity`` of an arm over joint ranges: its links as read."""
+        links = self.workspace.links
+        return {
+            "type": "arm",
+            "faces": sum(len(link.mesh.faces) for link in links),
+            "vertices": sum(len(link.mesh.vertices) for link in links),
+            "volume": float(sum(link.mesh.volume for link in links)),
+            "scale": self.scale,
+            "repaired": self.repaired,
+            "links": [
+                {
+                    "name": link.name,
+                    "file": link.file,
+                    "frame": link.frame,
+                    "faces": len(link.mesh.faces),
+                    "volume": float(link.mesh.volume),
+                    "radius": link.radius,
+                    "segments": 0,
+                    "interpolation_bound": 0.0,
+                    "swept_volume": None,
+                }
+                for link in links
             ],
         }

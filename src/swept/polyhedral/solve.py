@@ -13,6 +13,7 @@ from pathlib import Path
 import numpy as np
 import trimesh
 
+from swept.errors import ArgumentError
 from swept.mesh.certify import BAND, POINTS, Check, check_mesh, judged
 from swept.mesh.solid import Solid
 from swept.polyhedral.assembly import Built, build_bodies
@@ -99,9 +100,17 @@ def sweep_mesh(
     timings: dict[str, float] = {}
     start = time.perf_counter()
     absolute = tolerance * job.diagonal
-    job = job.sampled(absolute)
-    bodies = [(body.mesh, body.segments) for body in job.bodies]
-    built: Built = build_bodies(bodies, absolute, resolution, progress)
+    if job.workspace is not None:  # an arm over joint ranges: stage by stage
+        if resolution is not None:
+            raise ArgumentError(
+                f"{job.name}: --resolution: an arm over joint ranges takes its grids from the "
+                "tolerance; leave it out"
+            )
+        built: Built = job.workspace.build(absolute, progress)
+    else:
+        job = job.sampled(absolute)
+        bodies = [(body.mesh, body.segments) for body in job.bodies]
+        built = build_bodies(bodies, absolute, resolution, progress)
     timings["solid"] = time.perf_counter() - start
     start = time.perf_counter()
     if progress:
