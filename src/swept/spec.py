@@ -661,7 +661,11 @@ class _Builder:
         ranges, owner = [], {}
         for i, joint in enumerate(rows):
             ranges.append(self.joint_range(i, joint, symbols, owner))
-        chain = Chain(tuple(rows), tuple(symbols))
+        # one variable per row, a placeholder for a fixed one: joint values go by row
+        by_row = [sp.Dummy(f"fixed{i}") for i in range(len(rows))]
+        for symbol, i in owner.items():
+            by_row[i] = symbol
+        chain = Chain(tuple(rows), tuple(by_row))
         workspace = ArmWorkspace(self.label, chain, tuple(ranges), self.arm_links(robot, scale))
         if not workspace.moving:
             raise self.fail("parameters", "no joint moves over its range: the arm is still")

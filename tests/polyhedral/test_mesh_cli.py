@@ -50,7 +50,7 @@ def test_the_committed_bracket_is_what_its_script_makes():
 
 
 def test_the_example_is_listed_as_a_mesh_sweep(capsys):
-    assert examples.names("mesh") == ["arm-links-trajectory", "mesh-bracket"]
+    assert examples.names("mesh") == ["arm-links-trajectory", "arm-links-workspace", "mesh-bracket"]
     assert not {"mesh-bracket", "arm-links-trajectory"} & set(examples.names("sweep"))
     assert main(["examples"]) == 0 and "mesh-bracket" in capsys.readouterr().out
 

@@ -307,7 +307,9 @@ class WorkspaceMembership:
     def _link(self, link: Link, points: np.ndarray, tolerance: float) -> np.ndarray:
         arm = self.arm
         dims = [k for k in arm.moving if k < link.frame]
-        rates = np.array([[abs(arm.joints[k].turn), abs(arm.joints[k].slide)] for k in dims])
+        rates = np.array(
+            [[abs(arm.joints[k].turn), abs(arm.joints[k].slide)] for k in dims]
+        ).reshape(-1, 2)
         # rho_j without |b|: |a_j| and the reaches of the rows after j up to the link
         offsets = np.array(
             [
