@@ -260,7 +260,7 @@ def mesh_sweep_html(result: MeshResult) -> str:
     shown = drawable(result.mesh, VIEW_TRIANGLES)
     rgb = shade(shown.vertices[shown.faces], hex_to_rgb(SWEPT_COLOUR), light)
     traces = [mesh_trace(shown.vertices, shown.faces, rgb, name="swept solid", showlegend=True)]
-    for label, pose in zip(("part at the start", "part at the end"), _poses(result)):
+    for label, pose in zip(_pose_labels(result), _poses(result)):
         part = drawable(pose, POSE_TRIANGLES)
         tint = shade(part.vertices[part.faces], hex_to_rgb(PART_COLOUR), light)
         traces.append(
@@ -286,6 +286,14 @@ def mesh_sweep_html(result: MeshResult) -> str:
         margin={"l": 0, "r": 0, "t": 40, "b": 0},
     )
     return plotly_page(figure)  # loads plotly.min.js, written beside it
+
+
+def _pose_labels(result: MeshResult) -> tuple[str, str]:
+    """What the two poses drawn are: the part's first and last, or an arm's at its joints'
+    lower and upper bounds (over joint ranges nothing comes first)."""
+    if result.job.workspace is not None:
+        return ("arm at the joints' lower bounds", "arm at the joints' upper bounds")
+    return ("part at the start", "part at the end")
 
 
 def outline(mesh: trimesh.Trimesh, angle: float = FEATURE) -> np.ndarray:
@@ -316,9 +324,7 @@ def mesh_sweep_png(result: MeshResult, size: tuple[int, int] = (1200, 900)) -> b
     axes.add_collection3d(
         Poly3DCollection(triangles, facecolors=rgb, edgecolors=rgb, linewidths=0.2, zorder=1)
     )
-    for label, style, part in zip(
-        ("part at the start", "part at the end"), ("-", "--"), _poses(result)
-    ):
+    for label, style, part in zip(_pose_labels(result), ("-", "--"), _poses(result)):
         axes.add_collection3d(
             Line3DCollection(
                 outline(part),
