@@ -20,6 +20,7 @@ from __future__ import annotations
 import ast
 import math
 from collections.abc import Mapping
+from typing import TypeAlias
 
 import sympy as sp
 
@@ -86,7 +87,7 @@ def parse_expression(text: object, names: Mapping[str, sp.Expr], where: str) -> 
     return _convert(tree, names, where)
 
 
-Bound = sp.Expr | None
+Bound: TypeAlias = sp.Expr | None
 
 
 def parse_inequality(
@@ -104,8 +105,9 @@ def parse_inequality(
     if not isinstance(tree, ast.Compare):
         raise SpecError(f"{where}: {text!r} is not an inequality (use <=, >= or ==)")
     sides = [_convert(node, names, where) for node in [tree.left, *tree.comparators]]
-    ops = [_COMPARISONS.get(type(op)) for op in tree.ops]
-    if None in ops:
+    found = [_COMPARISONS.get(type(op)) for op in tree.ops]
+    ops = [op for op in found if op is not None]
+    if len(ops) != len(found):
         raise SpecError(f"{where}: only <=, >=, <, > and == compare in a constraint")
     if len(ops) == 2:
         if ops[0] != ops[1] or ops[0] == "==":

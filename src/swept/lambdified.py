@@ -11,14 +11,18 @@ from __future__ import annotations
 
 import builtins
 import keyword
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Mapping, Sequence
+from typing import Any
 
 import numpy as np
 import sympy as sp
 
 
 def lambdify(
-    arguments: Sequence[sp.Symbol] | sp.Symbol, exprs, modules: str = "numpy", **options
+    arguments: Sequence[sp.Symbol] | sp.Symbol,
+    exprs,
+    modules: str | Mapping[str, Any] | Sequence[str | Mapping[str, Any]] = "numpy",
+    **options,
 ) -> Callable:
     """``sp.lambdify`` of ``exprs`` (an expression, a list or a Matrix) with float constants.
 

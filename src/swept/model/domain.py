@@ -9,6 +9,7 @@ x(phi(p)) unchanged; this module holds what it produces.
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from dataclasses import dataclass, field
 from functools import cached_property
 
@@ -74,7 +75,7 @@ class Domain:
     constraints: tuple[Constraint, ...]
     parameters: tuple[Parameter, ...]
     substitution: dict[sp.Symbol, sp.Expr]
-    limits: dict[sp.Symbol, tuple[Sources, Sources]]
+    limits: Mapping[sp.Symbol, tuple[Sources, Sources]]
     notes: tuple[str, ...] = ()
     implicit: bool = field(default=False, compare=False)
 

@@ -16,7 +16,8 @@ Vector = tuple[sp.Expr, sp.Expr, sp.Expr]
 
 
 class Motion(Protocol):
-    kind: str
+    @property
+    def kind(self) -> str: ...  # read-only: the motions are frozen dataclasses
 
     def rigid(self) -> tuple[sp.Matrix, sp.Matrix]: ...
 
@@ -30,9 +31,10 @@ def unit(axis: Vector) -> sp.Matrix:
     a 2000-digit rational into every entry of the rotation, and SymPy's factoring of the
     rank conditions then ran for minutes (a tilted-axis property test)."""
     n = sp.Matrix(axis)
-    sizes = [abs(float(c)) if c.is_number else None for c in n]
-    if None not in sizes and max(sizes) > 0:
-        n = n.applyfunc(lambda c: 0 if abs(float(c)) < NEGLIGIBLE * max(sizes) else c)
+    if all(c.is_number for c in n):
+        sizes = [abs(float(c)) for c in n]
+        if max(sizes) > 0:
+            n = n.applyfunc(lambda c: 0 if abs(float(c)) < NEGLIGIBLE * max(sizes) else c)
     return n / sp.sqrt(sum(c**2 for c in n))
 
 

@@ -80,7 +80,7 @@ class Sweep:
         x = self.entity.position
         if self.domain is not None:
             x = x.xreplace(self.domain.substitution)
-        return tuple(sp.expand(c) for c in x)  # type: ignore[return-value]
+        return tuple(sp.expand(c) for c in x)
 
     @cached_property
     def point(self) -> sp.Matrix:

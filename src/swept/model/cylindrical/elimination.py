@@ -109,8 +109,8 @@ def plan(state: State, w: sp.Symbol, points: np.ndarray) -> Plan:
         if float(high.value) - float(low.value) <= TOLERANCE * span:
             raise DomainError(high.key, f"the domain has no interior: {w} is fixed by it")
         return Plan(w, "box", (low.value, high.value), (), [], limits, rest)
-    gap = rationalised(state, Half(high.value - low.value, union(lo + hi), high.key), points)
-    gaps = [gap] if gap is not None else []
+    linear = rationalised(state, Half(high.value - low.value, union(lo + hi), high.key), points)
+    gaps = [linear] if linear is not None else []
     gaps += [Half(b.radicand, b.sources, b.key) for b in (low, high) if b.radicand is not None]
     ends = (sp.Integer(0), sp.Integer(1))
     return Plan(w, "linear", ends, (low.value, high.value), gaps, limits, rest)

@@ -51,10 +51,10 @@ def branch(
         return candidates[0]
     rest = replace(state, remaining=state.without(w))
     points = box_points(rest, rng)
-    feasible = []
+    feasible: list[bool] = []
     for root in candidates:
         halves = [Half(h.g.xreplace({w: root}), h.sources, h.key) for h in state.halves]
-        feasible.append(satisfied(rest, halves, points).any())
+        feasible.append(bool(satisfied(rest, halves, points).any()))
     if all(feasible):
         raise DomainError(
             equation.key,

@@ -10,7 +10,7 @@ from __future__ import annotations
 
 from collections.abc import Callable, Sequence
 from dataclasses import replace
-from typing import NoReturn
+from typing import NoReturn, cast, overload
 
 import numpy as np
 import scipy.optimize
@@ -24,7 +24,11 @@ SAMPLES = 20_000
 TOLERANCE = 1e-9
 
 
-def magnitude(values: np.ndarray, axis=None) -> np.ndarray | float:
+@overload
+def magnitude(values: np.ndarray, axis: None = None) -> float: ...
+@overload
+def magnitude(values: np.ndarray, axis: int) -> np.ndarray: ...
+def magnitude(values: np.ndarray, axis: int | None = None) -> np.ndarray | float:
     """The largest finite |value| (along ``axis``), at least the smallest normal float:
     tolerances are relative to it, so a spec in micrometres decides as one in metres."""
     finite = np.where(np.isfinite(values), np.abs(values), 0.0)
@@ -53,7 +57,8 @@ def holds(state: State, halves: Sequence[Half], points: np.ndarray) -> np.ndarra
 
 def satisfied(state: State, halves: Sequence[Half], points: np.ndarray) -> np.ndarray:
     """(n,): every half holds at the point."""
-    return holds(state, halves, points).all(axis=0)
+    # numpy types a reduction as scalar-or-array; of the 2-d holds it is an (n,) array
+    return cast(np.ndarray, holds(state, halves, points).all(axis=0))
 
 
 def region(

@@ -10,7 +10,7 @@ import sympy as sp
 
 from swept.model.cylindrical.state import fresh_name, normalised
 from swept.model.cylindrical.steps import run, unused
-from swept.model.domain import Constraint, Domain, Limit
+from swept.model.domain import Constraint, Domain, Limit, Sources
 from swept.model.parameter import Parameter
 
 
@@ -91,12 +91,10 @@ def decompose_sheared(
         value = u_of_v.get(p.symbol, inner.substitution.get(p.symbol))
         if value is not None:
             substitution[p.symbol] = sp.expand(value.xreplace(inner.substitution))
-    limits = {
-        s: tuple(
-            frozenset(Limit(sp.expand(b.f.xreplace(v_of_u)), b.value) for b in side)
-            for side in sides
-        )
-        for s, sides in inner.limits.items()
-    }
+
+    def back(side: Sources) -> Sources:
+        return frozenset(Limit(sp.expand(b.f.xreplace(v_of_u)), b.value) for b in side)
+
+    limits = {s: (back(lower), back(upper)) for s, (lower, upper) in inner.limits.items()}
     notes = unused(tuple(normalised(c) for c in constraints), limits)
     return Domain(parameters, constraints, inner.parameters, substitution, limits, notes, implicit)
