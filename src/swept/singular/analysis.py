@@ -170,6 +170,7 @@ class _Analyzer:
                 where = f"{_face_text(face)}{': ' + solved if solved else ''}"
                 if len(free) == 3 and (factor is not None or not assignment):
                     stratum = self.numeric_stratum(face, kind, factor, assignment, free)
+                    assert stratum.samples is not None  # a numeric stratum has its samples
                     if len(stratum.samples[1]):
                         numeric.append(stratum)
                         self.notes.append(f"{where}: numeric zero set ({reason})")
@@ -372,7 +373,7 @@ class _Analyzer:
             kind=kind,
             fixed=fixed,
             free=free,
-            domain=tuple(tuple(float(b) for b in self.bounds[q]) for q in free),
+            domain=tuple((float(self.bounds[q][0]), float(self.bounds[q][1])) for q in free),
             condition=_condition_text(face, assignment)
             + (f"; {factor} = 0" if factor is not None else "; det x_q = 0")
             + " (numeric)",
@@ -396,7 +397,9 @@ class _Analyzer:
                     kind=candidate.kind,
                     fixed=fixed,
                     free=candidate.free,
-                    domain=tuple(tuple(float(b) for b in self.bounds[q]) for q in candidate.free),
+                    domain=tuple(
+                        (float(self.bounds[q][0]), float(self.bounds[q][1])) for q in candidate.free
+                    ),
                     condition=candidate.condition,
                     face=candidate.face,
                     sweep=self.sweep,
@@ -455,7 +458,7 @@ def _signature(stratum: Stratum, diagonal: float, n: int = 33) -> np.ndarray | N
         area = np.linalg.norm(np.cross(du, dv), axis=-1)[cell].sum()
     good = points[valid]
     extent = np.linalg.norm(good.max(0) - good.min(0))
-    if area <= 1e-9 * max(extent**2, 1e-300) or extent <= 1e-9 * diagonal:
+    if area <= 1e-9 * max(float(extent**2), 1e-300) or extent <= 1e-9 * diagonal:
         return None
     return np.where(valid[..., None], points, np.nan)
 

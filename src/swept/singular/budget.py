@@ -43,6 +43,8 @@ def time_limit(seconds: float) -> Iterator[None]:
     if not usable:
         yield
         return
+    # usable, so TIMER is set: SIGPROF comes with ITIMER_PROF on every POSIX system
+    assert TIMER is not None and SIGNAL is not None
 
     def expire(signum, frame):
         raise OutOfTime(f"symbolic budget of {seconds:g} s spent")

@@ -51,6 +51,7 @@ def _active_limits(stratum: Stratum) -> list[Limit]:
     """The domain's equations, and those that hold where the stratum's fixed box
     parameters sit at limits."""
     domain = stratum.sweep.domain
+    assert domain is not None  # stratum_equations returns () before, without a domain
     bounds = {p.symbol: (p.lower, p.upper) for p in stratum.sweep.parameters}
     active = [Limit(c.f, c.lower) for c in domain.constraints if c.is_equation]
     for symbol, value in stratum.fixed.items():
@@ -69,7 +70,9 @@ def _original_points(stratum: Stratum, n: int = 9) -> np.ndarray:
     else:
         _, q, valid = stratum.evaluate(stratum.grid(n, n))
         q = q[valid]
-    return stratum.sweep.domain.original_values(q) if len(q) else q
+    domain = stratum.sweep.domain
+    assert domain is not None  # stratum_equations returns () before, without a domain
+    return domain.original_values(q) if len(q) else q
 
 
 def _gradient(limit: Limit, symbols: tuple[sp.Symbol, ...]) -> list[sp.Expr]:

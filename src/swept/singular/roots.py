@@ -96,13 +96,18 @@ def _linear_coefficients(factor: sp.Expr, q: sp.Symbol, form: PolyForm) -> list[
     return list(poly.all_coeffs())
 
 
-def _kills(coefficients: list[sp.Expr], root: Root, form: PolyForm, bounds) -> bool:
+def _kills(
+    coefficients: list[sp.Expr],
+    root: Root,
+    form: PolyForm,
+    bounds: dict[sp.Symbol, tuple[sp.Expr, sp.Expr]],
+) -> bool:
     """Whether every coefficient vanishes on ``root`` (sampled over the other parameters):
     the half-angle gcd can add theta = pi, which need not be a common zero."""
     exprs = [form.to_expr(c).xreplace({root.parameter: root.value}) for c in coefficients]
     symbols = sorted(set().union(*(e.free_symbols for e in exprs)), key=str)
     rng = np.random.default_rng(6)
-    samples = [rng.uniform(*(float(b) for b in bounds[x]), 64) for x in symbols]
+    samples = [rng.uniform(float(bounds[x][0]), float(bounds[x][1]), 64) for x in symbols]
     scale = sum(sp.Abs(t) for e in exprs for t in sp.Add.make_args(sp.expand(e)))
     with np.errstate(all="ignore"):
         values = lambdify(symbols, [*exprs, scale])(*samples)
@@ -175,13 +180,15 @@ def function_roots(
     return roots
 
 
-def _mostly_negative(expr: sp.Expr, bounds, count: int = 512) -> bool:
+def _mostly_negative(
+    expr: sp.Expr, bounds: dict[sp.Symbol, tuple[sp.Expr, sp.Expr]], count: int = 512
+) -> bool:
     """Whether ``expr`` is negative at most points of the box of its parameters."""
     symbols = sorted(expr.free_symbols, key=str)
     if not symbols:
         return bool(expr.is_negative)
     rng = np.random.default_rng(5)
-    samples = [rng.uniform(*(float(b) for b in bounds[s]), count) for s in symbols]
+    samples = [rng.uniform(float(bounds[s][0]), float(bounds[s][1]), count) for s in symbols]
     with np.errstate(all="ignore"):
         values = np.broadcast_to(np.asarray(lambdify(symbols, expr)(*samples), float), (count,))
     return bool(np.mean(values < 0) > 0.5)
