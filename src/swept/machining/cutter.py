@@ -25,6 +25,7 @@ import math
 from dataclasses import dataclass
 from functools import cached_property
 from numbers import Real
+from typing import overload
 
 import manifold3d
 import numpy as np
@@ -366,6 +367,10 @@ def _snapped(vertices: np.ndarray, profile: np.ndarray) -> np.ndarray:
     return np.column_stack([vertices[:, :2] * scale[:, None], target[:, 1]])
 
 
+@overload
+def _azimuthal(a: float, b: float) -> float: ...
+@overload
+def _azimuthal(a: float | np.ndarray, b: float | np.ndarray) -> float | np.ndarray: ...
 def _azimuthal(a: float | np.ndarray, b: float | np.ndarray) -> float | np.ndarray:
     """I(a, b) = int_0^{2 pi} |a cos(phi) + b| dphi for a >= 0: 2 pi |b| when |b| >= a,
     else 4 sqrt(a^2 - b^2) + 4 |b| arcsin(|b| / a)."""

@@ -199,7 +199,7 @@ class _Arc:
         self.phi, self.advance = float(angle), float(advance)
         self.planar_z = advance == 0 and abs(abs(n[2]) - 1) <= 1e-12
 
-    def at(self, theta: np.ndarray) -> np.ndarray:
+    def at(self, theta: float | np.ndarray) -> np.ndarray:
         theta = np.asarray(theta, dtype=float)
         rise = self.advance * theta / self.phi if self.phi > 0 else 0 * theta
         return (
@@ -308,9 +308,9 @@ def _integrated_volume(cutter: Cutter, rho0: float, phi: float, nodes: int = 48)
     """int_0^L A(r(h)) dh by Gauss-Legendre quadrature on the analytic pieces."""
     R = cutter.R
     thresholds = [rho0, rho0 * math.sin(phi / 2), rho0 * abs(math.sin(phi))]
-    knots = {0.0, cutter.length, min(cutter.bottom_height, cutter.length)}
-    knots.update(_height_of(cutter, r) for r in thresholds if 0 < r < R)
-    knots = np.array(sorted(knots))
+    heights = {0.0, cutter.length, min(cutter.bottom_height, cutter.length)}
+    heights.update(_height_of(cutter, r) for r in thresholds if 0 < r < R)
+    knots = np.array(sorted(heights))
     x, w = np.polynomial.legendre.leggauss(nodes)
     s01 = (x + 1) / 2
     smooth = (1 - np.cos(np.pi * s01)) / 2  # ~ t^2 at both ends
