@@ -233,7 +233,7 @@ def remove_stale(final: Path) -> list[Path]:
     marker (or nothing), whose process is gone from this host or that are older than
     :data:`STALE_AGE`.
     """
-    removed = []
+    removed: list[Path] = []
     try:
         entries = list(os.scandir(final.parent))
     except OSError:

@@ -66,7 +66,8 @@ def drawable(mesh: trimesh.Trimesh, budget: int, pieces: int | None = None) -> t
     """``mesh`` within ``budget`` triangles for a view; with ``pieces``, long triangles split
     to 1 / pieces of the extent first (a painter's sort of a picture orders triangles by
     their centres, which long ones misplace)."""
-    vertices, faces = mesh.vertices, mesh.faces
+    vertices: np.ndarray = mesh.vertices
+    faces: np.ndarray = mesh.faces
     if pieces is not None:
         longest = float(np.ptp(vertices, axis=0).max()) / pieces
         vertices, faces = trimesh.remesh.subdivide_to_size(vertices, faces, longest)

@@ -31,6 +31,7 @@ def export_mesh(mesh: trimesh.Trimesh, path: str | os.PathLike[str]) -> Path:
     path = Path(path)
     fmt = check_format(path.suffix)
     data = mesh.export(file_type=fmt)
+    assert not isinstance(data, dict)  # a dict only for file_type "dict": not a file format
     return write_bytes_atomic(path, data.encode("utf-8") if isinstance(data, str) else data)
 
 

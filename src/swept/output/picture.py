@@ -114,7 +114,8 @@ def write_view_png(
     dpi = 100
     figure = Figure(figsize=(size[0] / dpi, size[1] / dpi), dpi=dpi)
     FigureCanvasAgg(figure)
-    axes = figure.add_axes((0.0, 0.0, 1.0, 0.95), projection="3d")
+    # add_axes is typed to return Axes; with projection="3d" it is an Axes3D
+    axes: Axes3D = figure.add_axes((0.0, 0.0, 1.0, 0.95), projection="3d")
     axes.view_init(elev=_ELEVATION, azim=_AZIMUTH)
     axes.set_title(title)
     axes.set_xlabel("x")
@@ -181,7 +182,9 @@ def _strata_layers(
         for p, tri in zip(pieces, triangles, strict=True)
     ]
     shown = {p.stratum.kind for p in pieces}
-    handles = [(k, c, 1.0) for k, c in KIND_COLOURS.items() if k in shown]
+    handles: list[tuple[str, str, float]] = [
+        (k, c, 1.0) for k, c in KIND_COLOURS.items() if k in shown
+    ]
     if any(p.internal for p in pieces):
         handles.append(("internal (faint)", "#999999", DIMMED_OPACITY))
     return triangles, colours, handles

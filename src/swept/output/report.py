@@ -5,7 +5,7 @@ from __future__ import annotations
 import json
 import math
 import os
-from collections import Counter
+from collections import Counter, defaultdict
 from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import Any
@@ -80,7 +80,7 @@ def stratum_entries(
 
     ``on_boundary`` (stratum id -> all | part | none) is null without a solid.
     """
-    area = Counter[str]()
+    area: defaultdict[str, float] = defaultdict(float)
     for patch in patches:
         area[patch.stratum_id] += patch.area
     entries = []
