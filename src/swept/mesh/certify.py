@@ -101,6 +101,7 @@ def judged(solid: Solid, check: Check) -> Solid:
     """``solid`` with its ``check`` (of any membership test, :func:`check_mesh`), the
     volume held to the check's estimate too; a solid that fails says why in its notes
     (``NOT CERTIFIED: ...``)."""
+    assert solid.volume is not None  # Solid.__post_init__ sets it (the mesh's) when not given
     off = abs(solid.volume - check.estimate)
     if off > AGREE * check.estimate_stderr:
         gap = (

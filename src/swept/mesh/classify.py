@@ -9,6 +9,8 @@ rim, on the boundary or not, and an internal stratum would otherwise look partly
 
 from __future__ import annotations
 
+from collections.abc import Sequence
+
 import numpy as np
 
 from swept.mesh.patch import Patch
@@ -21,14 +23,14 @@ SAMPLES = 400
 
 
 def boundary_shares(
-    solid: Solid, strata, patches: tuple[Patch, ...], tolerance: float
+    solid: Solid, strata, patches: Sequence[Patch], tolerance: float
 ) -> dict[str, float]:
     """stratum id -> the share of its inner vertices that lie on the solid's boundary."""
     mesh = solid.mesh
     if not len(mesh.faces):
         return {p.stratum_id: 0.0 for p in patches}
     rng = np.random.default_rng(0)
-    chosen, owner = [], []
+    chosen, owners = [], []
     for i, (stratum, patch) in enumerate(zip(strata, patches)):
         points = patch.vertices[_inner(stratum, patch)]
         if not len(points):
@@ -36,8 +38,8 @@ def boundary_shares(
         if len(points) > SAMPLES:
             points = points[rng.choice(len(points), SAMPLES, replace=False)]
         chosen.append(points)
-        owner.append(np.full(len(points), i))
-    points, owner = np.concatenate(chosen), np.concatenate(owner)
+        owners.append(np.full(len(points), i))
+    points, owner = np.concatenate(chosen), np.concatenate(owners)
     near = within(mesh, points, tolerance)
     hits = np.bincount(owner, weights=near, minlength=len(strata))
     counts = np.bincount(owner, minlength=len(strata))

@@ -229,7 +229,10 @@ class Membership:
         return RELATIVE_TOLERANCE * self.diagonal
 
     def key(self, points: np.ndarray) -> np.ndarray:
-        return self.symmetry.invariants(points) if self.reduced else points
+        if not self.reduced:
+            return points
+        assert self.symmetry is not None  # reduced: there is a symmetry, and a full one
+        return self.symmetry.invariants(points)
 
     def contains(self, points: np.ndarray, tolerance: float | None = None) -> np.ndarray:
         """True where ``min_q |x(q) - y| <= tolerance`` was shown (certified), else False."""

@@ -68,7 +68,7 @@ def hull_solid(
 
 def _hull(patches: Sequence[Patch]) -> trimesh.Trimesh | None:
     """The convex hull of the patches' finite vertices (None where they span no volume)."""
-    points = np.concatenate([np.asarray(p.vertices, dtype=float) for p in patches] or [[]])
+    points = np.concatenate([np.asarray(p.vertices, dtype=float) for p in patches] or [np.empty(0)])
     points = points.reshape(-1, 3)
     points = points[np.isfinite(points).all(axis=1)]
     if len(points) < 4:

@@ -12,8 +12,9 @@ boundary is then a closed, consistently oriented surface around the image of the
 
 from __future__ import annotations
 
-from collections.abc import Callable
+from collections.abc import Callable, Iterable
 from dataclasses import dataclass, field
+from typing import TypeVar
 
 import numpy as np
 import sympy as sp
@@ -23,10 +24,18 @@ from swept.lambdified import lambdify
 from swept.model import Sweep
 from swept.singular.analysis import Fold, faces
 
+T = TypeVar("T")
+
 INSIDE = 1e-6  # of a box's side: where its faces' one-sided limits are taken from
 START_COUNT = 9  # grid points per axis a region's box starts from, before refinement
 REFINEMENTS = 4  # rounds of refinement of a region's grid towards its chordal tolerance
 SAFETY = 1.5  # the h^2 law's count, enlarged: the error is measured at the grid's midpoints
+
+
+def triple(values: Iterable[T]) -> tuple[T, T, T]:
+    """``values`` (three of them: one per axis of a region) as a typed 3-tuple."""
+    a, b, c = values
+    return a, b, c
 
 
 @dataclass(frozen=True, eq=False)
@@ -71,15 +80,15 @@ class Region:
                 [(lo + np.clip(unit, t, 1 - t) * (hi - lo))[:, j] for j in range(3) if j != k]
                 for t in (INSIDE, 2 * INSIDE)
             ]
-            walls = [np.full(len(unit), lo[k]), np.full(len(unit), hi[k])]
+            sides = [np.full(len(unit), lo[k]), np.full(len(unit), hi[k])]
             for fn in self.functions:
                 g = _graph(fn, at, len(unit))
                 limit = 2 * _graph(fn, steps[0], len(unit)) - _graph(fn, steps[1], len(unit))
                 with np.errstate(invalid="ignore"):
                     jump = ~(np.abs(g - limit) <= 1e-6 * (hi[k] - lo[k]))
                 g[jump] = limit[jump]
-                walls.append(np.clip(np.nan_to_num(g, nan=hi[k]), lo[k], hi[k]))
-            walls = np.sort(np.stack(walls, -1), -1)
+                sides.append(np.clip(np.nan_to_num(g, nan=hi[k]), lo[k], hi[k]))
+            walls = np.sort(np.stack(sides, -1), -1)
             bottom, top = walls[:, self.layer], walls[:, self.layer + 1]
             local[:, k] = bottom + unit[:, k] * (top - bottom)
             thickness = top - bottom
@@ -128,7 +137,7 @@ def regions(sweep: Sweep, folds: tuple[Fold, ...], unfolded=()) -> Cover:
     out: list[Region] = []
     uncut = [f"det x_q = 0 has no closed form on {_named(face.fixed)}" for face in unfolded]
     for face in faces(sweep.parameters, 3):
-        axes = tuple(symbols.index(s) for s in face.free)
+        axes = triple(symbols.index(s) for s in face.free)  # a 3-face: three free
         mine = [f for f in folds if f.face == face]
         cuts: list[set[float]] = [set(), set(), set()]
         graphs: dict[int, list[sp.Expr]] = {}
@@ -234,7 +243,7 @@ def box_surface(region: Region, counts: tuple[int, int, int]) -> tuple[np.ndarra
     """
     na, nb, nc = counts
     index = np.arange(na * nb * nc).reshape(na, nb, nc)
-    triangles = []
+    pieces = []
     for d in range(3):
         e1, e2 = (d + 1) % 3, (d + 2) % 3
         for side in (0, -1):
@@ -242,8 +251,8 @@ def box_surface(region: Region, counts: tuple[int, int, int]) -> tuple[np.ndarra
             a, b = ids[:-1, :-1].ravel(), ids[1:, :-1].ravel()
             c, e = ids[1:, 1:].ravel(), ids[:-1, 1:].ravel()
             tris = np.concatenate([np.stack([a, b, c], 1), np.stack([a, c, e], 1)])
-            triangles.append(tris[:, ::-1] if side == 0 else tris)
-    triangles = np.concatenate(triangles)
+            pieces.append(tris[:, ::-1] if side == 0 else tris)
+    triangles = np.concatenate(pieces)
     used, remap = np.unique(triangles, return_inverse=True)
     ia, ib, ic = np.unravel_index(used, (na, nb, nc))
     unit = np.stack([ia / (na - 1), ib / (nb - 1), ic / (nc - 1)], -1)
@@ -252,7 +261,7 @@ def box_surface(region: Region, counts: tuple[int, int, int]) -> tuple[np.ndarra
 
 def counts_for(region: Region, spacing: np.ndarray) -> tuple[int, int, int]:
     """Grid points per axis for the region's box, from a parameter spacing per axis."""
-    return tuple(
+    return triple(
         max(2, int(np.ceil((hi - lo) / spacing[axis])) + 1)
         for axis, lo, hi in zip(region.axes, region.lower, region.upper)
     )
@@ -279,7 +288,7 @@ def chordal_counts(
         for a in over:  # the chordal error falls as h^2
             wanted = 1 + (counts[a] - 1) * np.sqrt(errors[a] / tolerance) * SAFETY
             counts[a] = min(max(int(np.ceil(wanted)), counts[a] + 1), most[a])
-    return tuple(counts)
+    return triple(counts)
 
 
 def _box_chordal_errors(evaluate: Callable, region: Region, counts: list[int]) -> np.ndarray:

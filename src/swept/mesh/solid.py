@@ -31,6 +31,7 @@ from swept.mesh.regions import (
     counts_for,
     parameter_spacing,
     regions,
+    triple,
 )
 from swept.mesh.winding import winding_numbers
 from swept.model import Sweep
@@ -86,6 +87,7 @@ class Solid:
         the interval of the membership test's paired estimate (None before the check)."""
         if self.check is None:
             return None
+        assert self.volume is not None  # __post_init__ sets it (the mesh's) when not given
         return max(self.volume_error or 0.0, self.check.bound(self.volume))
 
     @property
@@ -191,7 +193,7 @@ def union_pair(
             "along a curved rank-deficiency set they are not cut along); no solid built"
         )
     inward = [np.median(d) < 0 for d in dets]
-    coarse_counts = [tuple((n - 1) // 2 + 1 for n in counts) for counts in fine_counts]
+    coarse_counts = [triple((n - 1) // 2 + 1 for n in counts) for counts in fine_counts]
     return Pair(
         _union(sweep, boxes, inward, fine_counts, tolerance),
         _union(sweep, boxes, inward, coarse_counts, 4 * tolerance),
@@ -274,7 +276,7 @@ def _even(counts: tuple[int, int, int]) -> tuple[int, int, int]:
     """Grid counts with an even number of intervals per axis, so that the coarse grid of
     the extrapolation is exactly every other line (a step ratio of 2 on every axis, which
     Richardson's (4 V_h - V_2h) / 3 assumes)."""
-    return tuple(n + (n - 1) % 2 for n in counts)
+    return triple(n + (n - 1) % 2 for n in counts)
 
 
 def _union(
@@ -437,7 +439,8 @@ def _folds(dets: np.ndarray) -> bool:
 def _distinct(sweep: Sweep, regions: list[Region]) -> list[Region]:
     """Regions less the ones whose image is another's (the same box reached twice, e.g. a
     sphere's seam at phi = 0 and phi = 2 pi swept alike)."""
-    kept, images = [], []
+    kept: list[Region] = []
+    images: list[np.ndarray] = []
     for region in regions:
         image = np.sort(sweep.evaluate(_box_points(region)), axis=0)
         scale = max(np.abs(image).max(), 1.0)
@@ -472,7 +475,7 @@ def _halves(sweep: Sweep, region: Region) -> list[Region]:
             mid = (part.lower[k] + part.upper[k]) / 2
             upper, lower = list(part.upper), list(part.lower)
             upper[k], lower[k] = mid, mid
-            split += [replace(part, upper=tuple(upper)), replace(part, lower=tuple(lower))]
+            split += [replace(part, upper=triple(upper)), replace(part, lower=triple(lower))]
         parts = split
     return parts
 
@@ -522,7 +525,7 @@ def _bisect(sweep: Sweep, region: Region) -> list[Region]:
     mid = (region.lower[k] + region.upper[k]) / 2
     upper, lower = list(region.upper), list(region.lower)
     upper[k], lower[k] = mid, mid
-    return [replace(region, upper=tuple(upper)), replace(region, lower=tuple(lower))]
+    return [replace(region, upper=triple(upper)), replace(region, lower=triple(lower))]
 
 
 def _snap(points: list[np.ndarray]) -> None:
@@ -536,13 +539,13 @@ def _snap(points: list[np.ndarray]) -> None:
     stacked = np.concatenate(points)
     n = len(stacked)
     step = SNAP * (np.linalg.norm(stacked.max(0) - stacked.min(0)) or 1.0)
-    rows, cols = [], []
+    row_parts, col_parts = [], []
     for shift in (0.0, 0.5):
         cells = np.floor(stacked / step + shift).astype(np.int64)
         _, group = np.unique(cells, axis=0, return_inverse=True)
-        rows.append(np.arange(n))
-        cols.append(n + group.ravel() + (0 if shift == 0 else n))
-    rows, cols = np.concatenate(rows), np.concatenate(cols)
+        row_parts.append(np.arange(n))
+        col_parts.append(n + group.ravel() + (0 if shift == 0 else n))
+    rows, cols = np.concatenate(row_parts), np.concatenate(col_parts)
     graph = coo_matrix((np.ones(len(rows)), (rows, cols)), shape=(3 * n, 3 * n))
     _, labels = connected_components(graph, directed=False)
     labels = labels[:n]

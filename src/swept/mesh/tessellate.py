@@ -64,6 +64,7 @@ def grid_patch(stratum: Stratum, nu: int, nv: int) -> Patch:
 
 
 def _from_samples(stratum: Stratum) -> Patch:
+    assert stratum.samples is not None  # tessellate calls this for sampled strata only
     params, faces = stratum.samples
     points = stratum.sweep.evaluate(params) if len(params) else np.empty((0, 3))
     return _compact(stratum.id, points, faces, params)
