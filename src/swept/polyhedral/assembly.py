@@ -167,7 +167,9 @@ def plan(segment: ScrewSegment, mesh: trimesh.Trimesh, steps: int, tolerance: fl
             continue
         spans[k], near = _spans(segment, parts, k, steps)
         clamped += int(near.sum())
-    every = np.concatenate([labels[k] for k in parts.polygons]) if parts.polygons else []
+    every: np.ndarray | list[int] = (
+        np.concatenate([labels[k] for k in parts.polygons]) if parts.polygons else []
+    )
     region_size = np.bincount(every) if len(every) else np.zeros(0, dtype=np.int64)
     region_span = np.full(len(region_size), np.iinfo(np.int64).max)
     for k in parts.polygons:
@@ -245,6 +247,7 @@ def _spans(
     half a turn there), at its smallest where A > 0 (under half a turn); where A = 0 the
     piece may turn by anything short of a full turn."""
     axis, angle = segment.axis, segment.angle
+    assert axis is not None  # plan takes this for steps > 1 only: a turning segment (intervals)
     normals = parts.normals[parts.face[k]]
     xyz = parts.points[parts.polygons[k]]  # (P, k, 3)
     normal_advance = (normals @ axis) * segment.advance  # A
@@ -369,5 +372,5 @@ def build_bodies(
         fine.append(pair[0])
         coarse.append(pair[1])
         volumes.append((4 * pair[0].volume() - pair[1].volume()) / 3)
-    pair = Pair(trimesh_of(unite(fine)), trimesh_of(unite(coarse)))
-    return Built(extrapolated(pair, tolerance / REFINEMENT), plans, tuple(volumes))
+    meshes = Pair(trimesh_of(unite(fine)), trimesh_of(unite(coarse)))
+    return Built(extrapolated(meshes, tolerance / REFINEMENT), plans, tuple(volumes))

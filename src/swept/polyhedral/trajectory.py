@@ -164,7 +164,8 @@ class ArmTrajectory:
 
     def sample(self, tolerance: float) -> Sampling:
         """The screws of every link within ``FRACTION * tolerance`` of its true motion."""
-        segments, times, bounds = [], [], []
+        segments: list[tuple[ScrewSegment, ...]] = []
+        times, bounds = [], []
         ends = self.table.times[[0, -1]]
         for link in self.links:
             if link.frame == 0:

@@ -79,8 +79,8 @@ def autonomy_of(field: SweepField, tol: float | None = None) -> Autonomy:
     }
     nonzero = {name: m for name, m in derivatives.items() if any(e != 0 for e in m)}
     if not nonzero:
-        values = field.B(np.zeros(1))[0], field.b(np.zeros(1))[0]
-        return Autonomy(True, "symbolic", 0.0, "dB/dt = 0 and d(A^T xi')/dt = 0", *values)
+        constant = field.B(np.zeros(1))[0], field.b(np.zeros(1))[0]
+        return Autonomy(True, "symbolic", 0.0, "dB/dt = 0 and d(A^T xi')/dt = 0", *constant)
     for name, m in nonzero.items():
         values = time_curve(m)(SAMPLES)
         k = int(np.abs(values).reshape(len(SAMPLES), -1).max(axis=1).argmax())

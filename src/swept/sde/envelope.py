@@ -61,6 +61,7 @@ class ParametricSurface:
         """G and G_u1 x G_u2 (exact for expressions, central differences for callables)."""
         if self.symbols is None:
             f = self.point
+            assert callable(f)  # a patch without symbols is given as a callable
             step = 1e-6 * max(hi - lo for lo, hi in self.bounds)
             e1, e2 = np.array([step, 0.0]), np.array([0.0, step])
             x = f(u[..., 0], u[..., 1])
@@ -114,7 +115,7 @@ def mesh_surfaces(surfaces: Sequence[ParametricSurface], resolution: int) -> Bou
     samples = [_grid(s, 9, 9)[0] for s in surfaces]
     lengths = [_line_lengths(x) for x in samples]
     longest = max(max(pair) for pair in lengths) or 1.0
-    points, normals, faces = [], [], []
+    point_parts, normal_parts, face_parts = [], [], []
     offset = 0
     for surface, (l1, l2) in zip(surfaces, lengths, strict=True):
         n1, n2 = (max(2, int(np.ceil(resolution * length / longest))) for length in (l1, l2))
@@ -122,11 +123,12 @@ def mesh_surfaces(surfaces: Sequence[ParametricSurface], resolution: int) -> Bou
         i, j = np.meshgrid(np.arange(n1), np.arange(n2), indexing="ij")
         corner = (i * (n2 + 1) + j).ravel()
         quads = np.stack([corner, corner + n2 + 1, corner + n2 + 2, corner + 1], -1)
-        faces.append(offset + np.concatenate([quads[:, [0, 1, 2]], quads[:, [0, 2, 3]]]))
-        points.append(x.reshape(-1, 3))
-        normals.append(normal.reshape(-1, 3))
-        offset += len(points[-1])
-    points, normals, faces = np.concatenate(points), np.concatenate(normals), np.concatenate(faces)
+        face_parts.append(offset + np.concatenate([quads[:, [0, 1, 2]], quads[:, [0, 2, 3]]]))
+        point_parts.append(x.reshape(-1, 3))
+        normal_parts.append(normal.reshape(-1, 3))
+        offset += len(point_parts[-1])
+    points = np.concatenate(point_parts)
+    normals, faces = np.concatenate(normal_parts), np.concatenate(face_parts)
     label = _weld(points)
     faces = label[faces]
     faces = faces[(faces[:, 0] != faces[:, 1]) & (faces[:, 1] != faces[:, 2])]
@@ -223,8 +225,9 @@ class Section:
     loops: tuple[np.ndarray, ...]  # indices into points
 
 
-def grazing(field: SweepField, boundary: Boundary, t: float) -> np.ndarray:
-    """g(x, t) = (b(t) + Omega(t) x) . n(x) at the vertices (= X_sigma . n_t, pulled back)."""
+def grazing(field: SweepField, boundary: Boundary, t: float) -> tuple[np.ndarray, np.ndarray]:
+    """g(x, t) = (b(t) + Omega(t) x) . n(x) at the vertices (= X_sigma . n_t, pulled back),
+    and the velocities b(t) + Omega(t) x there."""
     b, omega = field.b(np.array([t]))[0], field.Omega(np.array([t]))[0]
     velocity = boundary.vertices @ omega.T + b
     return np.einsum("ij,ij->i", velocity, boundary.normals), velocity
@@ -384,12 +387,12 @@ def _piece(
         blocks.append(move(a[i : i + 1], xi[i : i + 1], body)[0])
         bases.append(total + (n if ends else 0))
         total += len(body)
-    faces = [span[0].back, span[-1].front + bases[-1] - n]
+    pieces = [span[0].back, span[-1].front + bases[-1] - n]
     for i, (s, t) in enumerate(zip(span[:-1], span[1:], strict=True)):
         for la, lb in _matched(s, t):
             p, q = s.loops[la], t.loops[lb]
-            faces.append(band(p + bases[i], q + bases[i + 1], s.points[p], t.points[q]))
-    used, faces = np.unique(np.concatenate(faces), return_inverse=True)
+            pieces.append(band(p + bases[i], q + bases[i + 1], s.points[p], t.points[q]))
+    used, faces = np.unique(np.concatenate(pieces), return_inverse=True)
     what = f"t in [{span[0].time:.4g}, {span[-1].time:.4g}]"
     return _manifold(np.vstack(blocks)[used], faces.reshape(-1, 3), what)
 

@@ -10,6 +10,7 @@ Either way the result is compared with the exact flow sigma_t(x0) of the motion.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import cast
 
 import numpy as np
 import scipy.sparse as sps
@@ -113,7 +114,10 @@ def trajectories(
     isometric: bool = True,
 ) -> Trajectories:
     """Move ``points`` (p, n) along the SDE to ``times`` (an array, or a count on [0, 1])."""
-    times = np.linspace(0.0, 1.0, times) if np.isscalar(times) else np.asarray(times, float)
+    # np.isscalar narrows to numpy's scalar types: a scalar times here is the count
+    times = (
+        np.linspace(0.0, 1.0, cast(int, times)) if np.isscalar(times) else np.asarray(times, float)
+    )
     points = np.asarray(points, dtype=float)
     if isometric:
         a, xi, nfev = integrate_frame(field, times, method, rtol=rtol, atol=atol)

@@ -209,12 +209,17 @@ class KeyframeTable:
     rotation: dict[str, np.ndarray]  # one keyword of keyframe_motion: its values
 
     def motion(self, interpolation: str = "spline") -> TimeMotion:
+        # the three forms by name (rotation holds one of them, the others are None): a
+        # **dict[str, ndarray] would type every keyword of keyframe_motion as an array
+        forms = self._forms()
         return keyframe_motion(
             self.times,
             self.positions,
+            rotations=forms["rotations"],
+            quaternions=forms["quaternions"],
+            angles=forms["angles"],
             interpolation=interpolation,
             label=self.label,
-            **self.rotation,
         )
 
     def poses(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:

@@ -275,7 +275,7 @@ def _time_motion(sweep: Sweep, motions: Sequence, label: str) -> TimeMotion:
             f"{label}: parameter {', '.join(shared)} drives the entity too; "
             "a sweep moves a fixed object"
         )
-    notes = ()
+    notes: tuple[str, ...] = ()
     if len(parameters) > 1:
         names = ", ".join(p.name for p in parameters)
         notes = (f"parameters {names} are driven together by t",)
@@ -283,7 +283,7 @@ def _time_motion(sweep: Sweep, motions: Sequence, label: str) -> TimeMotion:
 
 
 def _describe(sweep: Sweep, motions: Sequence) -> str:
-    parameters = set()
+    parameters: set[str] = set()
     for motion in motions:
         parameters.update(p.name for p in _motion_parameters(sweep, motion.rigid()))
     ranges = ", ".join(

@@ -44,6 +44,8 @@ class ScrewForm:
     def __str__(self) -> str:
         if self.kind == "identity":
             return "identity (X_sigma = 0)"
+        # screw_form gives every form but the identity its axis point and direction
+        assert self.axis_point is not None and self.axis_direction is not None
         if self.kind == "translation":
             return f"translation along {np.round(self.axis_direction, 6).tolist()}"
         where = f"through {np.round(self.axis_point, 6).tolist()}"
