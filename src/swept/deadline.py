@@ -48,6 +48,7 @@ class _Limit:
         """Interrupt the main thread from the end of the limit until the block has left;
         past :data:`GRACE` more seconds, call ``stuck`` (the main thread is in a C++ call,
         which no interrupt reaches until it returns)."""
+        assert SIGNAL is not None  # deadline() starts no watchdog without it
         if self.ended.wait(self.seconds):
             return
         while not self.ended.is_set():
@@ -89,6 +90,7 @@ def deadline(
     if not usable:
         yield
         return
+    assert SIGNAL is not None  # usable says so
     limit = _Limit(seconds, stuck)
     if not _active:
         _previous[:] = [signal.signal(SIGNAL, _expire)]

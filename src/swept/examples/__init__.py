@@ -31,7 +31,8 @@ def _kind(name: str) -> str:
     entity, robot = data.get("entity"), data.get("robot")
     if isinstance(robot, dict) and ("trajectory" in robot or "links" in robot):
         return "mesh"
-    return KINDS.get(entity.get("type") if isinstance(entity, dict) else "", "sweep")
+    kind = entity.get("type") if isinstance(entity, dict) else None
+    return KINDS.get(kind, "sweep") if isinstance(kind, str) else "sweep"
 
 
 def path(name: str) -> Path | None:

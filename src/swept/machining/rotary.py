@@ -118,7 +118,7 @@ def tool_frame(move: Segment) -> tuple[np.ndarray, Segment]:
         start=back(move.start),
         end=back(move.end),
         centre=back(move.centre),
-        normal=tuple(float(v) for v in rotation.T @ move.normal) if move.normal else None,
+        normal=_triple(rotation.T @ move.normal) if move.normal else None,
         rotary_start=UPRIGHT,
         rotary_end=UPRIGHT,
         pivot=0.0,
@@ -252,6 +252,11 @@ def reach(cutter: Cutter, pivot: float = 0.0) -> float:
     """The farthest point of the cutter from the point ``pivot`` above its tip on its
     axis (the tip itself by default): a rim at h = 0 or h = length."""
     return math.hypot(cutter.R, max(pivot, abs(cutter.length - pivot)))
+
+
+def _triple(vector: np.ndarray) -> tuple[float, float, float]:
+    x, y, z = (float(v) for v in vector)
+    return (x, y, z)
 
 
 def rotary_solid(cutter: Cutter, move: Segment, tolerance: float) -> manifold3d.Manifold:

@@ -43,6 +43,7 @@ class MeshResult:
 
     @property
     def volume(self) -> float:
+        assert self.solid.volume is not None  # Solid.__post_init__ fills it
         return float(self.solid.volume)
 
     @property
