@@ -11,6 +11,7 @@ import ast
 import keyword
 import math
 import re
+import tomllib
 import warnings
 from dataclasses import replace
 from pathlib import Path
@@ -18,7 +19,6 @@ from typing import Annotated, Literal
 
 import numpy as np
 import sympy as sp
-import tomllib
 from pydantic import BaseModel, ConfigDict, Field, ValidationError
 
 from swept import examples

@@ -2,10 +2,9 @@
 
 from __future__ import annotations
 
+import tomllib
 from importlib import resources
 from pathlib import Path
-
-import tomllib
 
 DEFAULT = "paper-rotated-surface"
 

@@ -7,11 +7,11 @@ and each of the spec's constraints is evaluated with SymPy against the model's d
 
 from __future__ import annotations
 
+import tomllib
 from pathlib import Path
 
 import numpy as np
 import sympy as sp
-import tomllib
 
 import swept
 from cases.truths.geometry import dh_matrices
