@@ -576,17 +576,7 @@ class _Builder:
         ):
             if given:
                 raise self.fail(key, "an arm along a trajectory takes none: the file is the motion")
-        if any(float(self.constant(v, f"robot.tool[{i}]")) for i, v in enumerate(robot.tool)):
-            raise self.fail("robot.tool", "an arm along a trajectory sweeps its links, not a tool")
-        if len(robot.links) != len(robot.dh):
-            raise self.fail(
-                "robot.links",
-                f"{len(robot.links)} link meshes for {len(robot.dh)} dh rows; give one per row "
-                "(link i rides the frame after rows 1..i)",
-            )
-        scale = float(self.constant(robot.scale, "robot.scale"))
-        if not scale > 0:
-            raise self.fail("robot.scale", f"must be positive, got {scale:g}")
+        scale = self.arm_scale(robot, "an arm along a trajectory")
         joints = self.joint_names(robot)
         try:
             table = read_joint_table(self.relative(robot.trajectory), joints)
@@ -611,6 +601,22 @@ class _Builder:
             repaired=robot.repair,
         )
 
+    def arm_scale(self, robot: RawRobot, what: str) -> float:
+        """The checks an arm of link meshes shares in both forms (no tool, one link per dh
+        row, a positive scale); its scale. ``what`` names the form in the errors."""
+        if any(float(self.constant(v, f"robot.tool[{i}]")) for i, v in enumerate(robot.tool)):
+            raise self.fail("robot.tool", f"{what} sweeps its links, not a tool")
+        if len(robot.links) != len(robot.dh):
+            raise self.fail(
+                "robot.links",
+                f"{len(robot.links)} link meshes for {len(robot.dh)} dh rows; give one per row "
+                "(link i rides the frame after rows 1..i)",
+            )
+        scale = float(self.constant(robot.scale, "robot.scale"))
+        if not scale > 0:
+            raise self.fail("robot.scale", f"must be positive, got {scale:g}")
+        return scale
+
     def arm_links(self, robot: RawRobot, scale: float) -> tuple[Link, ...]:
         """The link meshes (and the base, frame 0, first), each in its DH frame."""
         files = [(f"robot.links[{i}]", f, i + 1) for i, f in enumerate(robot.links)]
@@ -634,17 +640,7 @@ class _Builder:
         for key, given in (("constraints", raw.constraints), ("motions", raw.motions)):
             if given:
                 raise self.fail(key, "an arm over joint ranges takes none: the box is the motion")
-        if any(float(self.constant(v, f"robot.tool[{i}]")) for i, v in enumerate(robot.tool)):
-            raise self.fail("robot.tool", "an arm over joint ranges sweeps its links, not a tool")
-        if len(robot.links) != len(robot.dh):
-            raise self.fail(
-                "robot.links",
-                f"{len(robot.links)} link meshes for {len(robot.dh)} dh rows; give one per row "
-                "(link i rides the frame after rows 1..i)",
-            )
-        scale = float(self.constant(robot.scale, "robot.scale"))
-        if not scale > 0:
-            raise self.fail("robot.scale", f"must be positive, got {scale:g}")
+        scale = self.arm_scale(robot, "an arm over joint ranges")
         joints = self.joint_names(robot)
         for name in raw.parameters:
             if name not in joints:

@@ -30,7 +30,7 @@ from __future__ import annotations
 import math
 import time
 from collections.abc import Callable
-from dataclasses import dataclass, field
+from dataclasses import asdict, dataclass, field
 from functools import cached_property
 
 import numpy as np
@@ -95,17 +95,8 @@ class Stage:
     volume: float
 
     def describe(self) -> dict:
-        return {
-            "row": self.row,
-            "joint": self.joint,
-            "body_triangles": self.body_triangles,
-            "steps": self.steps,
-            "pieces": self.pieces,
-            "piece_triangles": self.piece_triangles,
-            "triangles": self.triangles,
-            "seconds": self.seconds,
-            "volume": self.volume,
-        }
+        """report.json's ``motion.workspace.stages[]`` entry: every field."""
+        return asdict(self)
 
 
 @dataclass(frozen=True, eq=False)
