@@ -470,13 +470,7 @@ def _halves(sweep: Sweep, region: Region) -> list[Region]:
         scale = max(np.abs(a).max(), 1.0)
         if np.abs(a - b).max() > 1e-9 * scale:
             continue
-        split = []
-        for part in parts:
-            mid = (part.lower[k] + part.upper[k]) / 2
-            upper, lower = list(part.upper), list(part.lower)
-            upper[k], lower[k] = mid, mid
-            split += [replace(part, upper=triple(upper)), replace(part, lower=triple(lower))]
-        parts = split
+        parts = [half for part in parts for half in _halved(part, k)]
     return parts
 
 
@@ -521,7 +515,11 @@ def _bisect(sweep: Sweep, region: Region) -> list[Region]:
         unit[:, k] = t
         x = sweep.evaluate(region.points(unit))
         lengths.append(float(np.linalg.norm(np.diff(x, axis=0), axis=1).sum()))
-    k = int(np.argmax(lengths))
+    return _halved(region, int(np.argmax(lengths)))
+
+
+def _halved(region: Region, k: int) -> list[Region]:
+    """The region's two halves across its k-th axis."""
     mid = (region.lower[k] + region.upper[k]) / 2
     upper, lower = list(region.upper), list(region.lower)
     upper[k], lower[k] = mid, mid
