@@ -41,7 +41,47 @@ STAGED = 5  # parameters from which a serial sweep's solid is built stage by sta
 class Result:
     """What ``solve`` found: strata, one patch each, the solid, notes and stage timings.
 
-    ``shares`` gives, per stratum id, the share of it on the solid's boundary.
+    Attributes
+    ----------
+    sweep : Sweep
+        The sweep solved (cut to one period of its angles, where it repeats).
+    strata : tuple of Stratum
+        The candidate boundary surfaces, ids ``S1``, ``S2``, ...
+    patches : tuple of Patch
+        One triangle mesh per stratum, in order.
+    notes : tuple of str
+        What the user should know: numeric fallbacks, a solid that was not built and why.
+    timings : dict of str to float
+        Seconds per stage.
+    tolerance : float
+        The absolute chordal tolerance the strata were meshed to.
+    solid : Solid or None
+        The watertight boundary of x(Q) and its volume; None when none was built.
+    shares : dict of str to float or None
+        Per stratum id, the share of it on the solid's boundary.
+
+    Examples
+    --------
+    >>> import swept
+    >>> result = swept.solve(swept.loads('''
+    ... name = "slab"
+    ... [parameters]
+    ... u = [0, 1]
+    ... v = [0, 1]
+    ... s = [0, 2]
+    ... [entity]
+    ... type = "parametric"
+    ... point = ["u", "v", 0]
+    ... [[motions]]
+    ... type = "translation"
+    ... offset = [0, 0, "s"]
+    ... '''), solid=False)
+    >>> result
+    <Result slab: 6 strata, no solid>
+    >>> [(s.id, s.condition) for s in result.strata[:2]]
+    [('S1', 's = 0 (limits)'), ('S2', 's = 2 (limits)')]
+    >>> result.contains([[0.5, 0.5, 1.0], [0.5, 0.5, 3.0]])
+    array([ True, False])
     """
 
     sweep: Sweep
@@ -162,19 +202,78 @@ def solve(
 ) -> Result | Removal | MeshResult:
     """Strata of ``sweep`` in closed form where possible, meshed, and the solid they bound.
 
-    ``tolerance`` is the chordal error relative to the diagonal of x(Q)'s bounding box;
-    ``resolution`` fixes an N x N grid per stratum instead; ``budget`` bounds the
-    symbolic seconds per face of Q before falling back to numbers. With ``solid``, the
-    strata are trimmed to the watertight boundary, its parameter grids ``refinement``
-    times finer than the strata's (the mesh's volume error falls as its square; the
-    reported volume is extrapolated from two grids). ``method="envelope"`` builds the
-    solid from the grazing curves of the entity's boundary instead (swept.sde.envelope;
-    one-parameter motions of a solid entity). A :class:`Machining` job (a cutter along
-    G-code) goes to :func:`swept.machining.removal.machine`, its ``tolerance`` relative to
-    the cutter's diameter, its unions on dask with ``workers`` or a ``scheduler``. A
-    :class:`MeshSweep` (a triangle mesh moved by screws) goes to
-    :func:`swept.polyhedral.solve.sweep_mesh`: ``tolerance`` as here, ``resolution`` the
-    time steps per segment.
+    A :class:`Machining` job (a cutter along G-code) goes to
+    :func:`swept.machining.removal.machine`, a :class:`MeshSweep` (a triangle mesh moved by
+    screws) to :func:`swept.polyhedral.solve.sweep_mesh`; a :class:`Sweep` is analysed here.
+
+    Parameters
+    ----------
+    sweep : Sweep or Machining or MeshSweep
+        What :func:`swept.load` returns.
+    tolerance : float, default 1e-3
+        The chordal error, relative to the diagonal of x(Q)'s bounding box (for a machining
+        job, to the cutter's diameter).
+    resolution : int, optional
+        An N x N grid per stratum instead of the tolerance's (for a mesh sweep, the time
+        steps per segment).
+    budget : float, default 3.0
+        Symbolic seconds per face of Q before falling back to numbers.
+    progress : callable, optional
+        Called as ``progress(stage, i, n)`` while stage ``"singular"``, ``"mesh"``,
+        ``"solid"`` or ``"check"`` runs.
+    solid : bool, default True
+        Trim the strata to the watertight boundary of x(Q) and measure it; False stops at the
+        meshed strata.
+    refinement : float, default 1.5
+        The solid's parameter grids are this many times finer than the strata's (the mesh's
+        volume error falls as its square; the reported volume is extrapolated from two
+        grids).
+    method : {"jacobian", "envelope"}
+        How the solid is built: from the regions of Q cut along the Jacobian's folds, or
+        from the grazing curves of the entity's boundary (swept.sde.envelope; one-parameter
+        motions of a solid entity).
+    workers, scheduler : optional
+        For a machining job: its unions on dask with ``workers`` local processes, or on the
+        cluster at ``scheduler``.
+
+    Returns
+    -------
+    Result or Removal or MeshResult
+        For a sweep, a :class:`Result`: strata, patches, the solid (None, with a note
+        saying why, when it cannot be built), notes and timings.
+
+    Raises
+    ------
+    ArgumentError
+        ``method`` is not one of :data:`BUILDERS`.
+    SpecError
+        x(Q) has no finite point, or reaches beyond the floating-point range.
+
+    Examples
+    --------
+    >>> import swept
+    >>> sweep = swept.loads('''
+    ... name = "slab"
+    ... [parameters]
+    ... u = [0, 1]
+    ... v = [0, 1]
+    ... s = [0, 2]
+    ... [entity]
+    ... type = "parametric"
+    ... point = ["u", "v", 0]
+    ... [[motions]]
+    ... type = "translation"
+    ... offset = [0, 0, "s"]
+    ... ''')
+    >>> result = swept.solve(sweep)
+    >>> result
+    <Result slab: 6 strata, V = 2 ± ...>
+    >>> round(result.volume, 9), result.certified
+    (2.0, True)
+    >>> swept.solve(sweep, method="sampling")
+    Traceback (most recent call last):
+        ...
+    swept.errors.ArgumentError: method must be one of 'jacobian', 'envelope', not 'sampling'
     """
     if method not in BUILDERS:
         raise ArgumentError(

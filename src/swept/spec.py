@@ -222,7 +222,43 @@ def read(source: str | Path) -> tuple[str, str]:
 
 def load(source: str | Path) -> Sweep | Machining | MeshSweep:
     """Parse a spec into a validated :class:`Sweep`: ``source`` is a path, a built-in
-    example's name (``swept examples``) where no such file exists, or TOML text."""
+    example's name (``swept examples``) where no such file exists, or TOML text.
+
+    Parameters
+    ----------
+    source : str or pathlib.Path
+        A path to a TOML spec (UTF-8; files the spec names are relative to its folder), the
+        name of a built-in example, or the TOML text itself (anything with a line break or
+        an ``=`` in it).
+
+    Returns
+    -------
+    Sweep or Machining or MeshSweep
+        The sweep map x(q) on its parameter box; a :class:`Machining` job for a cutter
+        moved by G-code, a :class:`MeshSweep` for a triangle mesh moved by screws.
+
+    Raises
+    ------
+    SpecError
+        The file cannot be read, is not TOML, or a key or value is invalid (the message is
+        one line: ``file: key: problem``); also when x(q) is not real, infinite or beyond
+        1e100 at a sample of the box (:class:`~swept.model.sweep.MapError`), or when loading
+        takes over 30 s.
+    MotionError
+        A keyframe, marker or joint table the spec names does not parse (a
+        :class:`SpecError` too).
+
+    Examples
+    --------
+    >>> import swept
+    >>> sweep = swept.load("capsule")
+    >>> [p.name for p in sweep.parameters]
+    ['rho', 'theta', 'phi', 's']
+    >>> swept.load("no-such-example.toml")
+    Traceback (most recent call last):
+        ...
+    swept.errors.SpecError: no-such-example.toml: cannot read (No such file or directory)
+    """
     if isinstance(source, str) and source in examples.names() and not Path(source).exists():
         source = examples.path(source)
     return loads(*read(source))
@@ -231,7 +267,53 @@ def load(source: str | Path) -> Sweep | Machining | MeshSweep:
 def loads(text: str, label: str = "<spec>") -> Sweep | Machining | MeshSweep:
     """Parse spec TOML text into a validated :class:`Sweep` (a :class:`Machining` job for a
     cutter moved by G-code, a :class:`MeshSweep` for a triangle mesh); ``label`` names it in
-    errors (and, as a path, the folder that the files a spec names are relative to)."""
+    errors (and, as a path, the folder that the files a spec names are relative to).
+
+    Parameters
+    ----------
+    text : str
+        The spec's TOML (docs/spec.md lists every key).
+    label : str, default "<spec>"
+        The name errors begin with; as a path, the folder the files a spec names (meshes,
+        G-code, keyframes) are relative to.
+
+    Returns
+    -------
+    Sweep or Machining or MeshSweep
+        As :func:`load` returns.
+
+    Raises
+    ------
+    SpecError
+        Empty or invalid TOML, an unknown key, a wrong type or value, or a map x(q) that is
+        not real, infinite or beyond 1e100 at a sample of its box; one line,
+        ``label: key: problem``.
+    MotionError
+        A keyframe, marker or joint table the spec names does not parse.
+
+    Examples
+    --------
+    >>> import swept
+    >>> sweep = swept.loads('''
+    ... name = "slab"
+    ... [parameters]
+    ... u = [0, 1]
+    ... v = [0, 1]
+    ... s = [0, 2]
+    ... [entity]
+    ... type = "parametric"
+    ... point = ["u", "v", 0]
+    ... [[motions]]
+    ... type = "translation"
+    ... offset = [0, 0, "s"]
+    ... ''')
+    >>> print(sweep)
+    Sweep 'slab': x(u, v, s), u in [0, 1], v in [0, 1], s in [0, 2]
+    >>> swept.loads("", label="slab.toml")
+    Traceback (most recent call last):
+        ...
+    swept.errors.SpecError: slab.toml: the spec is empty
+    """
     if not text.strip():
         raise SpecError(f"{label}: the spec is empty")
     try:

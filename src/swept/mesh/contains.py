@@ -438,5 +438,38 @@ def contains(sweep: Sweep, points: np.ndarray, tolerance: float | None = None) -
     ``tolerance`` (absolute; default 1e-6 of the bounding-box diagonal of x(Q)) is how close
     some x(q) must come to y. True is certified; a wrong False is the only possible error
     (see the module docstring for its measured rate).
+
+    Parameters
+    ----------
+    sweep : Sweep
+        The sweep whose image x(Q) is tested (no solid needs to be built).
+    points : (M, 3) float array
+        The points y, finite.
+    tolerance : float, optional
+        Absolute: y is inside when some x(q) comes within it. Default 1e-6 of the diagonal
+        of x(Q)'s bounding box.
+
+    Returns
+    -------
+    (M,) bool array
+        True where a q with ``|x(q) - y| <= tolerance`` was found.
+
+    Raises
+    ------
+    ArgumentError
+        ``points`` is not an (M, 3) array, or holds a value that is not finite.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import swept
+    >>> from swept.mesh.contains import contains
+    >>> torus = swept.load("torus")  # a disk of radius 1 at distance 3 from z, revolved
+    >>> contains(torus, np.array([[2.0, 0.0, 0.0], [0.0, 0.0, 0.0], [0.0, -3.0, 0.5]]))
+    array([ True, False,  True])
+    >>> contains(torus, np.zeros((2, 2)))
+    Traceback (most recent call last):
+        ...
+    swept.errors.ArgumentError: points must be an (M, 3) array, got shape (2, 2)
     """
     return membership(sweep).contains(points, tolerance)

@@ -46,7 +46,40 @@ COVER = 0.01  # share of sampled points of x(Q) allowed outside the union (its c
 
 @dataclass(frozen=True, eq=False)
 class Solid:
-    """The watertight boundary of x(Q): outer shells and void shells."""
+    """The watertight boundary of x(Q): outer shells and void shells.
+
+    :func:`swept.solve` builds it (``Result.solid``); its volume comes from two grids.
+
+    Attributes
+    ----------
+    mesh : trimesh.Trimesh
+        The boundary, outward-facing, watertight; (V, 3) ``vertices``, (F, 3) ``faces``.
+    components : int
+        Outer shells: the connected pieces of the solid.
+    voids : int
+        Inner shells: the cavities.
+    volume : float
+        Extrapolated from the meshes of spacing h and 2h, (4 V_h - V_2h) / 3 (the mesh's
+        own volume when not given).
+    area : float
+        As ``volume``, for the boundary's area.
+    volume_error : float or None
+        The estimate |V_h - V_2h| / 3 of the mesh volume's tessellation error.
+    notes : tuple of str
+        How it was built, and anything refused on the way.
+    check : Check or None
+        The membership test's verdict on the mesh (swept.mesh.certify); None before it ran.
+
+    Examples
+    --------
+    >>> import trimesh
+    >>> from swept.mesh.solid import Solid
+    >>> box = Solid(trimesh.creation.box(extents=(1.0, 1.0, 2.0)), components=1, voids=0)
+    >>> round(box.volume, 12), box.watertight, box.bbox
+    (2.0, True, [[-0.5, -0.5, -1.0], [0.5, 0.5, 1.0]])
+    >>> box.certified, box.volume_bound  # no membership check ran
+    (False, None)
+    """
 
     mesh: trimesh.Trimesh
     components: int

@@ -40,6 +40,43 @@ class Sweep:
     :func:`swept.model.cylindrical.decompose` and x is composed with its map phi, so every
     stage downstream sees a map on a box. Immutable; the symbolic map and its lambdified
     forms are computed once, on demand.
+
+    Attributes
+    ----------
+    name : str
+        The spec's name (the output folder's).
+    parameters : tuple of Parameter
+        The box Q: each parameter's name and exact bounds.
+    entity : ParametricEntity or ImplicitEntity
+        The moving object G(u).
+    motions : tuple of Motion
+        Applied in order, motion 1 first.
+    description : str
+        The spec's description.
+    domain : Domain or None
+        The constraints and their map phi onto a box, if any.
+    point : sympy.Matrix
+        x(q), 3 x 1 (see the property).
+    evaluate : callable
+        Vectorised x: an (..., N) float array of parameters to (..., 3) points.
+    evaluate_jacobian : callable
+        Vectorised x_q: an (..., N) float array to (..., 3, N) Jacobians.
+    bounds : (2, 3) float array
+        Lower and upper corners of the bounding box of x(Q).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import swept
+    >>> torus = swept.load("torus")
+    >>> torus.symbols, torus.point[2]
+    ((r, t, v), r*sin(t))
+    >>> torus.evaluate(np.array([[1.0, 0.0, np.pi / 2], [0.0, 0.0, 0.0]])).round(12) + 0.0
+    array([[0., 4., 0.],
+           [3., 0., 0.]])
+    >>> torus.bounds.round(6) + 0.0
+    array([[-4., -4., -1.],
+           [ 4.,  4.,  1.]])
     """
 
     name: str

@@ -31,6 +31,44 @@ class Stratum:
     ``also`` lists other values of ``fixed`` that give the same surface (merged duplicates).
     ``equations`` writes a stratum of a constrained sweep as a system in the user's
     parameters (swept.singular.equations).
+
+    Attributes
+    ----------
+    id : str
+        ``S1``, ``S2``, ... in the order :func:`swept.solve` found them.
+    kind : {"face", "interior", "mixed"}
+        Where it was found: a 2-face of Q (two parameters free, the others at limits),
+        inside Q where x_q loses rank, or where it loses rank on a face of Q of three or
+        more free parameters.
+    fixed : dict of sympy.Symbol to sympy.Expr
+        The parameters that are not free, each at its value on the piece.
+    free : tuple of sympy.Symbol
+        The two parameters the stratum is a surface in.
+    domain : tuple of (float, float)
+        The range of each free parameter.
+    condition : str
+        The stratum's equations in words, e.g. ``"s = 0 (limits)"``.
+    face : tuple of sympy.Symbol
+        The free parameters of the face of Q it was found on.
+    sweep : Sweep
+        The sweep it belongs to.
+    closed_form : bool
+        False where no closed form was found (``samples`` holds its triangles then).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import swept
+    >>> result = swept.solve(swept.load("torus"), solid=False)
+    >>> surface = result.strata[-1]  # r = 1: the torus itself
+    >>> print(surface)
+    S3 [face] r = 1; free t, v (closed form)
+    >>> surface.domain == ((0.0, 2 * np.pi), (0.0, 2 * np.pi))
+    True
+    >>> points, q, valid = surface.evaluate(np.array([[0.0, 0.0], [np.pi, np.pi / 2]]))
+    >>> points.round(12) + 0.0, valid
+    (array([[4., 0., 0.],
+           [0., 2., 0.]]), array([ True,  True]))
     """
 
     id: str
