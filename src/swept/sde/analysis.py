@@ -64,7 +64,41 @@ class MotionEntry:
 def analyze_time_motion(
     motion: TimeMotion, region: Arc | PlanarRegion | None = None, tol: float | None = None
 ) -> MotionEntry:
-    """Field, autonomy (Thm 3.2), normal form or instantaneous screws, change of time, type."""
+    """Field, autonomy (Thm 3.2), normal form or instantaneous screws, change of time, type.
+
+    Parameters
+    ----------
+    motion : TimeMotion
+        sigma_t(x) = xi(t) + A(t) x for t in [0, 1].
+    region : Arc or PlanarRegion, optional
+        The moving set Q at its t = 0 place: with it, the type 1 / type 2 decision.
+    tol : float, optional
+        The size below which a derived quantity counts as zero (default the motion's).
+
+    Returns
+    -------
+    MotionEntry
+        ``field`` (the sweep vector field), ``autonomy``, ``screw`` (the normal form of an
+        autonomous motion, else None), ``instantaneous`` (time, screw) pairs of a general
+        one, ``time_change`` (planar motions) and ``sweep_type`` (with a region).
+
+    Raises
+    ------
+    MotionError
+        B = A'A^T is not skew-symmetric (the motion is not rigid).
+
+    Examples
+    --------
+    >>> import sympy as sp
+    >>> from swept.sde import symbolic_motion
+    >>> t = sp.Symbol("t")
+    >>> c, s = sp.cos(sp.pi * t / 2), sp.sin(sp.pi * t / 2)
+    >>> motion = symbolic_motion([[c, -s, 0], [s, c, 0], [0, 0, 1]], [0, 0, t])  # a screw
+    >>> from swept.sde import analyze_time_motion
+    >>> entry = analyze_time_motion(motion)
+    >>> entry.kind, entry.autonomy.autonomous, round(entry.screw.pitch, 6)
+    ('twist', True, 0.63662)
+    """
     svf = sweep_field(motion)
     autonomy = autonomy_of(svf, tol)
     tol = motion.tolerance if tol is None else tol
@@ -127,7 +161,42 @@ def entity_points(sweep: Sweep, per_axis: int | None = 7) -> np.ndarray:
 
 
 def analyze_motion(source: Sweep | TimeMotion, tol: float | None = None) -> MotionAnalysis:
-    """Analyse a spec's sweep (each motion, and the composition) or one motion of time."""
+    """Analyse a spec's sweep (each motion, and the composition) or one motion of time.
+
+    Parameters
+    ----------
+    source : Sweep or TimeMotion
+        A spec's sweep (:func:`swept.load`): each motion with a parameter becomes a motion
+        of time, its parameter mapped affinely onto [0, 1]; or one motion of time
+        (:func:`~swept.sde.symbolic_motion`, :func:`~swept.sde.keyframe_motion`, ...).
+    tol : float, optional
+        The size below which a derived quantity counts as zero; default each motion's own
+        ``tolerance``.
+
+    Returns
+    -------
+    MotionAnalysis
+        One :class:`MotionEntry` per motion (``entries``), the composed motion where one
+        parameter drives them all (``composed``), ``whole`` (the entry that moves the entity
+        as the sweep does: it carries the type 1 / type 2 verdict when the entity is a convex
+        planar region), the entity's (P, 3) grid ``points`` at its starting place, and
+        ``report`` (the dict of ``swept motion``'s report.json).
+
+    Raises
+    ------
+    MotionError
+        A motion that is not rigid (A(t) not a rotation, B = A'A^T not skew).
+
+    Examples
+    --------
+    >>> import swept
+    >>> analysis = swept.analyze_motion(swept.load("sde-square-rotation-type1"))
+    >>> entry = analysis.whole
+    >>> entry.kind, entry.autonomy.autonomous, entry.sweep_type.type
+    ('rotation', True, 1)
+    >>> print(entry.screw)
+    rotation about L through [0.0, 0.0, 0.0] along [0.0, 0.0, 1.0], omega = 4.71239
+    """
     if isinstance(source, TimeMotion):
         return MotionAnalysis(source.label, (analyze_time_motion(source, tol=tol),))
     motions = spec_motions(source)

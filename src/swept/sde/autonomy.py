@@ -68,7 +68,39 @@ def _numeric(field: SweepField, tol: float, method: str) -> Autonomy:
 
 
 def autonomy_of(field: SweepField, tol: float | None = None) -> Autonomy:
-    """Theorem 3.2 (ii), symbolic where the field is, numeric with tolerance ``tol`` otherwise."""
+    """Theorem 3.2 (ii), symbolic where the field is, numeric with tolerance ``tol`` otherwise.
+
+    The sweep is autonomous (its SDE x' = Bx + b has constant coefficients, a screw motion)
+    exactly when B(t) and b(t) = A^T xi' are constant.
+
+    Parameters
+    ----------
+    field : SweepField
+        What :func:`~swept.sde.sweep_field` returns.
+    tol : float, optional
+        How far B and b may vary and still count as constant (default the motion's
+        ``tolerance``).
+
+    Returns
+    -------
+    Autonomy
+        ``autonomous``, ``method`` ("symbolic" or "numeric"), the ``deviation`` found, the
+        ``reason`` in words, and the constant (n, n) ``B`` and (n,) ``b`` when autonomous.
+
+    Examples
+    --------
+    >>> import sympy as sp
+    >>> from swept.sde import symbolic_motion
+    >>> t = sp.Symbol("t")
+    >>> c, s = sp.cos(sp.pi * t / 2), sp.sin(sp.pi * t / 2)
+    >>> motion = symbolic_motion([[c, -s, 0], [s, c, 0], [0, 0, 1]], [0, 0, t])  # a screw
+    >>> from swept.sde import autonomy_of, sweep_field
+    >>> autonomy = autonomy_of(sweep_field(motion))
+    >>> print(autonomy)
+    autonomous (symbolic): dB/dt = 0 and d(A^T xi')/dt = 0
+    >>> autonomy.b
+    array([0., 0., 1.])
+    """
     tol = field.motion.tolerance if tol is None else tol
     if field.symbolic is None:
         return _numeric(field, tol, "numeric")

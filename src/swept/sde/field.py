@@ -58,7 +58,43 @@ class SweepField:
 
 
 def sweep_field(motion: TimeMotion) -> SweepField:
-    """The SVF of ``motion``; symbolic (simplified) where the motion is symbolic."""
+    """The SVF of ``motion``; symbolic (simplified) where the motion is symbolic.
+
+    X_sigma(x, t) = B(t) x + d(t) with B = A' A^T and d = xi' - B xi (b = A^T xi' is the
+    body-frame velocity the autonomy test reads).
+
+    Parameters
+    ----------
+    motion : TimeMotion
+        sigma_t(x) = xi(t) + A(t) x.
+
+    Returns
+    -------
+    SweepField
+        ``B``, ``b``, ``d`` and ``Omega`` as functions of an (m,) array of times ((m, n, n)
+        and (m, n) arrays); calling it at (p, n) points and one time gives the (p, n)
+        velocities; ``symbolic`` holds the exact (B, b, d) where the motion is exact.
+
+    Raises
+    ------
+    MotionError
+        B = A'A^T is not skew-symmetric at a sample time: the motion is not rigid.
+
+    Examples
+    --------
+    >>> import sympy as sp
+    >>> from swept.sde import symbolic_motion
+    >>> t = sp.Symbol("t")
+    >>> c, s = sp.cos(sp.pi * t / 2), sp.sin(sp.pi * t / 2)
+    >>> motion = symbolic_motion([[c, -s, 0], [s, c, 0], [0, 0, 1]], [0, 0, t])  # a screw
+    >>> import numpy as np
+    >>> from swept.sde import sweep_field
+    >>> field = sweep_field(motion)
+    >>> print(field.equation)
+    x' = B(t) x + d(t),  B(t) = [[0, -pi/2, 0], [pi/2, 0, 0], [0, 0, 0]],  d(t) = [0, 0, 1]
+    >>> field(np.array([[1.0, 0.0, 0.0]]), 0.0).round(6)
+    array([[0.      , 1.570796, 1.      ]])
+    """
     symbolic = None
     if motion.symbolic is not None:
         a, xi = (sp.Matrix(m) for m in motion.symbolic)

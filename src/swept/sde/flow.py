@@ -113,7 +113,52 @@ def trajectories(
     atol: float = 1e-12,
     isometric: bool = True,
 ) -> Trajectories:
-    """Move ``points`` (p, n) along the SDE to ``times`` (an array, or a count on [0, 1])."""
+    """Move ``points`` (p, n) along the SDE to ``times`` (an array, or a count on [0, 1]).
+
+    Parameters
+    ----------
+    field : SweepField
+        The sweep vector field (:func:`~swept.sde.sweep_field`).
+    points : (p, n) float array
+        The starting points, at t = 0.
+    times : (m,) float array or int, default 101
+        Where to report the positions; a count is that many times evenly on [0, 1].
+    method : str, default "DOP853"
+        A :func:`scipy.integrate.solve_ivp` method.
+    rtol, atol : float
+        The integrator's tolerances.
+    isometric : bool, default True
+        Integrate the frame (0, e_1, ..., e_n) and move the points with it, kept rigid;
+        False integrates every point.
+
+    Returns
+    -------
+    Trajectories
+        ``positions`` (m, p, n) at ``times``, the field evaluations used, and ``error``,
+        the largest distance from the motion's own sigma_t(points).
+
+    Raises
+    ------
+    ArgumentError
+        ``method`` is not a solve_ivp method.
+    MotionError
+        The integrator failed.
+
+    Examples
+    --------
+    >>> import sympy as sp
+    >>> from swept.sde import symbolic_motion
+    >>> t = sp.Symbol("t")
+    >>> c, s = sp.cos(sp.pi * t / 2), sp.sin(sp.pi * t / 2)
+    >>> motion = symbolic_motion([[c, -s, 0], [s, c, 0], [0, 0, 1]], [0, 0, t])  # a screw
+    >>> import numpy as np
+    >>> from swept.sde import sweep_field, trajectories
+    >>> paths = trajectories(sweep_field(motion), np.array([[1.0, 0.0, 0.0]]), times=5)
+    >>> paths.positions.shape
+    (5, 1, 3)
+    >>> paths.positions[-1].round(9) + 0.0, paths.error < 1e-9
+    (array([[0., 1., 1.]]), True)
+    """
     # np.isscalar narrows to numpy's scalar types: a scalar times here is the count
     times = (
         np.linspace(0.0, 1.0, cast(int, times)) if np.isscalar(times) else np.asarray(times, float)

@@ -128,7 +128,60 @@ def keyframe_motion(
     label: str = "<keyframes>",
     tolerance: float = 1e-7,
 ) -> TimeMotion:
-    """The motion through the keyframes (xi_k, A_k) at times t_k, re-based to sigma_0 = id."""
+    """The motion through the keyframes (xi_k, A_k) at times t_k, re-based to sigma_0 = id.
+
+    Parameters
+    ----------
+    times : (k,) float array
+        Strictly increasing, k >= 2; mapped affinely onto [0, 1].
+    positions : (k, n) float array
+        xi_k, n = 2 or 3.
+    rotations : (k, n, n) float array, optional
+        A_k (projected onto the nearest rotations); give this or one of the next two.
+    quaternions : (k, 4) float array, optional
+        Scalar last (x, y, z, w), 3-D only.
+    angles : (k,) float array, optional
+        Planar angles in radians, 2-D only.
+    interpolation : {"spline", "quaternion", "slerp"}
+        A rotation spline (C^2), cubic splines of the quaternions, or piecewise geodesics
+        with a linear path.
+    label : str, default "<keyframes>"
+        The motion's name in messages and reports.
+    tolerance : float, default 1e-7
+        The size below which a derived quantity counts as zero.
+
+    Returns
+    -------
+    TimeMotion
+        Re-based to sigma_0 = identity (``start`` keeps the first keyframe's pose).
+
+    Raises
+    ------
+    ArgumentError
+        ``interpolation`` is not one of the three.
+    MotionError
+        Fewer than two times, times not increasing or not finite, arrays of the wrong shape,
+        not exactly one of rotations, quaternions and angles, or a keyframe more than 1e-2
+        from a rotation.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from swept.sde import keyframe_motion
+    >>> motion = keyframe_motion(
+    ...     np.array([0.0, 1.0, 2.0]),
+    ...     np.array([[0.0, 0.0], [1.0, 0.0], [2.0, 0.0]]),
+    ...     angles=np.zeros(3),
+    ... )
+    >>> motion.notes
+    ('times [0, 2] mapped onto [0, 1]',)
+    >>> motion.apply(np.array([[0.0, 1.0]]), 0.5).round(12) + 0.0
+    array([[1., 1.]])
+    >>> keyframe_motion(np.array([0.0, 0.0]), np.zeros((2, 2)), angles=np.zeros(2))
+    Traceback (most recent call last):
+        ...
+    swept.errors.MotionError: <keyframes>: times not increasing: t = 0 at row 2 after 0
+    """
     if interpolation not in INTERPOLATIONS:
         raise ArgumentError(f"interpolation must be one of {INTERPOLATIONS}, got {interpolation!r}")
     times = checked_times(times, label)

@@ -184,6 +184,47 @@ def symbolic_motion(
     """A motion from exact A(t), xi(t) in the symbol ``t`` (default: their one free symbol).
 
     The derivatives, and so the sweep vector field, are exact too.
+
+    Parameters
+    ----------
+    rotation : (n, n) sympy.Matrix or nested sequence
+        A(t), a rotation for every t in [0, 1]; n = 2 or 3.
+    translation : (n,) sympy.Matrix or sequence
+        xi(t).
+    t : sympy.Symbol, optional
+        The time symbol, when the expressions hold more than one.
+    label : str, default "<python>"
+        The motion's name in messages and reports.
+    notes : tuple of str
+        Carried to the analysis's notes.
+    rebase : bool, default True
+        Re-base to sigma_0 = identity (the object is then taken at its t = 0 place).
+
+    Returns
+    -------
+    TimeMotion
+        With ``symbolic`` set to the exact (A(t), xi(t)).
+
+    Raises
+    ------
+    MotionError
+        A(t) is not 2x2 or 3x3, the motion depends on a symbol besides t, or A(t) is not a
+        rotation at a sample time.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import sympy as sp
+    >>> from swept.sde import symbolic_motion
+    >>> t = sp.Symbol("t")
+    >>> c, s = sp.cos(sp.pi * t / 2), sp.sin(sp.pi * t / 2)
+    >>> motion = symbolic_motion([[c, -s, 0], [s, c, 0], [0, 0, 1]], [0, 0, t])  # a screw
+    >>> motion.dim, motion.apply(np.array([[1.0, 0.0, 0.0]]), 1.0).round(12) + 0.0
+    (3, array([[0., 1., 1.]]))
+    >>> symbolic_motion([[1, t], [0, 1]], [0, 0])  # a shear
+    Traceback (most recent call last):
+        ...
+    swept.errors.MotionError: <python>: not a rigid motion: |A^T A - I| = ...
     """
     a, xi = sp.Matrix(rotation), sp.Matrix(translation)
     if t is None:
@@ -238,6 +279,44 @@ def callable_motion(
 
     With ``vectorized`` the callables take an (m,) array of times and return stacked results.
     Missing derivatives are taken by finite differences (and the tolerance loosened to 1e-7).
+
+    Parameters
+    ----------
+    rotation : callable
+        t -> A(t), an (n, n) rotation; n = 2 or 3. With ``vectorized``, an (m,) array of
+        times -> (m, n, n).
+    translation : callable
+        t -> xi(t), (n,) (or (m, n)).
+    velocity, rotation_rate : callable, optional
+        t -> xi'(t) and A'(t); five-point finite differences where not given (they evaluate
+        the callables just outside [0, 1]).
+    vectorized : bool, default False
+        Whether the callables take and return arrays of times.
+    label : str, default "<python>"
+        The motion's name in messages and reports.
+
+    Returns
+    -------
+    TimeMotion
+        Re-based to sigma_0 = identity.
+
+    Raises
+    ------
+    MotionError
+        The shapes are not n x n and n with n = 2 or 3, or A(t) is not a rotation.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from swept.sde import callable_motion
+    >>> def turn(t):
+    ...     c, s = np.cos(np.pi * t / 2), np.sin(np.pi * t / 2)
+    ...     return np.array([[c, -s], [s, c]])
+    >>> motion = callable_motion(turn, lambda t: np.array([t, 0.0]))
+    >>> motion.dim, motion.tolerance
+    (2, 1e-07)
+    >>> motion.apply(np.array([[1.0, 0.0]]), 1.0).round(9) + 0.0
+    array([[1., 1.]])
     """
     a, xi = _stacked(rotation, vectorized), _stacked(translation, vectorized)
     a0, xi0 = a(np.zeros(1)), xi(np.zeros(1))

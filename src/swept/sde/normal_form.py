@@ -59,7 +59,36 @@ class ScrewForm:
 
 
 def screw_form(big_b: np.ndarray, b: np.ndarray, tol: float = 1e-9) -> ScrewForm:
-    """Classify x' = Bx + b (B skew, n = 2 or 3); sizes below tol * (1 + |B| + |b|) are 0."""
+    """Classify x' = Bx + b (B skew, n = 2 or 3); sizes below tol * (1 + |B| + |b|) are 0.
+
+    Parameters
+    ----------
+    big_b : (n, n) float array
+        The skew-symmetric B.
+    b : (n,) float array
+        The constant term.
+    tol : float, default 1e-9
+        Relative size below which the angular velocity, or the advance along the axis,
+        is zero.
+
+    Returns
+    -------
+    ScrewForm
+        ``kind`` ("identity", "translation", "rotation" or "twist"), the angular speed
+        ``omega``, the (n,) ``axis_point`` and unit ``axis_direction`` (None for the
+        identity), the ``pitch`` (advance per radian: 0 for a rotation, inf for a
+        translation), and the frame ``R`` with ``c = R^T b``.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from swept.sde import screw_form
+    >>> turn = np.array([[0.0, -1.0, 0.0], [1.0, 0.0, 0.0], [0.0, 0.0, 0.0]])
+    >>> print(screw_form(turn, np.array([0.0, 2.0, 0.5])))
+    twist along L through [-2.0, 0.0, 0.0] along [0.0, 0.0, 1.0], omega = 1, pitch = 0.5
+    >>> screw_form(np.zeros((3, 3)), np.array([0.0, 0.0, 2.0])).kind
+    'translation'
+    """
     big_b, b = np.asarray(big_b, dtype=float), np.asarray(b, dtype=float)
     n = len(b)
     zero = tol * (1.0 + np.abs(big_b).max() + np.abs(b).max())

@@ -451,6 +451,46 @@ def sweep_type(
 
     ``screw`` (the normal form of an autonomous sweep) adds which theorem case applies;
     ``times`` is the grid of the injectivity test (97 for arcs, 161 for regions).
+
+    Type 1: X_sigma is transverse to the interior of sigma_t(Q) for every t and the sweep
+    map (x, t) -> sigma_t(x) is injective (Theorems 4.2, 4.3); type 2 otherwise.
+
+    Parameters
+    ----------
+    field : SweepField
+        The motion's sweep vector field.
+    region : Arc or PlanarRegion
+        Q: a curve in the plane (2-D motions) or a convex planar region (3-D).
+    screw : ScrewForm, optional
+        The normal form of an autonomous sweep (:func:`~swept.sde.screw_form`).
+    times : int, optional
+        Time steps of the injectivity test.
+
+    Returns
+    -------
+    SweepType
+        ``type`` (1 or 2), the ``condition`` that fails (None for type 1), the ``reason``
+        in words, and where and when it fails.
+
+    Raises
+    ------
+    ArgumentError
+        Q's dimension is not the motion's.
+
+    Examples
+    --------
+    >>> import sympy as sp
+    >>> from swept.sde import symbolic_motion
+    >>> t = sp.Symbol("t")
+    >>> c, s = sp.cos(sp.pi * t / 2), sp.sin(sp.pi * t / 2)
+    >>> motion = symbolic_motion([[c, -s, 0], [s, c, 0], [0, 0, 1]], [0, 0, t])  # a screw
+    >>> import numpy as np
+    >>> from swept.sde import PlanarRegion, sweep_field, sweep_type
+    >>> square = PlanarRegion.polygon(
+    ...     np.array([[2.0, 0.0, 0.0], [3.0, 0.0, 0.0], [3.0, 0.0, 1.0], [2.0, 0.0, 1.0]])
+    ... )
+    >>> sweep_type(sweep_field(motion), square).type  # a quarter turn, off the axis
+    1
     """
     if region.dim != field.dim:
         raise ArgumentError(f"a {field.dim}-D motion needs a {field.dim}-D Q")
