@@ -96,6 +96,27 @@ def test_a_root_in_c_and_s_together_lies_on_the_circle():
     assert got == pytest.approx(list(zeros), abs=1e-4)
 
 
+line = st.tuples(st.integers(-4, 4), st.integers(-4, 4), st.integers(-4, 4))
+
+
+@settings(max_examples=8, deadline=None)
+@given(st.lists(line, min_size=1, max_size=2))
+def test_angle_roots_of_products_are_every_zero_of_the_factor(lines):
+    """prod (p c + r s + t) for b (theta = 2 b) on [-5, 7], past a full turn, reduced modulo
+    c^2 + s^2 = 1 (so the product mixes c and s: the resultant path): every root gives 0,
+    and a scan of the factor along b finds no zero that the roots miss."""
+    factor = FORM.reduce(sp.expand(sp.Mul(*(p * B.c + r * B.s + t for p, r, t in lines))))
+    if not factor.free_symbols:
+        return
+    found = np.array(values(constant_roots(factor, b, FORM, (sp.Integer(-5), sp.Integer(7))), b))
+    fn = sp.lambdify((B.c, B.s), factor)
+    x = np.linspace(-5, 7, 40001)
+    zeros = scanned_zeros(np.broadcast_to(fn(np.cos(2 * x), np.sin(2 * x)), x.shape), x)
+    assert np.abs(fn(np.cos(2 * found), np.sin(2 * found))) == pytest.approx(0 * found, abs=1e-9)
+    inner = zeros[(zeros > -5 + 1e-3) & (zeros < 7 - 1e-3)]
+    assert all(np.min(np.abs(found - z), initial=1.0) < 1e-3 for z in inner)
+
+
 def test_transcendental_and_non_polynomial_factors_are_bracketed():
     """theta = 2 c (a appears outside its trig: q = 2 cos q) and exp(d) = 2."""
     (root,) = constant_roots(A.theta - 2 * A.c, a, FORM, (0, 2 * pi))
