@@ -130,6 +130,16 @@ def test_a_torus_past_a_full_turn_has_its_closed_form_bounds():
     assert sweep.bounds == pytest.approx(np.array([[-3, -3, -1], [3, 3, 1]]), abs=1e-9)
 
 
+def test_bounds_need_a_finite_point_and_a_finite_extent():
+    """sqrt(-1 - s^2) is nowhere real; x = y = 1.5e308 s are floats, but the diagonal of
+    their box, 2.1e308, is past the largest."""
+    with pytest.raises(swept.SpecError, match="x\\(Q\\) has no finite point"):
+        _ = sweep_of(("sqrt(-1 - s**2)", 0, 0), [("s", 0, 1)]).bounds
+    huge = sweep_of(("1.5e308*s", "1.5e308*s", 0), [("s", 0, 1)])
+    with pytest.raises(swept.SpecError, match="beyond the floating-point range"):
+        _ = huge.bounds
+
+
 def test_samples_are_uniform_in_the_box_and_reproducible():
     sweep = composed()
     q = sweep.sample(4000, seed=3)

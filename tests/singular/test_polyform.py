@@ -217,6 +217,18 @@ def test_factors_find_the_fold_at_theta_pi():
     assert found in ({1 + c, d - s}, {1 + c, s - d})
 
 
+def test_factors_with_pi_in_their_coefficients():
+    """pi as a coefficient (a screw's pitch of 1/pi) is a generator of the polynomial ring,
+    not an algebraic extension: the product (c - s / pi)(c + 2 s), reduced, splits back."""
+    form = PolyForm.of([sp.cos(a)], (a,))
+    (angle,) = form.angles
+    c, s = angle.c, angle.s
+    first, second = c - s / sp.pi, c + 2 * s
+    found = form.factors(form.reduce(sp.expand(first * second)))
+    assert len(found) == 2
+    assert same_zeros(list(found), [first, second], c, s)
+
+
 def test_factors_of_constants_and_of_non_polynomials():
     form = PolyForm.of([sp.cos(a)], (a, d))
     (angle,) = form.angles
@@ -237,6 +249,7 @@ def test_common_factors_are_the_shared_zeros():
     assert form.common_factors([ca, sa]) == ()
     assert form.common_factors([ca * sb, sa * sb]) == (sb,)
     assert form.common_factors([]) == ()
+    assert form.common_factors([sp.sqrt(d) * ca, ca]) == ()  # not polynomial: not attempted
     assert form.common_factors([sp.Integer(0), sp.expand((ca - sa) - (ca - sa))]) == ()
 
 

@@ -208,6 +208,24 @@ def test_solve_factor_keeps_the_piece_where_every_coefficient_vanishes():
         assert np.nanmax(np.abs(residual)) < 1e-12
 
 
+def test_a_shared_factor_of_two_parameters_is_a_degenerate_piece():
+    """(d - e) cos a + (d - e) d sin a: solved for a, its coefficients (d - e, (d - e) d, 0)
+    share the factor d - e, so d = e is the piece where it vanishes for every a; with the
+    constant coefficient 1 of (d - e) cos a + (d + e) sin a + 1 there is none."""
+    from swept.singular.roots import _degenerate_roots
+
+    e = sp.Symbol("e", real=True)
+    form = PolyForm.of([sp.cos(a)], (a, d, e))
+    c, s = form.angle_of[a].c, form.angle_of[a].s
+    bounds = {a: (-pi, pi), d: (-1, 1), e: (-1, 1)}
+    factor = sp.expand((d - e) * c + (d - e) * d * s)
+    (piece,) = _degenerate_roots(factor, a, [a, d, e], form, bounds)
+    assert sp.expand(factor.xreplace({piece.parameter: piece.value})) == 0
+    assert Root(d, e) in solve_factor(factor, [a, d, e], form, bounds)
+    other = sp.expand((d - e) * c + (d + e) * s + 1)
+    assert _degenerate_roots(other, a, [a, d, e], form, bounds) == []
+
+
 def test_solve_factor_raises_unresolved_without_a_closed_form():
     bounds = {a: (-pi, pi), b: (0, 1), d: (-2, 2)}
     with pytest.raises(Unresolved):
