@@ -219,8 +219,9 @@ def solve(
     budget : float, default 3.0
         Symbolic seconds per face of Q before falling back to numbers.
     progress : callable, optional
-        Called as ``progress(stage, i, n)`` while stage ``"singular"``, ``"mesh"``,
-        ``"solid"`` or ``"check"`` runs.
+        Called as ``progress(stage, i, n)`` while a stage runs: ``"singular"``, ``"mesh"``,
+        ``"solid"`` and ``"check"`` for a sweep (a stage's label when its solid is built
+        stage by stage), ``"moves"`` for a machining job.
     solid : bool, default True
         Trim the strata to the watertight boundary of x(Q) and measure it; False stops at the
         meshed strata.
@@ -232,9 +233,11 @@ def solve(
         How the solid is built: from the regions of Q cut along the Jacobian's folds, or
         from the grazing curves of the entity's boundary (swept.sde.envelope; one-parameter
         motions of a solid entity).
-    workers, scheduler : optional
-        For a machining job: its unions on dask with ``workers`` local processes, or on the
-        cluster at ``scheduler``.
+    workers : int, optional
+        For a machining job: its unions as dask tasks on a local cluster of this many
+        workers (1: in this process; default one per core for long programs).
+    scheduler : str, optional
+        For a machining job: the address of a dask scheduler to run its unions on.
 
     Returns
     -------
