@@ -3,6 +3,8 @@
 import numpy as np
 import pytest
 import sympy as sp
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from swept import load
 from swept.mesh.regions import regions
@@ -365,3 +367,37 @@ def test_parameter_spacing_is_the_finest_grid_step_over_the_strata():
     ]
     assert parameter_spacing(sweep, strata, patches) == pytest.approx([0.1, 1, 1 / 8])
     assert parameter_spacing(sweep, strata[3:], patches[3:]) == pytest.approx([1, np.pi, 1])
+
+
+@settings(max_examples=10, deadline=None)
+@given(st.lists(st.tuples(st.integers(-3, 3), st.integers(-3, 3), st.integers(0, 8)), max_size=3))
+def test_the_layers_of_a_face_partition_each_column(planes):
+    """Folds d = (k + i q + j t) / 8 + 0.3 (planes, some crossing, some outside d's range):
+    over each box of the cut face, at every (q, t) the layers stack from d's lower bound to
+    its upper one, each starting where the one below ends, and their thicknesses add up to
+    the column's height."""
+    from swept.mesh.regions import regions
+
+    sweep = load(SLAB)
+    d, q, t = sweep.symbols
+    (face,) = faces(sweep.parameters, 3)
+    folds = tuple(
+        Fold(face, d, sp.Rational(k, 8) + sp.Rational(3, 10) + sp.Rational(i, 8) * q + j * t / 8)
+        for i, j, k in planes
+    )
+    cover = regions(sweep, folds)
+    unit = np.random.default_rng(5).uniform(0, 1, (64, 3))
+    boxes: dict[tuple, list] = {}
+    for region in cover.regions:
+        boxes.setdefault((region.lower, region.upper), []).append(region)
+    assert sum(np.prod(np.subtract(u, lo)) for lo, u in boxes) == pytest.approx(np.pi)
+    for stack in boxes.values():
+        stack.sort(key=lambda r: r.layer)
+        bottoms = [r.points(np.column_stack([np.zeros(64), unit[:, 1:]])) for r in stack]
+        tops = [r.points(np.column_stack([np.ones(64), unit[:, 1:]])) for r in stack]
+        assert bottoms[0][:, 0] == pytest.approx(np.full(64, 0.3))
+        assert tops[-1][:, 0] == pytest.approx(np.full(64, 1.3))
+        for below, above in zip(tops, bottoms[1:]):
+            assert above == pytest.approx(below)
+        total = sum(r.thickness(unit) for r in stack)
+        assert total == pytest.approx(np.ones(64))
