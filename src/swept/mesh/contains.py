@@ -4,6 +4,11 @@ y is in x(Q) exactly when ``d(y) = min_{q in Q} |x(q) - y|`` is zero: a bounded 
 least-squares problem. It is solved for many points at once, every array holding one row per
 (point, start); Python loops run over iterations and stages only.
 
+0. **Reach shell.** A point farther from the sweep's centre c than its proven outer reach,
+   or nearer than its inner one (by more than the tolerance), is outside for certain, with
+   no solve (:mod:`swept.mesh.reach`: c where the last motions drop out of ``|x - c|``, a
+   robot's shoulder; the radii by interval arithmetic). Most of a robot's bounding box
+   outside its workspace is rejected here.
 1. **Seeds.** x is evaluated on a cell-centred grid of Q (cell centres: no seed sits on a
    degenerate limit such as a ball's rho = 0) whose spacing h_i makes every ``C_i h_i`` about
    equal, ``C_i`` the largest ``|dx/dq_i|``. Each y starts from its nearest node image (scipy
@@ -33,9 +38,10 @@ reduced ``min |(rho, h)(q') - (rho, h)(y)|`` in the other N - 1 parameters, and 
 covers only those, matched in the (rho, h) plane. For a partial one the turn is made only
 where it is reachable, and seeds are matched in space.
 
-**Error.** A True is certified: a q with ``|x(q) - y| <= tolerance`` was found. A False means
-every start ended farther away, so a wrong False (a point of x(Q) called outside) is the only
-possible error. The default tolerance is 1e-6 of the diagonal of x(Q)'s bounding box (taken
+**Error.** A True is certified: a q with ``|x(q) - y| <= tolerance`` was found. A False from
+the reach shell is certified too (no x(q) is that near); any other False means every start
+ended farther away, so a wrong False (a point of x(Q) called outside) is the only possible
+error. The default tolerance is 1e-6 of the diagonal of x(Q)'s bounding box (taken
 from samples of Q with its corners: within 0.1 % on the ground-truth cases). Measured, on
 points x(q) for uniform random q in Q: 0 wrong in 5 * 10^5 for each of the capsule, torus,
 ball torus, partial revolution, both rotated cubes, helix, hollow ball, a folded
@@ -65,6 +71,7 @@ from scipy.spatial import cKDTree
 from swept.errors import ArgumentError
 from swept.frame import complete_frame, rotate
 from swept.lambdified import lambdify
+from swept.mesh.reach import Shell, reach_shell
 from swept.model.motions import DHJoint, Rotation, unit
 from swept.model.sweep import Sweep
 
@@ -195,6 +202,7 @@ class Membership:
     nodes: np.ndarray  # (S, N) seed grid in Q
     tree: cKDTree  # over the nodes' images, or their (rho, h) for a full revolution
     cover: float  # every point of x(Q) is within this of a node image (key)
+    shell: Shell | None  # proven inner <= |x(q) - c| <= outer, where interval arithmetic holds
 
     @property
     def diagonal(self) -> float:
@@ -216,7 +224,8 @@ class Membership:
         images, jac = evaluator(grid)
         spacing = np.linalg.norm(jac, axis=1).max(0) * (upper - lower) / counts
         cover = 0.5 * COVER_SAFETY * float(spacing[searched].sum())
-        membership = cls(sweep, evaluator, symmetry, grid, cKDTree(np.empty((0, 3))), cover)
+        empty = cKDTree(np.empty((0, 3)))
+        membership = cls(sweep, evaluator, symmetry, grid, empty, cover, reach_shell(sweep))
         return replace(membership, tree=cKDTree(membership.key(images)))
 
     @property
@@ -253,11 +262,16 @@ class Membership:
         if m == 0:
             return Descent(q, distance, settled)
         key = self.key(y)
+        rows = (
+            np.arange(m)
+            if self.shell is None
+            else np.flatnonzero(~self.shell.outside(y, tolerance))
+        )
         reach = self.cover + tolerance  # bounded: a far point of a flat image would
-        gaps, near = self.tree.query(key, distance_upper_bound=reach)  # search most of it
+        gaps, near = self.tree.query(key[rows], distance_upper_bound=reach)  # search most of it
         best = Descent(q, distance, settled)
-        rows = np.flatnonzero(gaps <= reach)
-        self.restart(best, y, rows, self.nodes[near[rows], None], tolerance, FIRST_ITERATIONS)
+        rows, near = rows[gaps <= reach], near[gaps <= reach]
+        self.restart(best, y, rows, self.nodes[near, None], tolerance, FIRST_ITERATIONS)
         rows = rows[distance[rows] > tolerance]
         if rows.size:
             randoms = self.sweep.sample(RANDOM_STARTS * rows.size, seed=1)
