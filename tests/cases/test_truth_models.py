@@ -5,7 +5,8 @@ number is re-derived (fast) by a second route.
   geometry) equal the model's at random parameters; its constraints admit what the
   model's do.
 - Membership: every image point x(q) is inside (no false negative); every inverse
-  kinematics solution maps back to its point (no false positive).
+  kinematics solution (a redundant arm's: from its witness) maps back to its point (no
+  false positive).
 - Closed forms: a cheap Monte Carlo of the model's membership agrees within 4 standard
   errors. Monte Carlo truths: the estimator with fresh points, and that cheap Monte Carlo,
   agree within 4 combined standard errors.
@@ -26,18 +27,19 @@ from cases.truths.geometry import in_range_mod
 from cases.truths.models import (
     BaseRevoluteArm,
     PlanarArm,
+    SRSArm,
     SurfaceArm,
     chain_point,
     plain_monte_carlo,
 )
 
-FAST = 100_000
 NAMES = sorted(CATALOG)
 ZERO = [n for n in NAMES if isinstance(CATALOG[n].model, (PlanarArm, SurfaceArm))]
 SOLID = [n for n in NAMES if n not in ZERO]
 CLOSED = [n for n in SOLID if CATALOG[n].kind == "closed"]
 ESTIMATED = [n for n in SOLID if CATALOG[n].kind == "estimate"]
 ARMS = [n for n in NAMES if isinstance(CATALOG[n].model, BaseRevoluteArm)]
+REDUNDANT = [n for n in NAMES if isinstance(CATALOG[n].model, SRSArm)]
 BOXED = [n for n in NAMES if CATALOG[n].bbox is not None]
 
 
@@ -89,12 +91,29 @@ def test_every_inverse_kinematics_solution_reaches_its_point(name):
     assert found > 1000
 
 
+@pytest.mark.parametrize("name", REDUNDANT)
+def test_every_witness_of_a_redundant_arm_reaches_its_point(name):
+    """No false positive: each point found inside gets joint values, built from its
+    witness, within every limit, whose forward kinematics gives the point back."""
+    model = CATALOG[name].model
+    lo, hi = (np.array(b) for b in model.box)
+    points = np.random.default_rng(6).uniform(lo, hi, (4000, 3))
+    q, found = model.solutions(points)
+    assert found.sum() > 1000
+    np.testing.assert_allclose(
+        chain_point(model.joints, model.tool, q[found]), points[found], atol=1e-9
+    )
+    for k in range(len(model.joints)):
+        assert in_range_mod(q[found, k], *model.bounds[k]).all()
+
+
 @pytest.mark.parametrize("name", CLOSED)
 def test_the_closed_form_matches_a_monte_carlo_of_the_membership(name):
     model, truth = CATALOG[name].model, TRUTHS[name]
-    estimate, error = plain_monte_carlo(model, FAST, np.random.default_rng(11))
+    count = CATALOG[name].checks
+    estimate, error = plain_monte_carlo(model, count, np.random.default_rng(11))
     assert abs(estimate - truth.volume) < 4 * error, (estimate, truth.volume, error)
-    second = model.estimate(FAST, np.random.default_rng(12))
+    second = model.estimate(count, np.random.default_rng(12))
     if second is not None:  # the estimator, where the model has one, agrees too
         assert abs(second[0] - truth.volume) < 4 * second[1], (second, truth.volume)
 
@@ -102,9 +121,10 @@ def test_the_closed_form_matches_a_monte_carlo_of_the_membership(name):
 @pytest.mark.parametrize("name", ESTIMATED)
 def test_the_monte_carlo_truth_is_rederived(name):
     model, truth = CATALOG[name].model, TRUTHS[name]
+    count = CATALOG[name].checks
     for value, error in (
-        model.estimate(FAST, np.random.default_rng(13)),
-        plain_monte_carlo(model, FAST, np.random.default_rng(14)),
+        model.estimate(count, np.random.default_rng(13)),
+        plain_monte_carlo(model, count, np.random.default_rng(14)),
     ):
         combined = np.hypot(error, truth.stderr)
         assert abs(value - truth.volume) < 4 * combined, (value, truth.volume, combined)

@@ -28,6 +28,13 @@ Sources of the published arms (all standard Denavit-Hartenberg, base first):
 - Adept Cobra 600 (SCARA): Corke, ``mdl_cobra600.m``: d1 = 0.387, a1 = 0.325; a2 =
   0.275, alpha2 = pi; prismatic stroke 0..0.210; q1 +-50 deg, q2 +-88 deg (Corke's
   hardstop limits).
+- KUKA LBR iiwa 7 R800 (7 joints, redundant): KUKA's specification (LBR iiwa 7 R800,
+  LBR iiwa 14 R820, Spez LBR iiwa V8): axis ranges A1, A3, A5 +-170 deg, A2, A4, A6
+  +-120 deg, A7 +-175 deg; 340 mm from the base to the shoulder, 400 mm to the elbow, 400
+  mm to the wrist, 126 mm to the flange. As standard DH (the table Robotics Toolbox users
+  write for it, e.g. gonzafernan/iiwa_matlab ``iiwa_init.m``): d = (0.340, 0, 0.400, 0,
+  0.400, 0, 0.126), a = 0, alpha = (-pi/2, pi/2, -pi/2, pi/2, -pi/2, pi/2, 0). The point
+  is the flange centre, on joint 7's axis (joint 7 does not move it: swept drops it).
 """
 
 from __future__ import annotations
@@ -56,6 +63,7 @@ from cases.truths.models import (
     ScaraArm,
     ScrewBall,
     ScrewDisk,
+    SRSArm,
     StanfordArm,
     SurfaceArm,
     WristShellArm,
@@ -64,6 +72,7 @@ from cases.truths.models import (
 DIRECTORY = Path(__file__).parent
 DEG = pi / 180
 TAU = 2 * pi
+CHECKS = 100_000
 
 
 @dataclass(frozen=True)
@@ -76,6 +85,12 @@ class Entry:
     method: str
     bbox: Box | None = None
     voids: int | None = None
+    points: int | None = None  # compute.py's count where its default would take hours
+
+    @property
+    def checks(self) -> int:
+        """Points for the tests' re-derivations of the truth (a tenth of ``points``)."""
+        return CHECKS if self.points is None else min(CHECKS, self.points // 10)
 
     @property
     def name(self) -> str:
@@ -254,6 +269,30 @@ ENTRIES: tuple[Entry, ...] = (
         ),
         "closed",
         "dimension: a smooth map of a 2-D box has an image of measure 0",
+    ),
+    Entry(
+        _arm(
+            SRSArm,
+            "iiwa7_arm",
+            [
+                Joint("R", d=0.34, alpha=-pi / 2),
+                Joint("R", alpha=pi / 2),
+                Joint("R", d=0.4, alpha=-pi / 2),
+                Joint("R", alpha=pi / 2),
+                Joint("R", d=0.4, alpha=-pi / 2),
+                Joint("R", alpha=pi / 2),
+                Joint("R", d=0.126),
+            ],
+            (0.0, 0.0, 0.0),
+            [(-170 * DEG, 170 * DEG), (-120 * DEG, 120 * DEG)] * 3 + [(-175 * DEG, 175 * DEG)],
+        ),
+        "estimate",
+        "stratified meridian Monte Carlo (the workspace is a solid of revolution; two "
+        "points per cell, the stratified standard error): a point is reached iff unit "
+        "upper arm, forearm and tool axes a, b, c with l1 a + l2 b + t c = p meet the bend "
+        "limits a.z, a.b, b.c >= cos beta; c searched on the sphere (grids, then zooms), "
+        "the elbow's triangle and its one free turn exact",
+        points=200_000,  # 1 ms a point: its searches, not an inverse kinematics
     ),
     # ---- turns past 2 pi -------------------------------------------------------------
     Entry(

@@ -35,7 +35,7 @@ def seed_for(name: str) -> int:
 def main(argv=None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("names", nargs="*", help="truths to compute (default: all estimated)")
-    parser.add_argument("--points", type=int, default=POINTS)
+    parser.add_argument("--points", type=int, help=f"default {POINTS} or the entry's own")
     args = parser.parse_args(argv)
     entries = [
         e for e in ENTRIES if e.kind == "estimate" and (not args.names or e.name in args.names)
@@ -44,12 +44,13 @@ def main(argv=None) -> int:
     for entry in entries:
         seed = seed_for(entry.name)
         start = time.perf_counter()
-        volume, error = entry.model.estimate(args.points, np.random.default_rng(seed))
+        points = args.points or entry.points or POINTS
+        volume, error = entry.model.estimate(points, np.random.default_rng(seed))
         seconds = time.perf_counter() - start
         records[entry.name] = {
             "volume": volume,
             "stderr": error,
-            "points": args.points,
+            "points": points,
             "seed": seed,
             "seconds": round(seconds, 1),
             "model": repr(entry.model),

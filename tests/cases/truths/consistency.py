@@ -44,18 +44,27 @@ def _surface_arm(model: Model, spec: str) -> None:
 
 def check_spec(model: Model, spec: str | Path) -> None:
     """Assert that ``spec`` (a path or TOML text) is ``model``: parameter names and bounds,
-    x(q) at random admissible q, and the domain its constraints cut out."""
+    x(q) at random admissible q, and the domain its constraints cut out. A joint swept
+    drops (the point does not move with it) must be one the model's point ignores."""
     text = spec.read_text() if isinstance(spec, Path) else spec
     if isinstance(model, SurfaceArm):
         _surface_arm(model, text)
         return
     sweep = swept.load(spec)
     user = sweep.unconstrained
-    assert tuple(p.name for p in user.parameters) == model.names
-    np.testing.assert_allclose([p.bounds for p in user.parameters], model.bounds, atol=1e-14)
+    names = tuple(p.name for p in user.parameters)
+    kept = [model.names.index(n) for n in names]  # swept drops a joint the point ignores
+    assert kept == sorted(kept) and len(set(names)) == len(names)
+    np.testing.assert_allclose(
+        [p.bounds for p in user.parameters], [model.bounds[k] for k in kept], atol=1e-14
+    )
     rng = np.random.default_rng(3)
     q = model.sample(2000, rng)
-    np.testing.assert_allclose(user.evaluate(q), model.point(q), atol=1e-12)
+    np.testing.assert_allclose(user.evaluate(q[:, kept]), model.point(q), atol=1e-12)
+    dropped = [k for k in range(len(model.names)) if k not in kept]
+    moved = q.copy()
+    moved[:, dropped] = model.sample(2000, rng)[:, dropped]
+    np.testing.assert_allclose(model.point(moved), model.point(q), atol=1e-12)
     if sweep.domain is None:
         assert model.inequalities(q).shape[1] == 0 and model.equations(q).shape[1] == 0
         return

@@ -575,6 +575,235 @@ class WristShellArm(Arm):
         return (-outer,) * 3, (outer,) * 3
 
 
+GRIDS = (2, 8, 24)  # equal-area grids of the tool axis c: 2 n^2 directions, coarse first
+ZOOMS = 6  # local 7 x 7 refinements about the best c, each a third of the last spacing
+CHUNK = 1024  # points per search (a grid of c for each)
+
+
+def sphere_grid(n: int) -> np.ndarray:
+    """(2 n^2, 3) unit vectors, one per cell of an equal-area grid (n bands of z, 2n of
+    longitude)."""
+    z = (np.arange(n) + 0.5) / n * 2 - 1
+    phi = (np.arange(2 * n) + 0.5) / (2 * n) * TAU
+    z, phi = (v.ravel() for v in np.meshgrid(z, phi, indexing="ij"))
+    ring = np.sqrt(1 - z**2)
+    return np.column_stack([ring * np.cos(phi), ring * np.sin(phi), z])
+
+
+def zoomed(c: np.ndarray, spacing: float) -> np.ndarray:
+    """(R, 49, 3) unit vectors about each of ``c`` (R, 3): a 7 x 7 grid of half the
+    ``spacing`` in its tangent plane, projected onto the sphere."""
+    helper = np.where(np.abs(c[:, :1]) < 0.9, [1.0, 0.0, 0.0], [0.0, 1.0, 0.0])
+    e1 = np.cross(c, helper)
+    e1 /= np.linalg.norm(e1, axis=1)[:, None]
+    e2 = np.cross(c, e1)
+    steps = (np.arange(7) - 3) * spacing / 2
+    x, y = (v.ravel() for v in np.meshgrid(steps, steps, indexing="ij"))
+    local = c[:, None] + x[None, :, None] * e1[:, None] + y[None, :, None] * e2[:, None]
+    return local / np.linalg.norm(local, axis=2)[..., None]
+
+
+@dataclass(frozen=True)
+class SRSArm(Arm):
+    """A 7-joint redundant arm of the S-R-S kind (KUKA LBR iiwa): every a = 0; joints 1-3
+    meet at the shoulder S = (0, 0, d1), joints 5-7 at the wrist, the tool on joint 7's
+    axis. With l1 = d3, l2 = d5, t = d7 + tool_z and a, b, c the unit vectors along the
+    upper arm (z2), the forearm (z4) and the tool axis (z6), the tool point is
+    ``S + l1 a + l2 b + t c``, and joint 7 does not move it.
+
+    The bending joints 2, 4, 6 (limits +-beta) set the angles between e3 and a, a and b,
+    b and c, when the twists of each pair (1, 2), (3, 4), (5, 6) have opposite signs
+    (e3 . z2 = -sin alpha1 sin alpha2 cos q2, and so on). The turning joints 1, 3, 5 set
+    the azimuth of each bend; a range of +-pi/2 or more, with the bend's sign flipping it
+    by pi, gives every azimuth. So a point p = y - S is reached iff unit a, b, c exist
+    with l1 a + l2 b + t c = p, a . e3 >= cos beta2, a . b >= cos beta4, b . c >=
+    cos beta6.
+
+    Membership: c is searched on the unit sphere (the wrist W = p - t c); for a given W,
+    |W| fixes the elbow's triangle (a at angle A from W's direction, b at angle B on the
+    other side, the bend allowed iff |W| >= the forearm-folded |W| at beta4), and the one
+    free angle psi (the elbow's turn about W) enters both remaining constraints as
+    ``g_i = A_i + X_i cos psi + Y_i sin psi >= 0``; ``max_psi min(g1, g2)`` is exact
+    (the maximum of either, or where they cross). A witness c with margin >= 0 proves
+    the point inside; the search is an equal-area grid of c, then zooms about the best
+    cells. A point is called outside when no witness is found: wrong only where the set
+    of witnesses is smaller than the finest zoom (within about 1e-5 of the boundary).
+    """
+
+    @property
+    def _geometry(self) -> tuple[float, float, float, float, float, float, float]:
+        j = self.joints
+        require(len(j) == 7 and all(k.kind == "R" for k in j), self.name, "7 revolute joints")
+        require(all(k.a == 0 for k in j), self.name, "every a = 0")
+        require(j[1].d == 0 and j[3].d == 0 and j[5].d == 0, self.name, "d2 = d4 = d6 = 0")
+        for first in (0, 2, 4):
+            s = sign_of(math.sin(j[first].alpha), self.name, "twists +-pi/2")
+            s *= sign_of(math.sin(j[first + 1].alpha), self.name, "twists +-pi/2")
+            require(s == -1, self.name, "opposite twists in each pair (1, 2), (3, 4), (5, 6)")
+        require(j[6].alpha == 0 and self.tool[:2] == (0.0, 0.0), self.name, "tool on axis 7")
+        for k in (0, 2, 4):
+            lo, hi = self.bounds[k]
+            require(-lo >= pi / 2 and hi >= pi / 2, self.name, "turning joints reach +-pi/2")
+        betas = []
+        for k in (1, 3, 5):
+            lo, hi = self.bounds[k]
+            require(lo == -hi and 0 < hi <= pi, self.name, "bending joints in [-beta, beta]")
+            betas.append(hi)
+        t = j[6].d + self.tool[2]
+        return j[0].d, j[2].d, j[4].d, t, *betas
+
+    @property
+    def radii(self) -> tuple[float, float]:
+        """The wrist's |W| range: from the elbow folded to beta4, to straight."""
+        _, l1, l2, _, _, beta4, _ = self._geometry
+        return sqrt(l1**2 + l2**2 + 2 * l1 * l2 * math.cos(beta4)), l1 + l2
+
+    def margin(self, p: np.ndarray, c: np.ndarray) -> np.ndarray:
+        """max over the elbow's turn psi of the least constraint margin (the wrist's
+        distance within its |W| range, over t, and the cosines' margins), for tool axis c
+        (unit, (..., 3)) and points p (relative to S, broadcast): >= 0 iff reached so."""
+        return self._elbow(p, c)[0]
+
+    def _elbow(self, p: np.ndarray, c: np.ndarray):
+        """(margin, upper arm a, forearm b) at the best turn psi of the elbow."""
+        _, l1, l2, t, beta2, _, beta6 = self._geometry
+        w_min, w_max = self.radii
+        wrist = p - t * c
+        w = np.linalg.norm(wrist, axis=-1)
+        reach = np.minimum(w - w_min, w_max - w) / t  # the elbow's triangle closes
+        w = np.maximum(w, 1e-300)
+        axis = wrist / w[..., None]
+        cos_a = np.clip((w**2 + l1**2 - l2**2) / (2 * w * l1), -1, 1)
+        cos_b = np.clip((w**2 + l2**2 - l1**2) / (2 * w * l2), -1, 1)
+        sin_a, sin_b = np.sqrt(1 - cos_a**2), np.sqrt(1 - cos_b**2)
+        helper = np.where(np.abs(axis[..., :1]) < 0.9, [1.0, 0.0, 0.0], [0.0, 1.0, 0.0])
+        u1 = np.cross(axis, helper)
+        u1 /= np.linalg.norm(u1, axis=-1)[..., None]
+        u2 = np.cross(axis, u1)
+        # a = cos_a axis + sin_a e(psi), b = cos_b axis - sin_b e(psi), e = cos u1 + sin u2;
+        # a . e3 - cos beta2 and b . c - cos beta6 are then A + X cos psi + Y sin psi
+        a1, x1, y1 = cos_a * axis[..., 2] - math.cos(beta2), sin_a * u1[..., 2], sin_a * u2[..., 2]
+        a2 = cos_b * np.sum(axis * c, axis=-1) - math.cos(beta6)
+        x2, y2 = -sin_b * np.sum(u1 * c, axis=-1), -sin_b * np.sum(u2 * c, axis=-1)
+        r = np.hypot(x1 - x2, y1 - y2)
+        cross = np.arccos(np.clip((a2 - a1) / np.maximum(r, 1e-300), -1, 1))
+        phase = np.arctan2(y1 - y2, x1 - x2)
+        psi = np.stack(
+            [np.arctan2(y1, x1), np.arctan2(y2, x2), phase + cross, phase - cross], axis=-1
+        )
+        cos, sin = np.cos(psi), np.sin(psi)
+        low = np.minimum(
+            a1[..., None] + x1[..., None] * cos + y1[..., None] * sin,
+            a2[..., None] + x2[..., None] * cos + y2[..., None] * sin,
+        )
+        k = np.argmax(low, axis=-1)[..., None]
+        margin = np.minimum(np.take_along_axis(low, k, -1)[..., 0], reach)
+        cos, sin = np.take_along_axis(cos, k, -1), np.take_along_axis(sin, k, -1)
+        e = cos * u1 + sin * u2
+        return (
+            margin,
+            cos_a[..., None] * axis + sin_a[..., None] * e,
+            cos_b[..., None] * axis - sin_b[..., None] * e,
+        )
+
+    def contains(self, points):
+        return self._witnesses(points)[0]
+
+    def _witnesses(self, points):
+        """(found, p relative to S, tool axis c) for each point: c a witness where found."""
+        s, _, _, t, _, _, _ = self._geometry
+        w_min, w_max = self.radii
+        p = np.asarray(points, dtype=float) - [0.0, 0.0, s]
+        r = np.linalg.norm(p, axis=1)
+        found = np.zeros(len(p), dtype=bool)
+        c = np.zeros_like(p)
+        open_ = np.flatnonzero((r >= w_min - t) & (r <= w_max + t))
+        for start in range(0, len(open_), CHUNK):
+            rows = open_[start : start + CHUNK]
+            found[rows], c[rows] = self._searched(p[rows])
+        return found, p, c
+
+    def _searched(self, p: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Whether a witness c is found for each point (coarse grids first, then zooms
+        about the best c), and the best c."""
+        found = np.zeros(len(p), dtype=bool)
+        best = np.full(len(p), -np.inf)
+        best_c = np.zeros((len(p), 3))
+        spacing = 2 / GRIDS[-1]
+        for level in range(len(GRIDS) + ZOOMS):
+            rows = np.flatnonzero(~found)
+            if not rows.size:
+                break
+            if level < len(GRIDS):
+                candidates = np.broadcast_to(
+                    sphere_grid(GRIDS[level]), (len(rows), 2 * GRIDS[level] ** 2, 3)
+                )
+            else:
+                candidates = zoomed(best_c[rows], spacing)  # (R, 49, 3)
+                spacing /= 3
+            m = self.margin(p[rows, None], candidates)
+            k = np.argmax(m, axis=1)
+            top = m[np.arange(len(rows)), k]
+            better = top > best[rows]
+            best[rows[better]] = top[better]
+            best_c[rows[better]] = candidates[np.arange(len(rows)), k][better]
+            found[rows] = best[rows] >= 0
+        return found, best_c
+
+    def solutions(self, points):
+        """Joint values reaching each point found inside (q7 = 0), from its witness: each
+        turning / bending pair aims its axis (a, b, c in turn), the bend's sign chosen to
+        keep the turn within its limits. (q (N, 7), found (N,))."""
+        found, p, c = self._witnesses(points)
+        _, a, b = self._elbow(p, c)
+        q = np.zeros((len(p), 7))
+        frame = np.broadcast_to(np.eye(3), (len(p), 3, 3))
+        for pair, target in zip((0, 2, 4), (a, b, c)):
+            turn, bend = self.joints[pair], self.joints[pair + 1]
+            v = np.einsum("nji,nj->ni", frame, target)  # in the frame before the pair
+            sign = math.sin(bend.alpha)  # the axis is (sign sin q_b cos q_t, ..., cos q_b)
+            options = []
+            for branch in (1, -1):
+                q_b = branch * np.arccos(np.clip(v[:, 2], -1, 1)) - bend.theta
+                q_t = np.arctan2(sign * branch * v[:, 1], sign * branch * v[:, 0]) - turn.theta
+                ok = in_range_mod(q_t, *self.bounds[pair])
+                ok &= in_range_mod(q_b, *self.bounds[pair + 1])
+                options.append((q_t, q_b, ok))
+            (t1, b1, ok1), (t2, b2, _) = options
+            q[:, pair], q[:, pair + 1] = np.where(ok1, t1, t2), np.where(ok1, b1, b2)
+            for k in (pair, pair + 1):
+                joint = self.joints[k]
+                frame = (
+                    frame
+                    @ dh_matrices(joint.theta + q[:, k], joint.d, joint.a, joint.alpha)[:, :3, :3]
+                )
+        return q, found
+
+    @property
+    def box(self) -> Box:
+        s, _, _, t, _, _, _ = self._geometry
+        r = self.radii[1] + t
+        return (-r, -r, s - r), (r, r, s + r)
+
+    def estimate(self, count, rng):
+        """V = 2 pi int int rho 1[(rho, z) reached] drho dz: the workspace is a solid of
+        revolution about z (every azimuth of every bend is reached), so only its meridian
+        section [0, R] x [s - R, s + R] is sampled, stratified: two uniform points in each
+        cell of an m x m grid (2 m^2 ~ count). The standard error is the stratified one,
+        each cell's variance estimated from its pair: A / (2 m^2) sqrt(sum (f1 - f2)^2)."""
+        (_, _, z0), (r, _, z1) = self.box
+        m = max(1, round(sqrt(count / 2)))
+        cells = np.stack(np.meshgrid(np.arange(m), np.arange(m), indexing="ij"), -1)
+        u = (cells.reshape(-1, 1, 2) + rng.uniform(size=(m * m, 2, 2))) / m
+        rho, z = r * u[..., 0], z0 + (z1 - z0) * u[..., 1]
+        points = np.column_stack([rho.ravel(), 0 * rho.ravel(), z.ravel()])
+        f = 2 * pi * rho * self.contains(points).reshape(rho.shape)
+        area = r * (z1 - z0)
+        return area * float(f.mean()), area / (2 * m * m) * float(
+            np.sqrt(np.sum((f[:, 0] - f[:, 1]) ** 2))
+        )
+
+
 # --------------------------------------------------------------------------------------
 # Rotations, screws, translations of shapes
 
