@@ -1,6 +1,7 @@
 """The reach shell: proven bounds of |x(q) - c|, and the outside points they reject."""
 
 from dataclasses import replace
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -13,6 +14,8 @@ from swept.mesh.contains import membership
 from swept.spec import load
 
 from .test_contains import ARM, ARM_FOLDED, FOLDED
+
+REPRO = Path(__file__).parents[1] / "fuzz_repro"
 
 SWEEPS = {
     "arm-3r": lambda: swept.load("arm-3r"),
@@ -61,6 +64,12 @@ def test_an_arm_is_peeled_to_its_shoulder():
 def test_a_translation_by_a_parameter_is_not_peeled():
     sweep = CASES["capsule"].sweep()
     assert reach.peel(sweep)[2] == 0
+
+
+def test_a_long_chain_left_after_peeling_has_no_shell():
+    """15 DH rows: the shoulder leaves 13 joints, too many for the branch and bound."""
+    sweep = load(REPRO / "many-dh-rows.toml")
+    assert reach.peel(sweep)[2] == 2 and reach.reach_shell(sweep) is None
 
 
 X, Y = sp.symbols("x y", real=True)

@@ -29,8 +29,10 @@ bounding box's outside with it.
    :attr:`swept.model.sweep.Sweep.point` drops.
 
 A map the interval arithmetic does not cover (a function other than sin, cos, a positive
-integer power or a square root) has no shell (None): the membership test then solves every
-point, as it did before.
+integer power or a square root) has no shell (None), nor has one that leaves more than
+``MOST_LEFT`` parameters after peeling (15 DH rows: 13 left; 16 s gave radii 0 and 30.7
+about reaches sampled from 0.03 to 4.8): the membership test then solves every point, as
+before.
 """
 
 from __future__ import annotations
@@ -48,6 +50,7 @@ PRECISION = 1e-3  # of the diagonal: how close the shell comes to the true extre
 BOXES = 1 << 12  # most sub-boxes per round of the branch and bound
 ROUNDS = 64
 PAD = 1e-12  # relative widening of the shell's radii
+MOST_LEFT = 4  # parameters left after peeling: past this, no shell (loose, and seconds)
 ULP = 4 * np.finfo(float).eps  # relative outward widening of every interval operation
 
 Interval = tuple[np.ndarray, np.ndarray]
@@ -75,9 +78,20 @@ class Shell:
 
 def reach_shell(sweep: Sweep) -> Shell | None:
     """The proven reach shell of ``sweep`` about its peeling centre; None where the map has
-    a function the interval arithmetic does not cover."""
-    centre, left, peeled = peel(sweep)
-    offset = sp.Matrix(left) - centre[1]
+    a function the interval arithmetic does not cover, or more than ``MOST_LEFT``
+    parameters are left after peeling."""
+    world, local, peeled = peel(sweep)
+    kept = sweep.motions[: len(sweep.motions) - peeled]
+    point = sp.Matrix(sweep.entity_point)
+    left = set(point.free_symbols).union(
+        *(m.free_symbols for motion in kept for m in motion.rigid())
+    )
+    if len(left) > MOST_LEFT:
+        return None
+    for motion in kept:
+        rotation, translation = motion.rigid()
+        point = (rotation * point + translation).applyfunc(sp.expand)
+    offset = point - local
     if sweep.domain is not None:
         offset = offset.xreplace(sweep.domain.substitution)
     symbols = [s for s in sweep.symbols if s in offset.free_symbols]
@@ -89,13 +103,14 @@ def reach_shell(sweep: Sweep) -> Shell | None:
         )
     except Unsupported:
         return None
-    world = np.array([float(c) for c in centre[0]])
-    return Shell(world, inner * (1 - PAD), outer * (1 + PAD), peeled, converged)
+    centre = np.array([float(c) for c in world])
+    return Shell(centre, inner * (1 - PAD), outer * (1 + PAD), peeled, converged)
 
 
-def peel(sweep: Sweep) -> tuple[tuple[sp.Matrix, sp.Matrix], sp.Matrix, int]:
-    """((c in the world, c in the frame of the motions left), the entity's point carried by
-    the motions left, how many were peeled): ``|x(q) - c| = |x_left - c_left|``."""
+def peel(sweep: Sweep) -> tuple[sp.Matrix, sp.Matrix, int]:
+    """(c in the world, c in the frame of the motions left, how many were peeled):
+    ``|x(q) - c| = |x_left - c_left|``, x_left the entity's point carried by the motions
+    left."""
     unknowns = tuple(sp.Dummy(f"c{i}", real=True) for i in range(3))
     world = sp.Matrix(unknowns)
     local = sp.Matrix(unknowns)
@@ -118,11 +133,7 @@ def peel(sweep: Sweep) -> tuple[tuple[sp.Matrix, sp.Matrix], sp.Matrix, int]:
         world, local = world.xreplace(solution), sp.Matrix(constant)
         peeled += 1
     rest = {u: 0 for u in unknowns}
-    point = sp.Matrix(sweep.entity_point)
-    for motion in sweep.motions[: len(sweep.motions) - peeled]:
-        rotation, translation = motion.rigid()
-        point = (rotation * point + translation).applyfunc(sp.expand)
-    return (world.xreplace(rest), local.xreplace(rest)), point, peeled
+    return world.xreplace(rest), local.xreplace(rest), peeled
 
 
 def _normal(expr: sp.Expr, parameters: set[sp.Symbol]) -> sp.Poly | None:
