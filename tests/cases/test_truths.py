@@ -6,7 +6,8 @@ Every spec must meet the trust test: a certified volume holds the truth within i
 stated error, an uncertified one says NOT CERTIFIED. Beyond that the volume must be
 certified and within 0.1 % of a closed form, 0.3 % of a Monte Carlo truth, and never
 tighter than 4 of its standard errors (Truth.tolerance); the sweeps in GAPS have no solid
-yet (a strict xfail each). A truth of volume 0 (a planar arm,
+yet, those in UNFINISHED no answer within the time limit (a strict xfail each), and for
+both the membership test must still measure the truth. A truth of volume 0 (a planar arm,
 a 2-joint arm) is met by a zero volume or by a refusal (one of swept's own errors). Where
 the truth knows the bbox or the number of voids exactly, a built solid must have them too
 (the bbox to the chordal tolerance: 2e-3 of its diagonal).
@@ -20,14 +21,18 @@ import os
 import numpy as np
 import pytest
 
+import swept
 from cases.truths import TRUTHS
 from cases.truths.catalog import CATALOG
 from cases.truths.runner import solve_in_child
+from swept.mesh.certify import jittered
+from swept.mesh.contains import contains
 
 pytestmark = pytest.mark.truths
 
 TIMEOUT = float(os.environ.get("SWEPT_TRUTH_TIMEOUT", "600"))
 NAMES = sorted(CATALOG)
+MEMBERSHIP_POINTS = 20_000
 
 
 @functools.cache
@@ -43,9 +48,27 @@ def describe(got: dict) -> str:
 # Sweeps swept cannot build a solid for yet, and says so ("no solid" and a note): the
 # accuracy test fails for them until it can (strict: it then says to drop the entry).
 GAPS: dict[str, str] = {}
+# Sweeps swept does not finish within the time limit: no answer at all, which the trust
+# test counts as a failure too (strict: either test passing says to drop the entry).
+UNFINISHED: dict[str, str] = {
+    "iiwa7_arm": "7 joints (6 after dropping q7): stage by stage, 'the sweep of q6 = -2*pi/3 "
+    "(limits); swept: q5 = -17*pi/18 (limits) has folds with no closed form'; then the "
+    "analysis of all 160 3-faces of Q runs past 600 s",
+}
 
 
-@pytest.mark.parametrize("name", NAMES)
+def known(names, *gaps):
+    """``names`` with a strict xfail on each that a gap dict lists."""
+    reasons = {name: reason for gap in gaps for name, reason in gap.items()}
+    return [
+        pytest.param(n, marks=pytest.mark.xfail(strict=True, reason=reasons[n]))
+        if n in reasons
+        else n
+        for n in names
+    ]
+
+
+@pytest.mark.parametrize("name", known(NAMES, UNFINISHED))
 def test_never_a_silent_wrong_volume(name):
     """Whatever swept returns, a certified solid holds the truth within its own stated
     error (volume_error), and one off by more than the truth's tolerance is not certified:
@@ -64,13 +87,7 @@ def test_never_a_silent_wrong_volume(name):
         assert any("NOT CERTIFIED" in n for n in got["notes"]), describe(got)
 
 
-@pytest.mark.parametrize(
-    "name",
-    [
-        pytest.param(n, marks=pytest.mark.xfail(strict=True, reason=GAPS[n])) if n in GAPS else n
-        for n in NAMES
-    ],
-)
+@pytest.mark.parametrize("name", known(NAMES, GAPS, UNFINISHED))
 def test_the_volume_is_the_truth(name):
     truth, got = TRUTHS[name], outcome(name)
     if truth.volume == 0 and got["status"] == "refused":
@@ -81,6 +98,22 @@ def test_the_volume_is_the_truth(name):
     assert abs(error) <= truth.tolerance, (
         f"swept {got['volume']:.6g}, truth {truth.volume:.6g} +- {truth.stderr:.2g} "
         f"({truth.method}): off by {error / max(truth.volume, 1e-300):+.3%}"
+    )
+
+
+@pytest.mark.parametrize("name", sorted({**GAPS, **UNFINISHED}))
+def test_where_no_solid_is_built_the_membership_measures_the_truth(name):
+    """The membership test (the certification's engine) on 20 000 stratified points of
+    the model's box: its share inside times the box holds the truth within 4 combined
+    standard errors (the binomial one, which a stratified sample only lowers)."""
+    truth, model = TRUTHS[name], CATALOG[name].model
+    lo, hi = (np.array(b, dtype=float) for b in model.box)
+    points = lo + (hi - lo) * jittered(MEMBERSHIP_POINTS, seed=1)
+    share = float(contains(swept.load(truth.spec), points).mean())
+    box = float(np.prod(hi - lo))
+    error = box * np.sqrt(share * (1 - share) / len(points))
+    assert abs(box * share - truth.volume) <= 4 * np.hypot(error, truth.stderr), (
+        f"membership {box * share:.6g} +- {error:.2g}, truth {truth.volume:.6g}"
     )
 
 

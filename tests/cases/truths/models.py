@@ -625,9 +625,12 @@ class SRSArm(Arm):
     free angle psi (the elbow's turn about W) enters both remaining constraints as
     ``g_i = A_i + X_i cos psi + Y_i sin psi >= 0``; ``max_psi min(g1, g2)`` is exact
     (the maximum of either, or where they cross). A witness c with margin >= 0 proves
-    the point inside; the search is an equal-area grid of c, then zooms about the best
-    cells. A point is called outside when no witness is found: wrong only where the set
-    of witnesses is smaller than the finest zoom (within about 1e-5 of the boundary).
+    the point inside; the search is equal-area grids of c, then zooms about the best c.
+    A point is called outside when no witness is found, wrong where the witnesses are too
+    few for the search to meet: 30 000 meridian points searched again with 48 bands and 9
+    zooms changed one answer (in to out: a witness only the coarser grids met), so misses
+    are about 3e-5 of the points, a volume bias of about 2e-4 m^3 on the iiwa (0.4 of the
+    truth's standard error).
     """
 
     @property
