@@ -55,8 +55,8 @@ answer right; points 0.5 tolerance off their surfaces are in, 2 tolerances off a
 all its starts) in 2-6 s for the capsule, helix, hollow ball and rotated cubes, 10-13 s for
 the folded solid and the folded arm; building the grid and tree takes 0.1-0.2 s (plus SymPy's
 lambdify on first use), the reach shell 0.1-0.5 s. On robots the shell decides most of the
-outside: 10^5 bounding-box points of the RRPRR arm 18.5x faster than without it, of the 3R
-arm 5.2x (benchmarks/bench_contains.py, same answers).
+outside: 10^5 bounding-box points of the RRPRR arm 18.5-31x faster than without it (0.97 s
+against 30.2 s), of the 3R arm 3.7-5.2x (benchmarks/bench_contains.py, same answers).
 """
 
 from __future__ import annotations
