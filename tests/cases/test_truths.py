@@ -31,13 +31,16 @@ from swept.mesh.contains import contains
 pytestmark = pytest.mark.truths
 
 TIMEOUT = float(os.environ.get("SWEPT_TRUTH_TIMEOUT", "600"))
+UNFINISHED_TIMEOUT = min(TIMEOUT, 120.0)
 NAMES = sorted(CATALOG)
 MEMBERSHIP_POINTS = 20_000
 
 
 @functools.cache
 def outcome(name: str) -> dict:
-    return solve_in_child(CATALOG[name].spec, TIMEOUT)
+    """swept's answer; a sweep known not to finish gets a shorter limit (it would spend the
+    whole of it, in every run of the suite, only to fail as expected)."""
+    return solve_in_child(CATALOG[name].spec, UNFINISHED_TIMEOUT if name in UNFINISHED else TIMEOUT)
 
 
 def describe(got: dict) -> str:
