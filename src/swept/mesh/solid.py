@@ -33,6 +33,7 @@ from swept.mesh.regions import (
     regions,
     triple,
 )
+from swept.mesh.threads import each
 from swept.mesh.winding import winding_numbers
 from swept.model import Sweep
 
@@ -227,11 +228,11 @@ def union_pair(
         )
     inward = [np.median(d) < 0 for d in dets]
     coarse_counts = [triple((n - 1) // 2 + 1 for n in counts) for counts in fine_counts]
-    return Pair(
-        _union(sweep, boxes, inward, fine_counts, tolerance),
-        _union(sweep, boxes, inward, coarse_counts, 4 * tolerance),
-        tuple(notes),
+    fine, coarse = each(
+        lambda grid: _union(sweep, boxes, inward, *grid),
+        [(fine_counts, tolerance), (coarse_counts, 4 * tolerance)],
     )
+    return Pair(fine, coarse, tuple(notes))
 
 
 def _chordal_spacing(

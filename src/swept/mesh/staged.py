@@ -29,6 +29,7 @@ from swept.mesh.classify import boundary_shares
 from swept.mesh.patch import Patch
 from swept.mesh.solid import Pair, Solid, extrapolated, union_meshes, union_pair
 from swept.mesh.tessellate import tessellate
+from swept.mesh.threads import each
 from swept.model import Parameter, ParametricEntity, Sweep
 from swept.model.stages import Stage, Stages
 from swept.singular.analysis import Analysis, analyze, distinct
@@ -89,27 +90,33 @@ def staged_solid(
                 coarse.append(_moved(pair.coarse, stage, value))
         swept: list[Stratum] = []
         plans = [(stratum, _sweeps(sweep, stratum, stage)) for stratum in kept]
-        label, done = f"stage {k + 2} of {count} ({stage.parameter.name})", 0
+        label = f"stage {k + 2} of {count} ({stage.parameter.name})"
         total = sum(len(subs) for _, subs in plans)
+        if progress:
+            progress(label, -1, total)
+        jobs = []  # every analysis first: the unions' threads would spend its CPU budget
         for stratum, subs in plans:
             for limit in (stage.parameter.lower, stage.parameter.upper):
                 swept.append(_extended(stratum, {stage.parameter.symbol: limit}, after))
             for sub in subs:
-                if progress:
-                    progress(label, done - 1, total)
                 sub_analysis = analyze(sub, budget, diagonal=sweep.diagonal)
                 _closed(sub_analysis, stratum)
                 sub_patches = [tessellate(s, tolerance, resolution) for s in sub_analysis.strata]
-                sub_pair = union_pair(sub, sub_analysis, sub_patches, tolerance, refinement)
-                fine.append(sub_pair.fine)
-                coarse.append(sub_pair.coarse)
+                jobs.append((sub, sub_analysis, sub_patches))
                 swept += [
                     _joined(stratum, s, after)
                     for s in sub_analysis.strata
                     if stage.parameter.symbol not in s.fixed  # M(lo) s, M(hi) s: above
                 ]
-                done += 1
-        pair = Pair(union_meshes(fine), union_meshes(coarse), pair.notes)
+        sub_pairs = each(
+            lambda job: union_pair(*job, tolerance, refinement),
+            jobs,
+            done=_ended(progress, label, total) if progress else None,
+        )
+        fine += [p.fine for p in sub_pairs]
+        coarse += [p.coarse for p in sub_pairs]
+        fine_union, coarse_union = each(union_meshes, [fine, coarse])
+        pair = Pair(fine_union, coarse_union, pair.notes)
         if progress:
             progress(label, total - 1, total)
         strata = [replace(s, id=f"S{i + 1}") for i, s in enumerate(distinct(swept, sweep.diagonal))]
@@ -127,6 +134,13 @@ def staged_solid(
         extrapolated(Pair(pair.fine, pair.coarse), thin),
         tuple(notes),
     )
+
+
+def _ended(
+    progress: Callable[[str, int, int], None], label: str, total: int
+) -> Callable[[int], None]:
+    """The progress of a stage's sweeps told, as :func:`each` counts them ended."""
+    return lambda ended: progress(label, ended - 1, total)
 
 
 def _solid_of(pair: Pair, thin: float, strata: list[Stratum]) -> Solid | None:
