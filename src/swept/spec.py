@@ -13,9 +13,10 @@ import math
 import re
 import tomllib
 import warnings
+from collections.abc import Iterable
 from dataclasses import replace
 from pathlib import Path
-from typing import Annotated, Literal
+from typing import Annotated, Literal, TypeVar
 
 import numpy as np
 import sympy as sp
@@ -34,6 +35,7 @@ from swept.model import (
     DHJoint,
     ImplicitEntity,
     MatrixMotion,
+    Motion,
     Parameter,
     ParametricEntity,
     Rotation,
@@ -57,6 +59,13 @@ MAX_SPEC_BYTES = 1 << 20
 MAX_TERMS = 2000
 DEFAULT_TOLERANCE = 1e-3  # of the diagonal: an arm's screws are sampled for swept run's default
 Triple = Annotated[list[Scalar], Field(min_length=3, max_length=3)]
+T = TypeVar("T")
+
+
+def three(items: Iterable[T]) -> tuple[T, T, T]:
+    """The items of an xyz triple as a 3-tuple (the schema has checked that there are 3)."""
+    x, y, z = items
+    return x, y, z
 
 
 class _Raw(BaseModel):
@@ -260,7 +269,7 @@ def load(source: str | Path) -> Sweep | Machining | MeshSweep:
     swept.errors.SpecError: no-such-example.toml: cannot read (No such file or directory)
     """
     if isinstance(source, str) and source in examples.names() and not Path(source).exists():
-        source = examples.path(source)
+        source = examples.path(source) or source
     return loads(*read(source))
 
 
@@ -380,7 +389,7 @@ class _Builder:
         return parse_expression(value, self.names, f"{self.label}: {key}")
 
     def triple(self, values: list[Scalar], key: str) -> tuple[sp.Expr, sp.Expr, sp.Expr]:
-        return tuple(self.expr(v, f"{key}[{i}]") for i, v in enumerate(values))  # type: ignore[return-value]
+        return three(self.expr(v, f"{key}[{i}]") for i, v in enumerate(values))
 
     def claim(self, name: str, key: str) -> None:
         if not re.fullmatch(IDENTIFIER, name):
@@ -432,16 +441,20 @@ class _Builder:
         ):
             return self.machining()
         if isinstance(raw.entity, RawMesh):
-            return self.mesh_sweep()
+            return self.mesh_sweep(raw.entity)
         if raw.robot is not None and _arm_keys(raw.robot):
-            return self.arm_sweep()
+            return self.arm_sweep(raw.robot)
         keyframes = [i for i, m in enumerate(raw.motions) if isinstance(m, RawKeyframes)]
         if keyframes:
             raise self.fail(f"motions[{keyframes[0]}]", 'keyframes move an [entity] type = "mesh"')
         if (raw.entity is None) == (raw.robot is None):
             raise self.fail("entity", "give exactly one of [entity] or [robot]")
         implicit = isinstance(raw.entity, RawImplicit)
-        variables = self.bounded(raw.entity.variables, "entity.variables") if implicit else []
+        variables = (
+            self.bounded(raw.entity.variables, "entity.variables")
+            if isinstance(raw.entity, RawImplicit)
+            else []
+        )
         if implicit and len(variables) != 3:
             raise self.fail(
                 "entity.variables",
@@ -455,18 +468,21 @@ class _Builder:
                 "(fewer give a curve or a surface)",
             )
         motion_keys = [f"motions[{i}]" for i in range(len(raw.motions))]
-        if implicit:
+        entity: ParametricEntity | ImplicitEntity
+        motions: list[Motion]
+        if isinstance(raw.entity, RawImplicit):
             entity_key = "entity.variables"
-            entity = ImplicitEntity(tuple(p.symbol for p in variables))  # type: ignore[arg-type]
+            entity = ImplicitEntity(three(p.symbol for p in variables))
             motions = [self.motion(m, key) for m, key in zip(raw.motions, motion_keys)]
         elif raw.entity is not None:
             entity_key = "entity.point"
             entity = ParametricEntity(self.triple(raw.entity.point, "entity.point"))
             motions = [self.motion(m, key) for m, key in zip(raw.motions, motion_keys)]
         else:
+            assert raw.robot is not None  # exactly one of [entity], [robot]: checked above
             entity_key = "robot.tool"
-            entity, motions = self.robot(raw.robot)
-            motions += [self.motion(m, key) for m, key in zip(raw.motions, motion_keys)]
+            entity, joints = self.robot(raw.robot)
+            motions = [*joints, *(self.motion(m, key) for m, key in zip(raw.motions, motion_keys))]
             motion_keys = [f"robot.dh[{i}]" for i in reversed(range(len(raw.robot.dh)))]
             motion_keys += [f"motions[{i}]" for i in range(len(raw.motions))]
         entries = [(f"constraints[{i}]", c) for i, c in enumerate(raw.constraints)]
@@ -554,7 +570,7 @@ class _Builder:
             raise SpecError(f"{self.label}: entity{str(exc).removeprefix('cutter')}") from None
         start = None
         if motion.start is not None:
-            start = tuple(
+            start = three(
                 float(self.constant(v, f"motions[0].start[{i}]"))
                 for i, v in enumerate(motion.start)
             )
@@ -578,11 +594,10 @@ class _Builder:
             source=self.label,
         )
 
-    def mesh_sweep(self) -> MeshSweep:
-        """A closed triangle mesh moved by one rigid motion of one parameter, or along
-        keyframes (swept.polyhedral)."""
+    def mesh_sweep(self, entity: RawMesh) -> MeshSweep:
+        """A closed triangle mesh (the spec's ``entity``) moved by one rigid motion of one
+        parameter, or along keyframes (swept.polyhedral)."""
         raw = self.raw
-        entity = raw.entity
         if raw.robot is not None:
             raise self.fail("robot", "a mesh entity is moved by [[motions]], not a robot")
         if raw.constraints:
@@ -636,17 +651,16 @@ class _Builder:
             segments=segments, motion=kind, parameter=parameter, notes=notes, **common
         )
 
-    def arm_sweep(self) -> MeshSweep:
+    def arm_sweep(self, robot: RawRobot) -> MeshSweep:
         """A serial arm's link meshes (and base) swept along a joint trajectory CSV: its
         joints linear between rows, sub-sampled into screws (swept.polyhedral.trajectory)."""
         raw = self.raw
-        robot = raw.robot
         if robot.links is not None and robot.trajectory is None and raw.parameters:
-            return self.arm_workspace()
+            return self.arm_workspace(robot, robot.links)
         if robot.links is None or robot.trajectory is None:
-            given = "links" if robot.links is not None else next(iter(_arm_keys(robot)))
+            first = "links" if robot.links is not None else next(iter(_arm_keys(robot)))
             raise self.fail(
-                f"robot.{given}",
+                f"robot.{first}",
                 "an arm's link meshes are swept along a joint trajectory or over joint ranges: "
                 "give robot.links (one mesh per dh row) and robot.trajectory (a CSV of t and "
                 "the joints) or the joints' ranges in [parameters]",
@@ -658,7 +672,7 @@ class _Builder:
         ):
             if given:
                 raise self.fail(key, "an arm along a trajectory takes none: the file is the motion")
-        scale = self.arm_scale(robot, "an arm along a trajectory")
+        scale = self.arm_scale(robot, robot.links, "an arm along a trajectory")
         joints = self.joint_names(robot)
         try:
             table = read_joint_table(self.relative(robot.trajectory), joints)
@@ -669,7 +683,7 @@ class _Builder:
             self.claim(name, "robot.trajectory")
             symbols.append(self.names.setdefault(name, sp.Symbol(name, real=True)))
         _, rows = self.robot(robot, set(symbols))
-        links = self.arm_links(robot, scale)
+        links = self.arm_links(robot, robot.links, scale)
         arm = ArmTrajectory(
             robot.trajectory, table, Chain(tuple(rows[::-1]), tuple(symbols)), links
         )
@@ -683,15 +697,16 @@ class _Builder:
             repaired=robot.repair,
         )
 
-    def arm_scale(self, robot: RawRobot, what: str) -> float:
-        """The checks an arm of link meshes shares in both forms (no tool, one link per dh
-        row, a positive scale); its scale. ``what`` names the form in the errors."""
+    def arm_scale(self, robot: RawRobot, links: list[str], what: str) -> float:
+        """The checks an arm of link meshes (``links``, its robot.links) shares in both forms
+        (no tool, one link per dh row, a positive scale); its scale. ``what`` names the form
+        in the errors."""
         if any(float(self.constant(v, f"robot.tool[{i}]")) for i, v in enumerate(robot.tool)):
             raise self.fail("robot.tool", f"{what} sweeps its links, not a tool")
-        if len(robot.links) != len(robot.dh):
+        if len(links) != len(robot.dh):
             raise self.fail(
                 "robot.links",
-                f"{len(robot.links)} link meshes for {len(robot.dh)} dh rows; give one per row "
+                f"{len(links)} link meshes for {len(robot.dh)} dh rows; give one per row "
                 "(link i rides the frame after rows 1..i)",
             )
         scale = float(self.constant(robot.scale, "robot.scale"))
@@ -699,9 +714,9 @@ class _Builder:
             raise self.fail("robot.scale", f"must be positive, got {scale:g}")
         return scale
 
-    def arm_links(self, robot: RawRobot, scale: float) -> tuple[Link, ...]:
-        """The link meshes (and the base, frame 0, first), each in its DH frame."""
-        files = [(f"robot.links[{i}]", f, i + 1) for i, f in enumerate(robot.links)]
+    def arm_links(self, robot: RawRobot, links: list[str], scale: float) -> tuple[Link, ...]:
+        """The link meshes ``links`` (and the base, frame 0, first), each in its DH frame."""
+        files = [(f"robot.links[{i}]", f, i + 1) for i, f in enumerate(links)]
         if robot.base is not None:
             files.insert(0, ("robot.base", robot.base, 0))
         return tuple(
@@ -714,15 +729,14 @@ class _Builder:
             for key, name, frame in files
         )
 
-    def arm_workspace(self) -> MeshSweep:
-        """A serial arm's link meshes (and base) over the box of its joints' ranges
+    def arm_workspace(self, robot: RawRobot, links: list[str]) -> MeshSweep:
+        """A serial arm's link meshes ``links`` (and base) over the box of its joints' ranges
         (swept.polyhedral.workspace): each row's joint must enter theta and d affinely."""
         raw = self.raw
-        robot = raw.robot
         for key, given in (("constraints", raw.constraints), ("motions", raw.motions)):
             if given:
                 raise self.fail(key, "an arm over joint ranges takes none: the box is the motion")
-        scale = self.arm_scale(robot, "an arm over joint ranges")
+        scale = self.arm_scale(robot, links, "an arm over joint ranges")
         joints = self.joint_names(robot)
         for name in raw.parameters:
             if name not in joints:
@@ -742,7 +756,8 @@ class _Builder:
         symbols = {p.symbol: p for p in parameters}
         _, rows = self.robot(robot, set(symbols))
         rows = rows[::-1]
-        ranges, owner = [], {}
+        ranges: list[JointRange] = []
+        owner: dict[sp.Symbol, int] = {}
         for i, joint in enumerate(rows):
             ranges.append(self.joint_range(i, joint, symbols, owner))
         # one variable per row, a placeholder for a fixed one: joint values go by row
@@ -750,7 +765,9 @@ class _Builder:
         for symbol, i in owner.items():
             by_row[i] = symbol
         chain = Chain(tuple(rows), tuple(by_row))
-        workspace = ArmWorkspace(self.label, chain, tuple(ranges), self.arm_links(robot, scale))
+        workspace = ArmWorkspace(
+            self.label, chain, tuple(ranges), self.arm_links(robot, links, scale)
+        )
         if not workspace.moving:
             raise self.fail("parameters", "no joint moves over its range: the arm is still")
         return MeshSweep.of_workspace(
@@ -762,7 +779,13 @@ class _Builder:
             repaired=robot.repair,
         )
 
-    def joint_range(self, i: int, joint, symbols: dict, owner: dict) -> JointRange:
+    def joint_range(
+        self,
+        i: int,
+        joint: DHJoint,
+        symbols: dict[sp.Symbol, Parameter],
+        owner: dict[sp.Symbol, int],
+    ) -> JointRange:
         """Row i's joint: its variable and range, the rates of theta and d in it (affine),
         a and the largest |d| over the range."""
         key = f"robot.dh[{i}]"
@@ -844,7 +867,7 @@ class _Builder:
             )
         if raw.box is not None:
             lower, upper = (
-                tuple(float(self.constant(v, f"stock.box[{j}][{i}]")) for i, v in enumerate(c))
+                three(float(self.constant(v, f"stock.box[{j}][{i}]")) for i, v in enumerate(c))
                 for j, c in enumerate(raw.box)
             )
             if not all(a < b for a, b in zip(lower, upper)):
@@ -852,6 +875,7 @@ class _Builder:
                     "stock.box", f"the lower corner {lower} must be below {upper} on every axis"
                 )
             return Stock(lower=lower, upper=upper)
+        assert raw.file is not None  # exactly one of box, file: checked above
         scale = float(self.constant(raw.scale, "stock.scale"))
         if not scale > 0:
             raise self.fail("stock.scale", f"must be positive, got {scale:g}")
@@ -916,7 +940,7 @@ class _Builder:
             raise self.fail(key, "the constrained expression depends on no variable")
         return Constraint(f, lower, upper, key)
 
-    def motion(self, raw, key: str):
+    def motion(self, raw: RawMotion, key: str) -> Motion:
         if isinstance(raw, RawRotation):
             return Rotation(
                 self.axis(raw.axis, f"{key}.axis"),
@@ -932,12 +956,13 @@ class _Builder:
                 self.expr(raw.pitch, f"{key}.pitch"),
                 self.triple(raw.origin, f"{key}.origin"),
             )
-        rows = tuple(self.triple(row, f"{key}.rotation[{i}]") for i, row in enumerate(raw.rotation))
+        assert isinstance(raw, RawMatrix), "G-code makes a machining job, keyframes a mesh sweep"
+        rows = three(self.triple(row, f"{key}.rotation[{i}]") for i, row in enumerate(raw.rotation))
         motion = MatrixMotion(rows, self.triple(raw.translation, f"{key}.translation"))
         self.check_rotation(motion, f"{key}.rotation")
         return motion
 
-    def axis(self, values: list[Scalar], key: str):
+    def axis(self, values: list[Scalar], key: str) -> tuple[sp.Expr, sp.Expr, sp.Expr]:
         axis = self.triple(values, key)
         for c in axis:
             if c.free_symbols:
@@ -967,7 +992,9 @@ class _Builder:
                 key, f"not a rotation (|R^T R - I| = {error[k]:.2g}, det = {det[k]:.3g}) at {at}"
             )
 
-    def robot(self, raw: RawRobot, symbols: set[sp.Symbol] | None = None):
+    def robot(
+        self, raw: RawRobot, symbols: set[sp.Symbol] | None = None
+    ) -> tuple[ParametricEntity, list[DHJoint]]:
         """(tool point, DH joints from the last to the first); ``symbols`` the joint
         variables (the parameters' by default)."""
         joints = []
