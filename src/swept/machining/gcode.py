@@ -190,6 +190,7 @@ class Segment:
         """How far the move goes along the arc's normal: 0 for a planar arc and for lines."""
         if self.kind != "arc":
             return 0.0
+        assert self.normal is not None  # __post_init__: an arc has one
         return sum((e - s) * n for s, e, n in zip(self.start, self.end, self.normal))
 
     @property
@@ -197,6 +198,7 @@ class Segment:
         """The arc's radius at its start (the end's agrees to the reader's tolerance)."""
         if self.kind != "arc":
             raise ValueError(f"a {self.kind} has no radius")
+        assert self.centre is not None  # __post_init__: an arc has one
         return math.dist(self.start, self.centre)
 
 
@@ -353,7 +355,9 @@ class _Reader:
                 at = word.end()
                 continue
             if code[at] in string.ascii_uppercase:
-                number = BAD_NUMBER.match(code, at + 1).group(1)
+                bad = BAD_NUMBER.match(code, at + 1)
+                assert bad is not None  # the pattern matches the empty string too
+                number = bad.group(1)
                 if not number:
                     self.fail(n, f"{code[at]} with no number after it")
                 self.fail(n, f"bad number {code[at] + number!r} (digits, one '.', no exponent)")
@@ -470,15 +474,15 @@ class _Reader:
                     self.fail(n, f"{letter} = {value:.6g} mm leaves a bounding box of 1 km")
                 target[i] = value
         if "A" in values or "B" in values or "C" in values:
-            turns = list(turned)
+            rotary = list(turned)
             for i, letter in enumerate(ROTARY):
                 if letter in values:
-                    value = values[letter] + turns[i] if incremental else values[letter]
+                    value = values[letter] + rotary[i] if incremental else values[letter]
                     if not -LIMIT <= value <= LIMIT:
                         self.fail(n, f"{letter} = {value:.6g} degrees is beyond 1e6 degrees")
-                    turns[i] = value
-            turns = (*turns,)
-        end = (*target,)
+                    rotary[i] = value
+            turns = (rotary[0], rotary[1], rotary[2])
+        end = (target[0], target[1], target[2])
         self.units_used.add(self.units)
         if self.known:
             if arc:
@@ -550,7 +554,7 @@ class _Reader:
         centre = list(here)
         centre[a], centre[b] = ca, cb
         normal = NORMALS[k] if ccw else NEGATIVE_NORMALS[k]
-        centre_ = (*centre,)
+        centre_ = (centre[0], centre[1], centre[2])
         return Segment("arc", here, target, n, centre_, normal, angle, turned, turns, self.pivot)
 
 
