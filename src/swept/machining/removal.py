@@ -258,7 +258,7 @@ def program_bounds(cutter: Cutter, moves: Sequence[Segment]) -> np.ndarray:
         out[plain, 0] = ends.min(axis=1) - [cutter.R, cutter.R, 0.0]
         out[plain, 1] = ends.max(axis=1) + [cutter.R, cutter.R, cutter.length]
     for i in np.flatnonzero(~plain):
-        out[i] = move_bounds(cutter, moves[i])
+        out[i] = move_bounds(cutter, moves[int(i)])
     return out
 
 
@@ -284,9 +284,8 @@ def inside_program(
         return inside
     if bounds is None:
         bounds = program_bounds(cutter, moves)
-    grid = None
     for i, move in enumerate(moves):
-        if i % REBUILD == 0:
+        if i % REBUILD == 0:  # the first move builds the grid
             grid = _Grid(points, np.flatnonzero(~inside))
         lower, upper = bounds[i]
         near = grid.near(lower, upper)
@@ -558,7 +557,7 @@ def _collisions(
         if not len(y):
             continue
         meets = np.all(reach[:i, 0] <= upper, axis=1) & np.all(reach[:i, 1] >= lower, axis=1)
-        earlier = [moves[j] for j in np.flatnonzero(meets)]
+        earlier = [moves[int(j)] for j in np.flatnonzero(meets)]
         uncut = int((~inside_program(y, cutter, earlier, reach[:i][meets])).sum())
         volume = share * uncut
         if volume > threshold:
