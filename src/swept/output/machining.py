@@ -10,6 +10,7 @@ import os
 import time
 from collections import Counter
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 import trimesh
@@ -21,6 +22,9 @@ from swept.output.decimate import drawable
 from swept.output.folder import write_folder
 from swept.output.picture import camera_direction, cube_axes, shade
 from swept.output.viewer import mesh_trace, plotly_page, write_plotly_script
+
+if TYPE_CHECKING:
+    from mpl_toolkits.mplot3d import Axes3D
 
 VIEW_TRIANGLES = 40_000  # view.html: about 20 bytes a triangle, so under 1 MB
 PICTURE_TRIANGLES = 120_000
@@ -135,6 +139,7 @@ def save_removal(
     report = removal.report
     meshes = {"swept": removal.swept}
     if removal.part is not None:
+        assert removal.removed is not None  # a stock gives both the part and the removed
         meshes = {"part": removal.part, "removed": removal.removed, **meshes}
 
     def views(work: Path) -> list[Path]:
@@ -217,7 +222,8 @@ def machining_png(removal: Removal, size: tuple[int, int] = (1200, 900)) -> byte
     dpi = 100
     figure = Figure(figsize=(size[0] / dpi, size[1] / dpi), dpi=dpi)
     FigureCanvasAgg(figure)
-    axes = figure.add_axes((0.0, 0.0, 1.0, 0.95), projection="3d")
+    # add_axes is typed to return Axes; with projection="3d" it is an Axes3D
+    axes: Axes3D = figure.add_axes((0.0, 0.0, 1.0, 0.95), projection="3d")
     axes.view_init(elev=elevation, azim=azimuth)
     axes.computed_zorder = False  # the path over the part, always
     axes.add_collection3d(
