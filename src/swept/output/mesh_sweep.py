@@ -9,7 +9,7 @@ import io
 import os
 import time
 from pathlib import Path
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 import trimesh
@@ -25,8 +25,11 @@ from swept.output.viewer import mesh_trace, plotly_page, write_plotly_script
 from swept.polyhedral.trajectory import FRACTION
 
 if TYPE_CHECKING:
+    from mpl_toolkits.mplot3d import Axes3D
+
     from swept.polyhedral.job import Body
     from swept.polyhedral.solve import MeshResult
+    from swept.polyhedral.workspace import ArmWorkspace
 
 VIEW_TRIANGLES = 40_000  # view.html: about 20 bytes a triangle, so under 1.5 MB
 POSE_TRIANGLES = 8_000  # each pose of the part in view.html
@@ -44,9 +47,9 @@ def mesh_report(result: MeshResult) -> dict:
     """The dict of report.json for a mesh sweep (docs/meshes.md)."""
     job = result.job
     if job.workspace is not None:
-        return _workspace_report(result)
+        return _workspace_report(result, job.workspace)
     segments = [s for body in job.bodies for s in body.segments]
-    motion = {
+    motion: dict[str, Any] = {
         "kind": job.motion,
         "source": job.keyframes if job.trajectory is None else job.trajectory.file,
         "parameter": {job.parameter[0]: list(job.parameter[1:])} if job.parameter else None,
@@ -59,6 +62,7 @@ def mesh_report(result: MeshResult) -> dict:
         "screws": [s.describe() for s in segments[:SCREWS]],
     }
     if job.trajectory is not None:
+        assert job.sampling is not None  # of_arm samples its trajectory
         table = job.trajectory.table
         motion["trajectory"] = {
             "file": job.trajectory.file,
@@ -80,11 +84,10 @@ def mesh_report(result: MeshResult) -> dict:
     }
 
 
-def _workspace_report(result: MeshResult) -> dict:
-    """report.json of an arm over joint ranges: ``motion.workspace`` holds the joints'
-    ranges and what each stage took (docs/meshes.md)."""
+def _workspace_report(result: MeshResult, arm: ArmWorkspace) -> dict:
+    """report.json of an arm over joint ranges (``arm``, the job's workspace):
+    ``motion.workspace`` holds the joints' ranges and what each stage took (docs/meshes.md)."""
     job = result.job
-    arm = job.workspace
     segments = [s for row in arm.moving for s in arm.segments(row)]
     ranges = {j.name: [j.lower, j.upper] for j in arm.joints if j.name is not None}
     motion = {
@@ -235,7 +238,7 @@ def _poses(result: MeshResult) -> list[trimesh.Trimesh]:
                 rotation, shift = arm.chain.frame(link.frame, arm.corner(which))
                 vertices = np.asarray(link.mesh.vertices, dtype=float) @ rotation[0].T + shift[0]
                 placed.append(trimesh.Trimesh(vertices, link.mesh.faces, process=False))
-            shown.append(trimesh.util.concatenate(placed))
+            shown.append(_joined(placed))
         return shown
     shown = []
     for end, t in ((0, 0.0), (-1, 1.0)):
@@ -247,8 +250,15 @@ def _poses(result: MeshResult) -> list[trimesh.Trimesh]:
             )
             for body in result.job.bodies
         ]
-        shown.append(trimesh.util.concatenate(placed))
+        shown.append(_joined(placed))
     return shown
+
+
+def _joined(meshes: list[trimesh.Trimesh]) -> trimesh.Trimesh:
+    """The meshes as one (trimesh types its concatenate as any Geometry)."""
+    joined = trimesh.util.concatenate(meshes)
+    assert isinstance(joined, trimesh.Trimesh)
+    return joined
 
 
 def mesh_sweep_html(result: MeshResult) -> str:
@@ -318,7 +328,8 @@ def mesh_sweep_png(result: MeshResult, size: tuple[int, int] = (1200, 900)) -> b
     dpi = 100
     figure = Figure(figsize=(size[0] / dpi, size[1] / dpi), dpi=dpi)
     FigureCanvasAgg(figure)
-    axes = figure.add_axes((0.0, 0.0, 1.0, 0.95), projection="3d")
+    # add_axes is typed to return Axes; with projection="3d" it is an Axes3D
+    axes: Axes3D = figure.add_axes((0.0, 0.0, 1.0, 0.95), projection="3d")
     axes.view_init(elev=ELEVATION, azim=AZIMUTH)
     axes.computed_zorder = False  # the outlines and the path over the solid, always
     axes.add_collection3d(

@@ -161,13 +161,14 @@ class MeshSweep:
             return self.membership().contains(points, tolerance)
         tolerance = ARM_CONTAINS * self.diagonal if tolerance is None else tolerance
         job = self.sampled(tolerance)
+        assert job.sampling is not None  # sampled() samples a trajectory
         return job.membership().contains(points, tolerance - job.sampling.bound)
 
     def describe_entity(self, volumes: Sequence[float | None] = ()) -> dict:
         """report.json's ``entity``: the mesh as read, or the arm's links (``volumes``:
         the volume each body sweeps on its own, where known)."""
         if self.workspace is not None:
-            return self._describe_workspace()
+            return self._describe_workspace(self.workspace)
         if self.trajectory is None:
             mesh = self.mesh
             return {
@@ -180,6 +181,7 @@ class MeshSweep:
                 "scale": self.scale,
                 "repaired": self.repaired,
             }
+        assert self.sampling is not None  # of_arm samples its trajectory
         return {
             "type": "arm",
             "faces": sum(len(b.mesh.faces) for b in self.bodies),
@@ -208,9 +210,10 @@ class MeshSweep:
             ],
         }
 
-    def _describe_workspace(self) -> dict:
-        """report.json's ``entity`` of an arm over joint ranges: its links as read."""
-        links = self.workspace.links
+    def _describe_workspace(self, workspace: ArmWorkspace) -> dict:
+        """report.json's ``entity`` of an arm over joint ranges (``workspace``, this job's):
+        its links as read."""
+        links = workspace.links
         return {
             "type": "arm",
             "faces": sum(len(link.mesh.faces) for link in links),
