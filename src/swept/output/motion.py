@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import json
 from pathlib import Path
+from typing import Any
 
 from swept.errors import SpecError
 from swept.machining.job import Machining
@@ -34,11 +35,13 @@ def motion_analysis(spec: str | None, keyframes: str | None, markers: str | None
                 "swept run (a keyframe file is analysed with swept motion --keyframes FILE)"
             )
         return analyze_motion(sweep)
+    extra: dict[str, Any]
     if keyframes is not None:
         table = read_keyframes(keyframes)
         analysis = analyze_motion(table.motion())
         extra = {"source": {"keyframes": str(keyframes), "columns": list(table.columns)}}
     else:
+        assert markers is not None  # exactly one of the three: checked above
         fit = load_markers(markers)
         analysis = analyze_motion(fit.motion)
         extra = {
