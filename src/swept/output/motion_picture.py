@@ -44,6 +44,7 @@ def axis_line(screw: ScrewForm, lo: np.ndarray, hi: np.ndarray) -> AxisLine | No
     the point :attr:`ScrewForm.axis_point`)."""
     if screw.axis_direction is None or (screw.dim == 2 and screw.kind == "rotation"):
         return None
+    assert screw.axis_point is not None  # a ScrewForm has both or (the identity) neither
     u = np.asarray(screw.axis_direction, dtype=float)
     centre = (lo + hi) / 2
     base = centre if screw.kind == "translation" else np.asarray(screw.axis_point, dtype=float)
@@ -116,6 +117,7 @@ def motion_figure(entry, points: np.ndarray | None, title: str, shape=None):
     from matplotlib.backends.backend_agg import FigureCanvasAgg
     from matplotlib.figure import Figure
     from matplotlib.ticker import MaxNLocator
+    from mpl_toolkits.mplot3d import Axes3D
 
     motion = entry.motion
     dim = motion.dim
@@ -138,7 +140,7 @@ def motion_figure(entry, points: np.ndarray | None, title: str, shape=None):
     FigureCanvasAgg(fig)
     box = (0.02, 0.06, 0.96, 0.86) if dim == 3 else (0.1, 0.1, 0.86, 0.8)
     ax = fig.add_axes(box, projection="3d" if dim == 3 else None)
-    if dim == 3:
+    if isinstance(ax, Axes3D):
         ax.computed_zorder = False  # drawn in order: the axis over the copies
     for k in range(paths.shape[1]):
         ax.plot(*paths[:, k].T, color="0.6", lw=0.6, zorder=1)
@@ -151,7 +153,7 @@ def motion_figure(entry, points: np.ndarray | None, title: str, shape=None):
     ax.set_ylim(lo[1], hi[1])
     ax.set_xlabel("x")
     ax.set_ylabel("y")
-    if dim == 3:
+    if isinstance(ax, Axes3D):
         ax.set_zlim(lo[2], hi[2])
         ax.set_zlabel("z")
         ax.set_box_aspect(hi - lo)  # one scale on all three axes
@@ -201,12 +203,14 @@ def _draw_axis(ax, screw: ScrewForm, lo, hi, *, whole: bool, first: bool) -> Non
             length = 0.2 * float(np.linalg.norm(hi - lo))
             tip = line.segment[1] - 0.05 * (line.segment[1] - line.segment[0])
             start = tip - length * line.direction
+            arrow: dict[str, float | str]
             if len(lo) == 3:
                 arrow = {"arrow_length_ratio": 0.3, "lw": 2.2}
             else:
                 arrow = {"angles": "xy", "scale_units": "xy", "scale": 1, "width": 0.006}
             ax.quiver(*start, *(length * line.direction), color=colour, zorder=5, **arrow)
     elif screw.dim == 2 and screw.kind == "rotation":
+        assert screw.axis_point is not None and screw.axis_direction is not None  # a rotation's
         sense = "counter-clockwise" if screw.axis_direction[-1] > 0 else "clockwise"
         where = _coordinates(screw.axis_point)
         label = f"rotation centre ({where}), {sense}" if whole else None
