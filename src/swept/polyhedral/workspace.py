@@ -71,7 +71,7 @@ class JointRange:
 
     @property
     def moves(self) -> bool:
-        return self.name is not None and self.upper > self.lower and (self.turn or self.slide)
+        return self.name is not None and self.upper > self.lower and bool(self.turn or self.slide)
 
     @property
     def reach(self) -> float:
@@ -190,7 +190,8 @@ class ArmWorkspace:
         or ``max_pieces`` pieces. The stages' figures are left in :attr:`stages`."""
         share = self.share(tolerance)
         by_frame = {link.frame: link for link in self.links}
-        fine = coarse = None
+        fine: trimesh.Trimesh | None = None
+        coarse: trimesh.Trimesh | None = None
         plans, stages = [], []
         for row in reversed(range(len(self.joints))):
             start = time.perf_counter()
@@ -241,6 +242,7 @@ class ArmWorkspace:
         if base is not None:
             fine, coarse = _united(base.mesh, fine), _united(base.mesh, coarse)
         self.stages[:] = stages[::-1]
+        assert fine is not None and coarse is not None  # every dh row made a stage, one at least
         solid = extrapolated(Pair(fine, coarse), tolerance / REFINEMENT)
         return Built(solid, tuple(plans))
 
@@ -251,7 +253,9 @@ class ArmWorkspace:
 def _united(mesh: trimesh.Trimesh | None, other: trimesh.Trimesh | None) -> trimesh.Trimesh:
     """The union of two closed, outward meshes (either may be None, not both)."""
     if other is None or mesh is None:
-        return mesh if other is None else other
+        only = mesh if other is None else other
+        assert only is not None, "no mesh to unite"
+        return only
     parts = [
         solid_of(np.asarray(m.vertices, dtype=float), m.faces, what)
         for m, what in ((mesh, "a link mesh"), (other, "a stage's solid"))
