@@ -122,7 +122,7 @@ def view_figure(
     max_triangles: int = VIEW_MAX_TRIANGLES,
 ) -> go.Figure:
     """The plotly figure that :func:`write_view_html` writes (also handy in a notebook)."""
-    drawn = solid is not None and len(solid.faces) > 0
+    drawn = solid if solid is not None and len(solid.faces) > 0 else None
     traces = []
     titled: set[str] = set()
     for piece in view_pieces(strata, patches, max_triangles, on_boundary):
@@ -137,14 +137,14 @@ def view_figure(
                 legendgroup=kind,
                 legendgrouptitle_text=None if kind in titled else kind,
                 showlegend=True,
-                visible="legendonly" if drawn else True,
+                visible="legendonly" if drawn is not None else True,
                 hovertext=hover_text(piece),
                 hoverinfo="text",
             )
         )
         titled.add(kind)
-    if drawn:
-        traces += _solid_traces(solid, max_triangles)
+    if drawn is not None:
+        traces += _solid_traces(drawn, max_triangles)
     figure = go.Figure(traces)
     figure.update_layout(
         title={"text": html.escape(title)},
