@@ -102,7 +102,12 @@ def analyze_time_motion(
     svf = sweep_field(motion)
     autonomy = autonomy_of(svf, tol)
     tol = motion.tolerance if tol is None else tol
-    screw = screw_form(autonomy.B, autonomy.b, tol) if autonomy.autonomous else None
+    # B and b: set exactly where the sweep is autonomous
+    screw = (
+        screw_form(autonomy.B, autonomy.b, tol)
+        if autonomy.B is not None and autonomy.b is not None
+        else None
+    )
     instantaneous = () if screw else instantaneous_screws(svf, INSTANT_TIMES, tol)
     change = planar_time_change(svf, tol) if motion.dim == 2 else None
     kind = sweep_type(svf, region, screw) if region is not None else None
@@ -202,9 +207,11 @@ def analyze_motion(source: Sweep | TimeMotion, tol: float | None = None) -> Moti
     motions = spec_motions(source)
     composed = composed_motion(source)
     whole = composed if composed is not None else (motions[0] if len(motions) == 1 else None)
-    region = region_of_entity(source) if whole is not None else None
-    if region is not None:
-        region = region.moved(*whole.start) if whole.start is not None else region
+    region = None
+    if whole is not None:
+        region = region_of_entity(source)
+        if region is not None and whole.start is not None:
+            region = region.moved(*whole.start)
     entries = tuple(analyze_time_motion(m, region if m is whole else None, tol) for m in motions)
     entry = analyze_time_motion(composed, region, tol) if composed is not None else None
     points, shape = entity_grid(source)
