@@ -306,13 +306,13 @@ def solve(
     notes = period_notes + analysis.notes
     timings["singular"] = time.perf_counter() - start
     start = time.perf_counter()
-    patches = []
+    tessellated = []
     for i, stratum in enumerate(analysis.strata):
         if progress:
             progress("mesh", i, len(analysis.strata))
-        patches.append(tessellate(stratum, absolute, resolution))
+        tessellated.append(tessellate(stratum, absolute, resolution))
     timings["mesh"] = time.perf_counter() - start
-    patches = tuple(patches)
+    patches = tuple(tessellated)
     if not solid:
         return Result(sweep, analysis.strata, patches, notes, timings, absolute)
     start = time.perf_counter()
