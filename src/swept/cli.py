@@ -12,17 +12,25 @@ import os
 import sys
 import time
 import warnings
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 from contextlib import contextmanager
 from pathlib import Path
-from typing import Annotated
+from typing import TYPE_CHECKING, Annotated
 
 import typer
 from rich.console import Console
-from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
+from rich.progress import BarColumn, Progress, TaskID, TextColumn, TimeElapsedColumn
 
 from swept import examples
 from swept.errors import BuildError, OutputError, SpecError, SweptError, TimeLimitError
+
+if TYPE_CHECKING:
+    from swept.machining.job import Machining
+    from swept.machining.removal import Removal
+    from swept.model import Sweep
+    from swept.pipeline import Result
+    from swept.polyhedral.job import MeshSweep
+    from swept.polyhedral.solve import MeshResult
 
 app = typer.Typer(
     add_completion=False,
@@ -72,7 +80,7 @@ def reported_warnings() -> Iterator[None]:
         err.print(f"[yellow]warning:[/yellow] {text}", highlight=False)
 
 
-def load_spec(spec: str):
+def load_spec(spec: str) -> Sweep | Machining | MeshSweep:
     from swept.spec import load
 
     with reported_warnings():
@@ -139,7 +147,7 @@ def run_sweep(
     scheduler: str | None = None,
     under: Path | None = None,
     claimed: set[str] | None = None,
-):
+) -> Result | Removal | MeshResult:
     """Check the options, then load, solve and save within ``time_limit`` seconds; the
     result. With ``under``, the folder is ``under``/NAME (the spec's name), which must not
     be in ``claimed`` (the names an earlier run of the same command took; it is added)."""
@@ -191,7 +199,7 @@ def solve_and_save(
     scheduler: str | None = None,
     under: Path | None = None,
     claimed: set[str] | None = None,
-) -> tuple[object, Path]:
+) -> tuple[Result | Removal | MeshResult, Path]:
     """Load, solve and write; (the result, its folder)."""
     from swept.pipeline import solve
 
@@ -214,7 +222,7 @@ def solve_and_save(
         transient=True,
         disable=not err.is_terminal,  # off a terminal it would only leave a blank line
     ) as bar:
-        tasks: dict[str, int] = {}
+        tasks: dict[str, TaskID] = {}
 
         def progress(stage: str, index: int, total: int) -> None:
             if stage not in tasks:
@@ -301,7 +309,9 @@ def run(
             "Missing argument SPEC: give a spec file or built-in example name, or --all"
         )
 
-    def one(spec: str, strict: bool, under: Path | None = None, claimed: set[str] | None = None):
+    def one(
+        spec: str, strict: bool, under: Path | None = None, claimed: set[str] | None = None
+    ) -> Result | Removal | MeshResult:
         return run_sweep(
             spec,
             out_dir if under is None else None,
@@ -330,7 +340,9 @@ def volume_text(report: dict) -> str:
     volume (or, without stock, its swept one); ``-`` where none was built."""
     boundary = report.get("boundary") or {}
     stock = report.get("stock") or {}
-    swept = report.get("swept") if isinstance(report.get("swept"), dict) else {}
+    swept = report.get("swept")
+    if not isinstance(swept, dict):
+        swept = {}
     for value, error in (
         (boundary.get("volume"), boundary.get("volume_error")),
         (stock.get("removed_volume"), stock.get("removed_volume_error")),
@@ -344,7 +356,12 @@ def volume_text(report: dict) -> str:
 SEVERAL_STATUSES = (2, 1, 3)  # the exit status of several runs: the first any of them had
 
 
-def run_several(names: list[str], parent: Path, one, strict: bool) -> None:
+def run_several(
+    names: list[str],
+    parent: Path,
+    one: Callable[[str, bool, Path, set[str]], Result | Removal | MeshResult],
+    strict: bool,
+) -> None:
     """Run each spec into ``parent``/NAME (the spec's name), on after a failure (an internal
     one too); the table of outcomes at the end (name, seconds, volume ± error, certified or
     the error). The exit status is 2 if any run had bad input (or met the time limit),
@@ -361,7 +378,9 @@ def run_several(names: list[str], parent: Path, one, strict: bool) -> None:
                 f"{spec}: given twice ({seen[key]} and {spec}): both would write one folder"
             )
         seen[key] = spec
-    rows, statuses, claimed = [], set(), set()
+    rows: list[tuple[str, float, str, str]] = []
+    statuses: set[int] = set()
+    claimed: set[str] = set()
     for spec in names:
         start = time.perf_counter()
         out.print(f"[bold]== {spec}[/bold]", highlight=False)
@@ -384,14 +403,16 @@ def run_several(names: list[str], parent: Path, one, strict: bool) -> None:
         statuses.add(status)
         rows.append((name, time.perf_counter() - start, volume, outcome))
     header = ("name", "seconds", "volume", "outcome")
-    width = [max(len(h), *(len(r[i]) for r in rows)) for i, h in ((0, "name"), (2, "volume"))]
+    name_width = max(len(header[0]), *(len(row[0]) for row in rows))
+    volume_width = max(len(header[2]), *(len(row[2]) for row in rows))
     out.print(
-        "\n" + f"{header[0]:<{width[0]}}  {header[1]:>8}  {header[2]:<{width[1]}}  {header[3]}",
+        "\n"
+        + f"{header[0]:<{name_width}}  {header[1]:>8}  {header[2]:<{volume_width}}  {header[3]}",
         highlight=False,
     )
     for name, seconds, volume, outcome in rows:
         out.print(
-            f"{name:<{width[0]}}  {seconds:8.1f}  {volume:<{width[1]}}  {outcome}",
+            f"{name:<{name_width}}  {seconds:8.1f}  {volume:<{volume_width}}  {outcome}",
             highlight=False,
             markup=False,
         )
@@ -435,8 +456,9 @@ def analyse_motion(
     from swept.output.motion import run_motion_command
     from swept.spec import is_name
 
-    source = resolve_spec(spec) if spec is not None else None
-    if source is not None:
+    source = None
+    if spec is not None:
+        source = resolve_spec(spec)
         name = load_spec(spec).name
     else:
         stem = Path(keyframes or markers or "motion").stem
@@ -484,14 +506,14 @@ def membership_lines(
     from swept.mesh.contains import contains as membership
     from swept.polyhedral.job import MeshSweep
 
-    if (coordinates is None) == (points is None):
-        raise BadArguments("give the three coordinates X Y Z, or --points FILE")
-    if coordinates is not None:
+    if coordinates is not None and points is None:
         if len(coordinates) != 3:
             raise BadArguments(f"expected 3 coordinates X Y Z, got {len(coordinates)}")
         xyz = checked_points(np.array([coordinates], dtype=float), "X Y Z")
-    else:
+    elif points is not None and coordinates is None:
         xyz = read_points(points)
+    else:
+        raise BadArguments("give the three coordinates X Y Z, or --points FILE")
     sweep = load_spec(spec)
     if isinstance(sweep, Machining):  # exact: the union of the moves' regions
         if tolerance is not None:

@@ -189,7 +189,7 @@ class Result:
 
 
 def solve(
-    sweep: Sweep,
+    sweep: Sweep | Machining | MeshSweep,
     tolerance: float = 1e-3,
     resolution: int | None = None,
     budget: float = 3.0,
