@@ -7,6 +7,7 @@ when the solid is not certified, 130 when interrupted (Ctrl-C), 1 on an internal
 
 from __future__ import annotations
 
+import functools
 import math
 import os
 import sys
@@ -18,13 +19,14 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Annotated
 
 import typer
-from rich.console import Console
-from rich.progress import BarColumn, Progress, TaskID, TextColumn, TimeElapsedColumn
 
 from swept import examples
 from swept.errors import BuildError, OutputError, SpecError, SweptError, TimeLimitError
 
 if TYPE_CHECKING:
+    from rich.console import Console
+    from rich.progress import TaskID
+
     from swept.machining.job import Machining
     from swept.machining.removal import Removal
     from swept.model import Sweep
@@ -36,16 +38,36 @@ app = typer.Typer(
     add_completion=False,
     no_args_is_help=True,
     pretty_exceptions_enable=False,
+    # typer's rich help imports rich's Markdown and Traceback (Pygments, markdown-it):
+    # about 0.2 s before the first line of ``swept --help``; click's plain help costs none
+    rich_markup_mode=None,
     help="Exact swept volumes: closed-form boundary strata, meshes, report and views.",
 )
-out = Console(soft_wrap=True)
-err = Console(stderr=True, soft_wrap=True)
 MAX_RESOLUTION = 1000
 MAX_BUDGET = 3600.0  # seconds per face
 TIME_LIMIT = 600.0  # seconds per command, by default
 MAX_TIME = 7 * 86400.0
 MAX_WORKERS = 256
 MAX_COORDINATE = 1e100  # as swept.expr.MAX_MAGNITUDE: beyond it squares overflow
+
+
+@functools.cache
+def console(stderr: bool = False) -> Console:
+    """The rich console of stdout (or stderr), made on first use: ``swept --help`` does
+    not import rich."""
+    from rich.console import Console
+
+    return Console(stderr=stderr, soft_wrap=True)
+
+
+def command(name: str | None = None) -> Callable[[Callable[..., None]], Callable[..., None]]:
+    """``app.command``, with the whole docstring in the command list of ``swept --help``
+    (click's plain help would cut it to its first words)."""
+
+    def register(function: Callable[..., None]) -> Callable[..., None]:
+        return app.command(name, short_help=function.__doc__)(function)
+
+    return register
 
 
 class BadArguments(SweptError):
@@ -77,7 +99,7 @@ def reported_warnings() -> Iterator[None]:
         yield  # on an error only its one line is printed
     for w in caught:
         text = " ".join(str(w.message).split())
-        err.print(f"[yellow]warning:[/yellow] {text}", highlight=False)
+        console(stderr=True).print(f"[yellow]warning:[/yellow] {text}", highlight=False)
 
 
 def load_spec(spec: str) -> Sweep | Machining | MeshSweep:
@@ -201,6 +223,8 @@ def solve_and_save(
     claimed: set[str] | None = None,
 ) -> tuple[Result | Removal | MeshResult, Path]:
     """Load, solve and write; (the result, its folder)."""
+    from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
+
     from swept.pipeline import solve
 
     sweep = load_spec(spec)
@@ -214,13 +238,14 @@ def solve_and_save(
     target = output_folder(out_dir, sweep.name)
     if claimed is not None:
         claimed.add(sweep.name)
+    stderr = console(stderr=True)
     with Progress(
         TextColumn("{task.description}"),
         BarColumn(),
         TimeElapsedColumn(),
-        console=err,
+        console=stderr,
         transient=True,
-        disable=not err.is_terminal,  # off a terminal it would only leave a blank line
+        disable=not stderr.is_terminal,  # off a terminal it would only leave a blank line
     ) as bar:
         tasks: dict[str, TaskID] = {}
 
@@ -241,10 +266,10 @@ def solve_and_save(
         )
         bar.add_task("writing output", total=None)
         paths = result.save(target, names, view)
-    out.print(str(result), highlight=False)
+    console().print(str(result), highlight=False)
     for note in result.notes:
-        out.print(f"note: {note}", highlight=False)
-    out.print(f"wrote {', '.join(p.name for p in paths)} to {target}", highlight=False)
+        console().print(f"note: {note}", highlight=False)
+    console().print(f"wrote {', '.join(p.name for p in paths)} to {target}", highlight=False)
     return result, target
 
 
@@ -264,7 +289,7 @@ TimeLimitOption = Annotated[
 ]
 
 
-@app.command()
+@command()
 def run(
     specs: Annotated[
         list[str] | None,
@@ -383,7 +408,7 @@ def run_several(
     claimed: set[str] = set()
     for spec in names:
         start = time.perf_counter()
-        out.print(f"[bold]== {spec}[/bold]", highlight=False)
+        console().print(f"[bold]== {spec}[/bold]", highlight=False)
         name, volume = spec, "-"
         try:
             result = one(spec, False, parent, claimed)
@@ -395,23 +420,23 @@ def run_several(
                 status, outcome = (3 if strict else 0), f"not certified: {reason}"
         except (SpecError, BadArguments, OutputError, TimeLimitError, BuildError) as exc:
             status, outcome = 2, f"error: {' '.join(str(exc).split())}"
-            err.print(f"swept: {outcome}", highlight=False, markup=False)
+            console(stderr=True).print(f"swept: {outcome}", highlight=False, markup=False)
         except Exception as exc:  # a bug met by one spec: the others still run
             text = " ".join(f"internal error: {type(exc).__name__}: {exc}".split())
             status, outcome = 1, f"error: {text}"
-            err.print(f"swept: {outcome}", highlight=False, markup=False)
+            console(stderr=True).print(f"swept: {outcome}", highlight=False, markup=False)
         statuses.add(status)
         rows.append((name, time.perf_counter() - start, volume, outcome))
     header = ("name", "seconds", "volume", "outcome")
     name_width = max(len(header[0]), *(len(row[0]) for row in rows))
     volume_width = max(len(header[2]), *(len(row[2]) for row in rows))
-    out.print(
+    console().print(
         "\n"
         + f"{header[0]:<{name_width}}  {header[1]:>8}  {header[2]:<{volume_width}}  {header[3]}",
         highlight=False,
     )
     for name, seconds, volume, outcome in rows:
-        out.print(
+        console().print(
             f"{name:<{name_width}}  {seconds:8.1f}  {volume:<{volume_width}}  {outcome}",
             highlight=False,
             markup=False,
@@ -421,7 +446,7 @@ def run_several(
         raise typer.Exit(status)
 
 
-@app.command()
+@command()
 def demo(
     out_dir: OutOption = None,
     formats: FormatOption = "stl",
@@ -431,7 +456,7 @@ def demo(
     run_sweep(examples.DEFAULT, out_dir, formats, None, 1e-3, 3.0, True, time_limit=time_limit)
 
 
-@app.command()
+@command()
 def motion(
     spec: Annotated[
         str | None, typer.Argument(help="Spec file (TOML) or built-in example name.")
@@ -474,11 +499,11 @@ def analyse_motion(
             str(markers) if markers else None,
             target,
         )
-    out.print(summary, highlight=False)
-    out.print(f"wrote {', '.join(p.name for p in paths)} to {target}", highlight=False)
+    console().print(summary, highlight=False)
+    console().print(f"wrote {', '.join(p.name for p in paths)} to {target}", highlight=False)
 
 
-@app.command()
+@command()
 def contains(
     spec: Annotated[str, typer.Argument(help="Spec file (TOML) or built-in example name.")],
     coordinates: Annotated[list[float] | None, typer.Argument(help="X Y Z of one point.")] = None,
@@ -528,7 +553,7 @@ def membership_lines(
             positive(tolerance, "--tolerance", sweep.diagonal)
         inside = membership(sweep, xyz, tolerance)
     for point, flag in zip(xyz, inside):
-        out.print(
+        console().print(
             f"{point[0]:.9g} {point[1]:.9g} {point[2]:.9g} {'inside' if flag else 'outside'}",
             highlight=False,
         )
@@ -575,21 +600,21 @@ def checked_points(xyz, label: str):
     return xyz
 
 
-@app.command("schema")
+@command("schema")
 def schema() -> None:
     """Print the JSON Schema of report.json (sweeps, machining jobs and mesh sweeps)."""
     import json
 
     from swept.output.schema import json_schema
 
-    out.print_json(json.dumps(json_schema()))
+    console().print_json(json.dumps(json_schema()))
 
 
-@app.command("examples")
+@command("examples")
 def list_examples() -> None:
     """List the built-in examples (`swept run NAME` runs one)."""
     for name in examples.names():
-        out.print(
+        console().print(
             f"[bold]{name}[/bold]  {examples.description(name).splitlines()[0]}", highlight=False
         )
 
@@ -599,11 +624,19 @@ def main(argv: list[str] | None = None) -> int:
 
     NumPy's floating-point warnings (a NaN probed outside a closed form's domain) are not
     messages for the user: the numbers they flag are filtered where they are used.
+
+    A bare ``swept examples`` is run without typer's parsing, which would first import
+    pydantic to validate the unset ``--help`` flags (0.15 to 0.3 s; the command takes no
+    options).
     """
+    args = sys.argv[1:] if argv is None else argv
     try:
         with warnings.catch_warnings():
             warnings.simplefilter("ignore", RuntimeWarning)
-            status = app(args=argv, standalone_mode=False)
+            if args == ["examples"]:
+                list_examples()
+                return 0
+            status = app(args=args, standalone_mode=False)
     except (SpecError, BadArguments, OutputError, TimeLimitError, BuildError) as exc:
         return fail(str(exc), 2)
     except NotCertified as exc:
@@ -616,11 +649,14 @@ def main(argv: list[str] | None = None) -> int:
         return fail("aborted", 1)
     except typer.TyperException as exc:  # click's usage errors, as typer re-exports them
         message = exc.format_message() if hasattr(exc, "format_message") else str(exc)
+        if not args:  # no command: the message is the help, which goes to stdout as --help's
+            typer.echo(message)
+            message = "Missing command."
         return fail(message, 2)
     except Exception as exc:  # an internal failure: one line, status 1
         return fail(f"internal error: {type(exc).__name__}: {exc}", 1)
     if status == INTERRUPTED:  # typer's app returns this status for Ctrl-C
-        err.print("swept: interrupted", highlight=False, markup=False)
+        console(stderr=True).print("swept: interrupted", highlight=False, markup=False)
         return INTERRUPTED
     return status if isinstance(status, int) else 0
 
@@ -631,7 +667,9 @@ INTERRUPTED = 130
 def fail(message: str, status: int) -> int:
     """Print the one line ``swept: error: MESSAGE`` (newlines in it folded) and return."""
     line = " ".join(str(message).split())
-    err.print(f"swept: error: {line}", highlight=False, markup=False, soft_wrap=True)
+    console(stderr=True).print(
+        f"swept: error: {line}", highlight=False, markup=False, soft_wrap=True
+    )
     return status
 
 
