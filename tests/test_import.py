@@ -27,12 +27,12 @@ def test_the_package_and_the_command_load_nothing_heavy(code):
 
 
 @pytest.mark.parametrize("args", [["--help"], ["examples"]])
-def test_help_and_examples_start_without_validators_or_rich_help(args):
-    """Nor pydantic (typer's validation of options), nor Pygments and markdown-it (typer's
-    rich help): each would add 0.1 to 0.3 s before the first line."""
+def test_help_and_examples_start_without_validators_or_rich(args):
+    """Nor pydantic (typer's validation of options), nor rich (with Pygments and markdown-it
+    for typer's rich help): each would add 0.05 to 0.3 s before the first line."""
     code = "import contextlib, io\nfrom swept.cli import main\n"
     code += f"with contextlib.redirect_stdout(io.StringIO()):\n    assert main({args!r}) == 0"
-    assert imported_after(code).isdisjoint({*HEAVY, "pydantic", "pygments", "markdown_it"})
+    assert imported_after(code).isdisjoint({*HEAVY, "pydantic", "rich", "pygments", "markdown_it"})
 
 
 def test_the_motion_library_is_not_a_command():

@@ -613,10 +613,9 @@ def schema() -> None:
 @command("examples")
 def list_examples() -> None:
     """List the built-in examples (`swept run NAME` runs one)."""
-    for name in examples.names():
-        console().print(
-            f"[bold]{name}[/bold]  {examples.description(name).splitlines()[0]}", highlight=False
-        )
+    for name in examples.names():  # typer's echo: rich would add its import (0.05 s) to the list
+        first = examples.description(name).splitlines()[0]
+        typer.echo(f"{typer.style(name, bold=True)}  {first}")
 
 
 def main(argv: list[str] | None = None) -> int:
