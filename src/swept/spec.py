@@ -59,10 +59,10 @@ MAX_SPEC_BYTES = 1 << 20
 MAX_TERMS = 2000
 DEFAULT_TOLERANCE = 1e-3  # of the diagonal: an arm's screws are sampled for swept run's default
 Triple = Annotated[list[Scalar], Field(min_length=3, max_length=3)]
-T = TypeVar("T")
+_Item = TypeVar("_Item")
 
 
-def three(items: Iterable[T]) -> tuple[T, T, T]:
+def _three(items: Iterable[_Item]) -> tuple[_Item, _Item, _Item]:
     """The items of an xyz triple as a 3-tuple (the schema has checked that there are 3)."""
     x, y, z = items
     return x, y, z
@@ -389,7 +389,7 @@ class _Builder:
         return parse_expression(value, self.names, f"{self.label}: {key}")
 
     def triple(self, values: list[Scalar], key: str) -> tuple[sp.Expr, sp.Expr, sp.Expr]:
-        return three(self.expr(v, f"{key}[{i}]") for i, v in enumerate(values))
+        return _three(self.expr(v, f"{key}[{i}]") for i, v in enumerate(values))
 
     def claim(self, name: str, key: str) -> None:
         if not re.fullmatch(IDENTIFIER, name):
@@ -472,7 +472,7 @@ class _Builder:
         motions: list[Motion]
         if isinstance(raw.entity, RawImplicit):
             entity_key = "entity.variables"
-            entity = ImplicitEntity(three(p.symbol for p in variables))
+            entity = ImplicitEntity(_three(p.symbol for p in variables))
             motions = [self.motion(m, key) for m, key in zip(raw.motions, motion_keys)]
         elif raw.entity is not None:
             entity_key = "entity.point"
@@ -570,7 +570,7 @@ class _Builder:
             raise SpecError(f"{self.label}: entity{str(exc).removeprefix('cutter')}") from None
         start = None
         if motion.start is not None:
-            start = three(
+            start = _three(
                 float(self.constant(v, f"motions[0].start[{i}]"))
                 for i, v in enumerate(motion.start)
             )
@@ -867,7 +867,7 @@ class _Builder:
             )
         if raw.box is not None:
             lower, upper = (
-                three(float(self.constant(v, f"stock.box[{j}][{i}]")) for i, v in enumerate(c))
+                _three(float(self.constant(v, f"stock.box[{j}][{i}]")) for i, v in enumerate(c))
                 for j, c in enumerate(raw.box)
             )
             if not all(a < b for a, b in zip(lower, upper)):
@@ -957,7 +957,9 @@ class _Builder:
                 self.triple(raw.origin, f"{key}.origin"),
             )
         assert isinstance(raw, RawMatrix), "G-code makes a machining job, keyframes a mesh sweep"
-        rows = three(self.triple(row, f"{key}.rotation[{i}]") for i, row in enumerate(raw.rotation))
+        rows = _three(
+            self.triple(row, f"{key}.rotation[{i}]") for i, row in enumerate(raw.rotation)
+        )
         motion = MatrixMotion(rows, self.triple(raw.translation, f"{key}.translation"))
         self.check_rotation(motion, f"{key}.rotation")
         return motion
