@@ -7,37 +7,67 @@ when the solid is not certified, 130 when interrupted (Ctrl-C), 1 on an internal
 
 from __future__ import annotations
 
+import functools
 import math
 import os
 import sys
 import time
 import warnings
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 from contextlib import contextmanager
 from pathlib import Path
-from typing import Annotated
+from typing import TYPE_CHECKING, Annotated
 
 import typer
-from rich.console import Console
-from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
 
 from swept import examples
 from swept.errors import BuildError, OutputError, SpecError, SweptError, TimeLimitError
+
+if TYPE_CHECKING:
+    from rich.console import Console
+    from rich.progress import TaskID
+
+    from swept.machining.job import Machining
+    from swept.machining.removal import Removal
+    from swept.model import Sweep
+    from swept.pipeline import Result
+    from swept.polyhedral.job import MeshSweep
+    from swept.polyhedral.solve import MeshResult
 
 app = typer.Typer(
     add_completion=False,
     no_args_is_help=True,
     pretty_exceptions_enable=False,
+    # typer's rich help imports rich's Markdown and Traceback (Pygments, markdown-it):
+    # about 0.2 s before the first line of ``swept --help``; click's plain help costs none
+    rich_markup_mode=None,
     help="Exact swept volumes: closed-form boundary strata, meshes, report and views.",
 )
-out = Console(soft_wrap=True)
-err = Console(stderr=True, soft_wrap=True)
 MAX_RESOLUTION = 1000
 MAX_BUDGET = 3600.0  # seconds per face
 TIME_LIMIT = 600.0  # seconds per command, by default
 MAX_TIME = 7 * 86400.0
 MAX_WORKERS = 256
 MAX_COORDINATE = 1e100  # as swept.expr.MAX_MAGNITUDE: beyond it squares overflow
+
+
+@functools.cache
+def console(stderr: bool = False) -> Console:
+    """The rich console of stdout (or stderr), made on first use: ``swept --help`` does
+    not import rich."""
+    from rich.console import Console
+
+    return Console(stderr=stderr, soft_wrap=True)
+
+
+def command(name: str | None = None) -> Callable[[Callable[..., None]], Callable[..., None]]:
+    """``app.command``, with the whole docstring in the command list of ``swept --help``
+    (click's plain help would cut it to its first words)."""
+
+    def register(function: Callable[..., None]) -> Callable[..., None]:
+        return app.command(name, short_help=function.__doc__)(function)
+
+    return register
 
 
 class BadArguments(SweptError):
@@ -69,10 +99,10 @@ def reported_warnings() -> Iterator[None]:
         yield  # on an error only its one line is printed
     for w in caught:
         text = " ".join(str(w.message).split())
-        err.print(f"[yellow]warning:[/yellow] {text}", highlight=False)
+        console(stderr=True).print(f"[yellow]warning:[/yellow] {text}", highlight=False)
 
 
-def load_spec(spec: str):
+def load_spec(spec: str) -> Sweep | Machining | MeshSweep:
     from swept.spec import load
 
     with reported_warnings():
@@ -139,7 +169,7 @@ def run_sweep(
     scheduler: str | None = None,
     under: Path | None = None,
     claimed: set[str] | None = None,
-):
+) -> Result | Removal | MeshResult:
     """Check the options, then load, solve and save within ``time_limit`` seconds; the
     result. With ``under``, the folder is ``under``/NAME (the spec's name), which must not
     be in ``claimed`` (the names an earlier run of the same command took; it is added)."""
@@ -191,8 +221,10 @@ def solve_and_save(
     scheduler: str | None = None,
     under: Path | None = None,
     claimed: set[str] | None = None,
-) -> tuple[object, Path]:
+) -> tuple[Result | Removal | MeshResult, Path]:
     """Load, solve and write; (the result, its folder)."""
+    from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
+
     from swept.pipeline import solve
 
     sweep = load_spec(spec)
@@ -206,15 +238,16 @@ def solve_and_save(
     target = output_folder(out_dir, sweep.name)
     if claimed is not None:
         claimed.add(sweep.name)
+    stderr = console(stderr=True)
     with Progress(
         TextColumn("{task.description}"),
         BarColumn(),
         TimeElapsedColumn(),
-        console=err,
+        console=stderr,
         transient=True,
-        disable=not err.is_terminal,  # off a terminal it would only leave a blank line
+        disable=not stderr.is_terminal,  # off a terminal it would only leave a blank line
     ) as bar:
-        tasks: dict[str, int] = {}
+        tasks: dict[str, TaskID] = {}
 
         def progress(stage: str, index: int, total: int) -> None:
             if stage not in tasks:
@@ -233,10 +266,10 @@ def solve_and_save(
         )
         bar.add_task("writing output", total=None)
         paths = result.save(target, names, view)
-    out.print(str(result), highlight=False)
+    console().print(str(result), highlight=False)
     for note in result.notes:
-        out.print(f"note: {note}", highlight=False)
-    out.print(f"wrote {', '.join(p.name for p in paths)} to {target}", highlight=False)
+        console().print(f"note: {note}", highlight=False)
+    console().print(f"wrote {', '.join(p.name for p in paths)} to {target}", highlight=False)
     return result, target
 
 
@@ -256,7 +289,7 @@ TimeLimitOption = Annotated[
 ]
 
 
-@app.command()
+@command()
 def run(
     specs: Annotated[
         list[str] | None,
@@ -301,7 +334,9 @@ def run(
             "Missing argument SPEC: give a spec file or built-in example name, or --all"
         )
 
-    def one(spec: str, strict: bool, under: Path | None = None, claimed: set[str] | None = None):
+    def one(
+        spec: str, strict: bool, under: Path | None = None, claimed: set[str] | None = None
+    ) -> Result | Removal | MeshResult:
         return run_sweep(
             spec,
             out_dir if under is None else None,
@@ -330,7 +365,9 @@ def volume_text(report: dict) -> str:
     volume (or, without stock, its swept one); ``-`` where none was built."""
     boundary = report.get("boundary") or {}
     stock = report.get("stock") or {}
-    swept = report.get("swept") if isinstance(report.get("swept"), dict) else {}
+    swept = report.get("swept")
+    if not isinstance(swept, dict):
+        swept = {}
     for value, error in (
         (boundary.get("volume"), boundary.get("volume_error")),
         (stock.get("removed_volume"), stock.get("removed_volume_error")),
@@ -344,7 +381,12 @@ def volume_text(report: dict) -> str:
 SEVERAL_STATUSES = (2, 1, 3)  # the exit status of several runs: the first any of them had
 
 
-def run_several(names: list[str], parent: Path, one, strict: bool) -> None:
+def run_several(
+    names: list[str],
+    parent: Path,
+    one: Callable[[str, bool, Path, set[str]], Result | Removal | MeshResult],
+    strict: bool,
+) -> None:
     """Run each spec into ``parent``/NAME (the spec's name), on after a failure (an internal
     one too); the table of outcomes at the end (name, seconds, volume ± error, certified or
     the error). The exit status is 2 if any run had bad input (or met the time limit),
@@ -361,10 +403,12 @@ def run_several(names: list[str], parent: Path, one, strict: bool) -> None:
                 f"{spec}: given twice ({seen[key]} and {spec}): both would write one folder"
             )
         seen[key] = spec
-    rows, statuses, claimed = [], set(), set()
+    rows: list[tuple[str, float, str, str]] = []
+    statuses: set[int] = set()
+    claimed: set[str] = set()
     for spec in names:
         start = time.perf_counter()
-        out.print(f"[bold]== {spec}[/bold]", highlight=False)
+        console().print(f"[bold]== {spec}[/bold]", highlight=False)
         name, volume = spec, "-"
         try:
             result = one(spec, False, parent, claimed)
@@ -376,22 +420,24 @@ def run_several(names: list[str], parent: Path, one, strict: bool) -> None:
                 status, outcome = (3 if strict else 0), f"not certified: {reason}"
         except (SpecError, BadArguments, OutputError, TimeLimitError, BuildError) as exc:
             status, outcome = 2, f"error: {' '.join(str(exc).split())}"
-            err.print(f"swept: {outcome}", highlight=False, markup=False)
+            console(stderr=True).print(f"swept: {outcome}", highlight=False, markup=False)
         except Exception as exc:  # a bug met by one spec: the others still run
             text = " ".join(f"internal error: {type(exc).__name__}: {exc}".split())
             status, outcome = 1, f"error: {text}"
-            err.print(f"swept: {outcome}", highlight=False, markup=False)
+            console(stderr=True).print(f"swept: {outcome}", highlight=False, markup=False)
         statuses.add(status)
         rows.append((name, time.perf_counter() - start, volume, outcome))
     header = ("name", "seconds", "volume", "outcome")
-    width = [max(len(h), *(len(r[i]) for r in rows)) for i, h in ((0, "name"), (2, "volume"))]
-    out.print(
-        "\n" + f"{header[0]:<{width[0]}}  {header[1]:>8}  {header[2]:<{width[1]}}  {header[3]}",
+    name_width = max(len(header[0]), *(len(row[0]) for row in rows))
+    volume_width = max(len(header[2]), *(len(row[2]) for row in rows))
+    console().print(
+        "\n"
+        + f"{header[0]:<{name_width}}  {header[1]:>8}  {header[2]:<{volume_width}}  {header[3]}",
         highlight=False,
     )
     for name, seconds, volume, outcome in rows:
-        out.print(
-            f"{name:<{width[0]}}  {seconds:8.1f}  {volume:<{width[1]}}  {outcome}",
+        console().print(
+            f"{name:<{name_width}}  {seconds:8.1f}  {volume:<{volume_width}}  {outcome}",
             highlight=False,
             markup=False,
         )
@@ -400,7 +446,7 @@ def run_several(names: list[str], parent: Path, one, strict: bool) -> None:
         raise typer.Exit(status)
 
 
-@app.command()
+@command()
 def demo(
     out_dir: OutOption = None,
     formats: FormatOption = "stl",
@@ -410,7 +456,7 @@ def demo(
     run_sweep(examples.DEFAULT, out_dir, formats, None, 1e-3, 3.0, True, time_limit=time_limit)
 
 
-@app.command()
+@command()
 def motion(
     spec: Annotated[
         str | None, typer.Argument(help="Spec file (TOML) or built-in example name.")
@@ -435,8 +481,9 @@ def analyse_motion(
     from swept.output.motion import run_motion_command
     from swept.spec import is_name
 
-    source = resolve_spec(spec) if spec is not None else None
-    if source is not None:
+    source = None
+    if spec is not None:
+        source = resolve_spec(spec)
         name = load_spec(spec).name
     else:
         stem = Path(keyframes or markers or "motion").stem
@@ -452,11 +499,11 @@ def analyse_motion(
             str(markers) if markers else None,
             target,
         )
-    out.print(summary, highlight=False)
-    out.print(f"wrote {', '.join(p.name for p in paths)} to {target}", highlight=False)
+    console().print(summary, highlight=False)
+    console().print(f"wrote {', '.join(p.name for p in paths)} to {target}", highlight=False)
 
 
-@app.command()
+@command()
 def contains(
     spec: Annotated[str, typer.Argument(help="Spec file (TOML) or built-in example name.")],
     coordinates: Annotated[list[float] | None, typer.Argument(help="X Y Z of one point.")] = None,
@@ -484,14 +531,14 @@ def membership_lines(
     from swept.mesh.contains import contains as membership
     from swept.polyhedral.job import MeshSweep
 
-    if (coordinates is None) == (points is None):
-        raise BadArguments("give the three coordinates X Y Z, or --points FILE")
-    if coordinates is not None:
+    if coordinates is not None and points is None:
         if len(coordinates) != 3:
             raise BadArguments(f"expected 3 coordinates X Y Z, got {len(coordinates)}")
         xyz = checked_points(np.array([coordinates], dtype=float), "X Y Z")
-    else:
+    elif points is not None and coordinates is None:
         xyz = read_points(points)
+    else:
+        raise BadArguments("give the three coordinates X Y Z, or --points FILE")
     sweep = load_spec(spec)
     if isinstance(sweep, Machining):  # exact: the union of the moves' regions
         if tolerance is not None:
@@ -506,7 +553,7 @@ def membership_lines(
             positive(tolerance, "--tolerance", sweep.diagonal)
         inside = membership(sweep, xyz, tolerance)
     for point, flag in zip(xyz, inside):
-        out.print(
+        console().print(
             f"{point[0]:.9g} {point[1]:.9g} {point[2]:.9g} {'inside' if flag else 'outside'}",
             highlight=False,
         )
@@ -553,23 +600,22 @@ def checked_points(xyz, label: str):
     return xyz
 
 
-@app.command("schema")
+@command("schema")
 def schema() -> None:
     """Print the JSON Schema of report.json (sweeps, machining jobs and mesh sweeps)."""
     import json
 
     from swept.output.schema import json_schema
 
-    out.print_json(json.dumps(json_schema()))
+    console().print_json(json.dumps(json_schema()))
 
 
-@app.command("examples")
+@command("examples")
 def list_examples() -> None:
     """List the built-in examples (`swept run NAME` runs one)."""
-    for name in examples.names():
-        out.print(
-            f"[bold]{name}[/bold]  {examples.description(name).splitlines()[0]}", highlight=False
-        )
+    for name in examples.names():  # typer's echo: rich would add its import (0.05 s) to the list
+        first = examples.description(name).splitlines()[0]
+        typer.echo(f"{typer.style(name, bold=True)}  {first}")
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -577,11 +623,19 @@ def main(argv: list[str] | None = None) -> int:
 
     NumPy's floating-point warnings (a NaN probed outside a closed form's domain) are not
     messages for the user: the numbers they flag are filtered where they are used.
+
+    A bare ``swept examples`` is run without typer's parsing, which would first import
+    pydantic to validate the unset ``--help`` flags (0.15 to 0.3 s; the command takes no
+    options).
     """
+    args = sys.argv[1:] if argv is None else argv
     try:
         with warnings.catch_warnings():
             warnings.simplefilter("ignore", RuntimeWarning)
-            status = app(args=argv, standalone_mode=False)
+            if args == ["examples"]:
+                list_examples()
+                return 0
+            status = app(args=args, standalone_mode=False)
     except (SpecError, BadArguments, OutputError, TimeLimitError, BuildError) as exc:
         return fail(str(exc), 2)
     except NotCertified as exc:
@@ -594,11 +648,14 @@ def main(argv: list[str] | None = None) -> int:
         return fail("aborted", 1)
     except typer.TyperException as exc:  # click's usage errors, as typer re-exports them
         message = exc.format_message() if hasattr(exc, "format_message") else str(exc)
+        if not args:  # no command: the message is the help, which goes to stdout as --help's
+            typer.echo(message)
+            message = "Missing command."
         return fail(message, 2)
     except Exception as exc:  # an internal failure: one line, status 1
         return fail(f"internal error: {type(exc).__name__}: {exc}", 1)
     if status == INTERRUPTED:  # typer's app returns this status for Ctrl-C
-        err.print("swept: interrupted", highlight=False, markup=False)
+        console(stderr=True).print("swept: interrupted", highlight=False, markup=False)
         return INTERRUPTED
     return status if isinstance(status, int) else 0
 
@@ -609,7 +666,9 @@ INTERRUPTED = 130
 def fail(message: str, status: int) -> int:
     """Print the one line ``swept: error: MESSAGE`` (newlines in it folded) and return."""
     line = " ".join(str(message).split())
-    err.print(f"swept: error: {line}", highlight=False, markup=False, soft_wrap=True)
+    console(stderr=True).print(
+        f"swept: error: {line}", highlight=False, markup=False, soft_wrap=True
+    )
     return status
 
 
