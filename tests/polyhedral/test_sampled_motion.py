@@ -9,6 +9,7 @@ from scipy.spatial.transform import Rotation
 
 from swept.errors import ArgumentError
 from swept.polyhedral.sampled import sweep_motion
+from swept.polyhedral.sampling import sampled_screws
 
 CUBE = trimesh.creation.box(bounds=[[0, 0, 0], [1, 1, 1]])
 
@@ -57,6 +58,39 @@ def test_a_slide_while_turning_against_dense_poses() -> None:
     assert result.certified
     assert abs(result.volume - truth) <= 4 * stderr + result.solid.volume_bound
     assert len(result.job.segments) > 1  # not one screw
+
+
+def wobble(u):
+    """The cube sliding 2 along x while turning about a tilted axis at a wavering rate and
+    rising along a sine: no constant twist anywhere."""
+    axis = np.array([0.3, -0.2, 1.0]) / np.linalg.norm([0.3, -0.2, 1.0])
+    rotation = Rotation.from_rotvec(np.outer(1.5 * u + 0.2 * np.sin(7 * u), axis)).as_matrix()
+    shift = np.column_stack([2 * u, 0.3 * np.sin(5 * u), 0.1 * u**2])
+    return rotation, shift
+
+
+@pytest.mark.parametrize("body", ["hull", "ball"])
+def test_the_screws_stay_within_their_bounds_at_dense_times(body) -> None:
+    """At 20 000 random times the cube's vertices on their screw are within that screw's
+    bound of the same vertices placed by the true motion (the difference of two rigid maps
+    is affine, so its largest norm over the cube is at a vertex), for the bound over the
+    hull's vertices and for the looser one over the ball that holds them."""
+    vertices = np.asarray(CUBE.vertices, dtype=float)
+    reach = vertices if body == "hull" else float(np.linalg.norm(vertices, axis=1).max())
+    budget = 2e-3
+    found = sampled_screws(wobble, reach, budget, lambda a, b: AssertionError((a, b)))
+    starts = np.array([a for a, _, _ in found] + [1.0])
+    assert len(found) > 4 and np.all(np.diff(starts) > 0) and starts[0] == 0
+    u = np.random.default_rng(5).uniform(0, 1, 20_000)
+    k = np.minimum(np.searchsorted(starts, u, side="right") - 1, len(found) - 1)
+    rotation, shift = wobble(u)
+    for index, (start, screw, bound) in enumerate(found):
+        rows = k == index
+        s = (u[rows] - start) / (starts[index + 1] - start)
+        screwed, moved = screw.pose(s)
+        placed = np.einsum("nij,kj->nki", rotation[rows] - screwed, vertices)
+        worst = np.linalg.norm(placed + (shift[rows] - moved)[:, None], axis=2).max(initial=0)
+        assert worst <= bound <= budget
 
 
 def test_bad_meshes_and_motions_are_refused_in_one_line() -> None:

@@ -240,7 +240,7 @@ def rotary_path(cutter: Cutter, move: Segment, tolerance: float) -> RotaryPath:
     def refuse(a: float, b: float) -> BuildError:
         return BuildError(
             f"line {move.line}: the tool cannot follow the rotary move within {budget:.3g} mm "
-            f"by screws between u = {a:g} and {b:g} of it after {MAX_DEPTH} bisections; use "
+            f"by screws between u = {a:g} and {b:g} of it in parts of 2^-{MAX_DEPTH}; use "
             "a coarser --tolerance or split the move"
         )
 

@@ -61,7 +61,7 @@ def sweep_motion(
     _check_motion(motion)
     lower, upper = _rough_bounds(mesh, motion)
     absolute = tolerance * float(np.linalg.norm(upper - lower))
-    radius = float(np.linalg.norm(mesh.vertices, axis=1).max())
+    hull = np.asarray(mesh.convex_hull.vertices, dtype=float)
 
     def refuse(a: float, b: float) -> Exception:
         return BuildError(
@@ -69,7 +69,7 @@ def sweep_motion(
             f"screws between u = {a:g} and {b:g}; use a coarser tolerance"
         )
 
-    found = sampled_screws(motion, radius, FRACTION * absolute, refuse)
+    found = sampled_screws(motion, hull, FRACTION * absolute, refuse)
     bound = max(b for _, _, b in found)
     note = (
         f"the motion sampled into {len(found)} screws: every point of the mesh within "

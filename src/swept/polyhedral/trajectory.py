@@ -3,11 +3,11 @@
 The joint CSV (a header ``t`` and one column per joint variable) is the motion: between
 rows the joint values are interpolated linearly, as a controller does, and each link rides
 its DH frame, the forward kinematics of q(t). That motion is not a screw (two joints turning
-at once make no constant twist), so each row interval is bisected, per link, until Chasles'
+at once make no constant twist), so each row interval is cut, per link, until Chasles'
 screw between the poses at the ends of every sub-interval stays within ``FRACTION`` of the
 chordal tolerance of the true pose, for every point of the link
-(:func:`swept.polyhedral.sampling.sampled_screws`, R the link's radius about its frame
-origin). The sweep of the screws is then within that bound of the true one (Hausdorff),
+(:func:`swept.polyhedral.sampling.sampled_screws`, over the vertices of the link's convex
+hull). The sweep of the screws is then within that bound of the true one (Hausdorff),
 and the bound is reported.
 """
 
@@ -110,6 +110,11 @@ class Link:
     frame: int
 
     @cached_property
+    def hull(self) -> np.ndarray:
+        """(m, 3) the vertices of the mesh's convex hull, which holds every point of it."""
+        return np.asarray(self.mesh.convex_hull.vertices, dtype=float)
+
+    @cached_property
     def radius(self) -> float:
         """The largest distance of a vertex from the frame's origin."""
         return float(np.linalg.norm(self.mesh.vertices, axis=1).max(initial=0.0))
@@ -155,9 +160,8 @@ class ArmTrajectory:
         )
         boxes = []
         for link in self.links:
-            hull = np.asarray(link.mesh.convex_hull.vertices, dtype=float)
             rotation, shift = self.poses(link.frame, t)
-            placed = np.einsum("nij,kj->nki", rotation, hull) + shift[:, None]
+            placed = np.einsum("nij,kj->nki", rotation, link.hull) + shift[:, None]
             boxes.append(placed.reshape(-1, 3))
         everything = np.concatenate(boxes)
         return np.array([everything.min(axis=0), everything.max(axis=0)])
@@ -196,9 +200,9 @@ class ArmTrajectory:
             return BuildError(
                 f"{self.file}: the links cannot follow the joint trajectory within "
                 f"{budget:.3g} by screws between t = {a + u * (b - a):g} and "
-                f"{a + w * (b - a):g} after {MAX_DEPTH} bisections; use a coarser "
+                f"{a + w * (b - a):g} in parts of 2^-{MAX_DEPTH} of a row; use a coarser "
                 "--tolerance or more rows"
             )
 
-        found = sampled_screws(true, link.radius, budget, refuse)
+        found = sampled_screws(true, link.hull, budget, refuse)
         return [(a + u * (b - a), screw, bound) for u, screw, bound in found]
