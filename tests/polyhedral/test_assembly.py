@@ -11,7 +11,7 @@ import trimesh
 from scipy.spatial.transform import Rotation
 
 from swept.errors import BuildError
-from swept.polyhedral.assembly import FULL_TURN, build, plan
+from swept.polyhedral.assembly import FULL_TURN, ONE_STEP, build, one_step, plan, sagitta
 from swept.polyhedral.job import MeshSweep
 from swept.polyhedral.screw import ScrewSegment, screw_between
 from swept.polyhedral.solve import sweep_mesh
@@ -59,6 +59,28 @@ def test_a_rising_screw_cuts_pieces_at_the_lobe():
     item = plan(screw([0, 0, 1], angle, [4.0, 0, 0], advance), turned, steps, 1e-3)
     assert min(spans(item)) < steps  # some part's lobe is under the segment's turn
     assert all(s % 2 == 0 and s >= 2 for s in spans(item))
+
+
+def test_parts_swept_past_their_lobe_are_counted():
+    """The turned cube's tilted faces on a rising screw have lobes under the turn: on a
+    grid of one step their pieces span the whole segment, past the lobe, and are counted
+    (the note that the check judges them); on a fine grid none is."""
+    turned = CUBE.copy()
+    turned.apply_transform(trimesh.transformations.rotation_matrix(0.6, [1, 0, 0]))
+    segment = screw([0, 0, 1], 6.0, [4.0, 0, 0], 1.0)
+    assert plan(segment, turned, 1, 1e-3).clamped > 0
+    assert plan(segment, turned, 60, 1e-3).clamped == 0
+
+
+def test_one_step_takes_short_turns_only():
+    """Short turns about the cube's edge have sagittas under ONE_STEP of the tolerance and
+    lobes of a full turn (a pure rotation): one step each; a long one does not."""
+    short = [screw([0, 0, 1], angle, [0, 0, 0], 0.0) for angle in (0.01, 0.02)]
+    vertices = np.asarray(CUBE.vertices)
+    tolerance = max(sagitta(s, vertices) for s in short) / ONE_STEP
+    plans = one_step(CUBE, short, tolerance)
+    assert plans is not None and [p.intervals for p in plans] == [1, 1]
+    assert one_step(CUBE, [screw([0, 0, 1], 1.0, [0, 0, 0], 0.0)], tolerance) is None
 
 
 def test_a_sweep_over_the_triangle_budget_is_refused():

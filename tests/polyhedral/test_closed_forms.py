@@ -11,7 +11,10 @@ import numpy as np
 import pytest
 
 import swept
-from polyhedral.meshes import l_block
+from polyhedral.meshes import CUBE, l_block
+from swept.polyhedral.job import MeshSweep
+from swept.polyhedral.screw import ScrewSegment
+from swept.polyhedral.solve import sweep_mesh
 
 
 def solved(path, tolerance=1e-3):
@@ -145,3 +148,41 @@ def test_a_rise_then_a_turn_about_an_edge(spec_in, tmp_path):
     second = result.job.segments[1]
     assert second.angle == pytest.approx(phi) and abs(second.advance) < 1e-12
     assert result.volume == pytest.approx(1 + dz + phi, rel=1e-6)
+
+
+def test_keyframes_of_one_rotation_are_one_segment(spec_in, tmp_path):
+    """Four keyframes a quarter of phi apart about the cube's edge continue one screw: they
+    are joined into the rotation by phi, swept on the same grid as the spec's rotation,
+    and come out as it does, 1 + phi."""
+    phi = 1.0
+    keyframes(tmp_path, [(k, 0, 0, 0, 0, 0, k * phi / 4) for k in range(5)])
+    result = solved(spec_in(KEYFRAMES), 1e-5)
+    rotation = spec_in(
+        f'[parameters]\nt = [0, {phi!r}]\n[[motions]]\ntype = "rotation"\naxis = [0, 0, 1]\n'
+        'angle = "t"\n'
+    )
+    assert len(result.job.segments) == 4
+    assert result.steps == solved(rotation, 1e-5).steps
+    assert result.volume == pytest.approx(1 + phi, rel=1e-6)
+
+
+def test_many_uneven_turns_about_an_edge_in_one_step_each():
+    """48 turns of uneven angles (no two one screw) about the cube's edge, 1 rad in all:
+    each short enough for one step, so there is one grid and no extrapolation. Every
+    vertex is on the exact arcs and the sector is convex, so the volume is under 1 + 1 by
+    at most what one chord per turn loses, r^2 (theta - sin theta) / 2 each, which the
+    stated error (the solid's area times the largest sagitta) must hold."""
+    angles = np.linspace(1.0, 2.0, 48)
+    angles /= angles.sum()
+    starts = np.concatenate([[0.0], np.cumsum(angles)[:-1]])
+    segments = []
+    for start, angle in zip(starts, angles):
+        c, s = np.cos(start), np.sin(start)
+        turn = np.array([[c, -s, 0], [s, c, 0], [0, 0, 1]])
+        segments.append(ScrewSegment(turn, np.zeros(3), np.array([0, 0, angle]), np.zeros(3)))
+    result = sweep_mesh(MeshSweep.of_mesh("edge", CUBE, "cube", segments, "sampled"), 2e-3)
+    assert result.certified, result.check.reason
+    assert result.steps == 48 and any("in one step each" in note for note in result.notes)
+    lost = float(np.sum(angles - np.sin(angles)))  # r^2 = 2
+    assert 2.0 - lost <= result.volume < 2.0
+    assert lost <= result.solid.volume_error <= result.solid.volume_bound

@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 from scipy.spatial.transform import Rotation
 
-from swept.polyhedral.screw import ScrewSegment, screw_between
+from swept.polyhedral.screw import ScrewSegment, joined, screw_between
 
 
 @pytest.mark.parametrize("seed", range(6))
@@ -56,3 +56,25 @@ def test_back_inverts_the_flow_and_speed_is_the_paths():
     h = 1e-6
     numeric = np.linalg.norm(segment.back(z, t + h) - segment.back(z, t - h), axis=1) / (2 * h)
     assert np.allclose(segment.speed(z), numeric, rtol=1e-6)
+
+
+def test_keyframes_of_one_screw_are_joined_and_others_are_not():
+    """Poses every 45 degrees along a screw of 1.5 turns: twelve screws with one twist,
+    joined into one that passes through every keyframe; a kink (the last keyframe moved)
+    or a jump (a segment that starts elsewhere) keeps them apart."""
+    axis_point, turn, rise = np.array([-1.0, 1.5, 0.0]), 3 * np.pi, 6.0
+    u = np.linspace(0, 1, 13)
+    rotation = Rotation.from_rotvec(np.outer(turn * u, [0, 0, 1])).as_matrix()
+    shift = axis_point - rotation @ axis_point + np.outer(u, [0, 0, rise])
+    screws = [
+        screw_between(rotation[k], shift[k], rotation[k + 1], shift[k + 1]) for k in range(12)
+    ]
+    (one,) = joined(screws)
+    assert one.angle == pytest.approx(turn) and one.advance == pytest.approx(rise)
+    r, x = one.pose(u)
+    assert np.allclose(r, rotation, atol=1e-12) and np.allclose(x, shift, atol=1e-12)
+    kinked = screws[:-1] + [screw_between(rotation[11], shift[11], rotation[12], shift[12] + 0.1)]
+    assert len(joined(kinked)) == 2
+    second = screws[1]
+    apart = ScrewSegment(second.rotation, second.translation + 0.1, second.omega, second.velocity)
+    assert len(joined([screws[0], apart])) == 2

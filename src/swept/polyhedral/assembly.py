@@ -32,7 +32,7 @@ from __future__ import annotations
 import math
 from collections import defaultdict
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import manifold3d
 import numpy as np
@@ -45,12 +45,13 @@ from swept.mesh.manifold import solid_of, trimesh_of, unite
 from swept.mesh.solid import Pair, Solid, extrapolated
 from swept.polyhedral.faces import FaceParts, outward_parts
 from swept.polyhedral.pieces import piece_arrays, region_arrays, with_midpoints
-from swept.polyhedral.screw import ScrewSegment
+from swept.polyhedral.screw import ScrewSegment, joined
 
 FULL_TURN = 2 * math.pi * (1 - 1e-3)  # the most one piece turns: short of a full turn
 MAX_TRIANGLES = 1_500_000  # of the pieces on the fine grid, as swept.mesh.solid's limit
 REFINEMENT = 1.5  # shells thinner than tolerance / REFINEMENT are membranes of the union
 SAMPLES = 17  # times per segment at which the swept bounding box is estimated
+ONE_STEP = 1 / 8  # of the tolerance: the sagitta under which a segment takes one step
 Progress = Callable[[str, int, int], None]
 
 
@@ -94,6 +95,7 @@ class Built:
     solid: Solid
     plans: tuple[Plan, ...]  # of every body, in order
     volumes: tuple[float, ...] = ()  # each body's own sweep, extrapolated as the solid's
+    chord: float = 0.0  # the largest sagitta of the segments swept in one step
 
     @property
     def pieces(self) -> int:
@@ -110,22 +112,34 @@ class Built:
 
     @property
     def notes(self) -> tuple[str, ...]:
+        notes: tuple[str, ...] = ()
+        if self.chord:
+            notes += (
+                f"the turning segments are swept in one step each, their chords within "
+                f"{self.chord:.3g} of the arcs (at most {ONE_STEP:g} of the tolerance): the "
+                "volume is not extrapolated, its error is the solid's area times that",
+            )
         clamped = sum(plan.clamped for plan in self.plans)
-        if not clamped:
-            return ()
-        return (
-            f"{clamped} face parts reach the edge of regression of a screw's envelope, where "
-            "a piece that sweeps them may cover a thin sliver twice; they are swept in the "
-            "shortest pieces the time grid allows (the check judges the result)",
-        )
+        if clamped:
+            notes += (
+                f"{clamped} face parts have a lobe shorter than the least span the time grid "
+                "allows (near the edge of regression of a screw's envelope), where a piece "
+                "that sweeps them may cover a thin sliver twice; they are swept in the "
+                "shortest pieces the grid allows (the check judges the result)",
+            )
+        return notes
 
 
 def swept_bounds(mesh: trimesh.Trimesh, segments: Sequence[ScrewSegment]) -> np.ndarray:
     """(2, 3) the box of K's convex hull's vertices at SAMPLES times per segment: the swept
     solid's bounding box, within the sagitta of the arcs between the samples."""
     hull = np.asarray(mesh.convex_hull.vertices, dtype=float)
-    placed = [s.place(hull, t) for s in segments for t in np.linspace(0, 1, SAMPLES)]
-    everything = np.concatenate(placed) if placed else hull
+    times = np.linspace(0, 1, SAMPLES)
+    placed = [hull]
+    for segment in segments:
+        rotation, shift = segment.pose(times)
+        placed.append((np.einsum("nij,kj->nki", rotation, hull) + shift[:, None]).reshape(-1, 3))
+    everything = np.concatenate(placed[1:] if segments else placed)
     return np.array([everything.min(axis=0), everything.max(axis=0)])
 
 
@@ -140,13 +154,28 @@ def intervals(
     if resolution is not None:
         count = resolution
     else:
-        rel = vertices - segment.centre
-        radial = rel - (rel @ segment.axis)[:, None] * segment.axis
-        radius = float(np.linalg.norm(radial, axis=1).max(initial=0.0))
+        radius = _radius(segment, vertices)
         step = 2 * math.acos(1 - tolerance / radius) if tolerance < radius else math.pi / 2
         count = math.ceil(segment.angle / step)
     count = max(2, count)
     return count + count % 2
+
+
+def sagitta(segment: ScrewSegment, vertices: np.ndarray) -> float:
+    """How far the chord of the whole segment passes from the helix of the vertex farthest
+    from its axis, ``r (1 - cos(angle / 2))``: the most any point of the body is from the
+    chord of its path (0 for a translation)."""
+    if not segment.angle:
+        return 0.0
+    return _radius(segment, vertices) * (1 - math.cos(segment.angle / 2))
+
+
+def _radius(segment: ScrewSegment, vertices: np.ndarray) -> float:
+    """The largest distance of a vertex from the segment's axis."""
+    assert segment.axis is not None  # of a turning segment
+    rel = vertices - segment.centre
+    radial = rel - (rel @ segment.axis)[:, None] * segment.axis
+    return float(np.linalg.norm(radial, axis=1).max(initial=0.0))
 
 
 def plan(segment: ScrewSegment, mesh: trimesh.Trimesh, steps: int, tolerance: float) -> Plan:
@@ -162,11 +191,12 @@ def plan(segment: ScrewSegment, mesh: trimesh.Trimesh, steps: int, tolerance: fl
     labels = coplanar_regions(parts, float(np.linalg.norm(np.ptp(mesh.vertices, axis=0))))
     spans, clamped = {}, 0
     for k in parts.polygons:
-        if steps == 1:
+        if not segment.angle:
             spans[k] = np.ones(len(parts.polygons[k]), dtype=np.int64)
             continue
-        spans[k], near = _spans(segment, parts, k, steps)
-        clamped += int(near.sum())
+        turn = _turns(segment, parts, k)
+        spans[k] = _spans(turn, segment.angle, steps)
+        clamped += int((turn < spans[k] * segment.angle / steps).sum())
     every: np.ndarray | list[int] = (
         np.concatenate([labels[k] for k in parts.polygons]) if parts.polygons else []
     )
@@ -237,17 +267,15 @@ def coplanar_regions(parts: FaceParts, size: float) -> dict[int, np.ndarray]:
     return out
 
 
-def _spans(
-    segment: ScrewSegment, parts: FaceParts, k: int, steps: int
-) -> tuple[np.ndarray, np.ndarray]:
-    """(spans, near): the fine steps each polygon of size k may be swept over in one piece
-    (even, at least 2), and which of them reach the edge of regression.
+def _turns(segment: ScrewSegment, parts: FaceParts, k: int) -> np.ndarray:
+    """How far each polygon of size k may be swept in one piece (radians; 0 where it
+    reaches the edge of regression).
 
     The lobe ``2 acos(A / B)`` is shortest at the part's largest B where A < 0 (it is over
     half a turn there), at its smallest where A > 0 (under half a turn); where A = 0 the
     piece may turn by anything short of a full turn."""
     axis, angle = segment.axis, segment.angle
-    assert axis is not None  # plan takes this for steps > 1 only: a turning segment (intervals)
+    assert axis is not None  # of a turning segment
     normals = parts.normals[parts.face[k]]
     xyz = parts.points[parts.polygons[k]]  # (P, k, 3)
     normal_advance = (normals @ axis) * segment.advance  # A
@@ -270,11 +298,18 @@ def _spans(
         clear = rising & (low > normal_advance)
         lobe = 2 * np.arccos(np.clip(normal_advance / low, -1.0, 1.0))
         turn[clear] = lobe[clear]
-    near = rising & ~clear & (high > normal_advance)
-    turn[near] = 0.0
+    turn[rising & ~clear & (high > normal_advance)] = 0.0  # the edge of regression
+    return turn
+
+
+def _spans(turn: np.ndarray, angle: float, steps: int) -> np.ndarray:
+    """The fine steps each polygon is swept over in one piece, of a segment turning by
+    ``angle`` in ``steps``: its lobe's, even and at least 2 (all of a grid of one step)."""
+    if steps == 1:
+        return np.ones(len(turn), dtype=np.int64)
     span = np.floor(turn / angle * steps).astype(np.int64)
     span -= span % 2
-    return np.clip(span, 2, steps + steps % 2), near
+    return np.clip(span, 2, steps + steps % 2)
 
 
 def positions(
@@ -339,19 +374,27 @@ def build_bodies(
     max_triangles: int = MAX_TRIANGLES,
 ) -> Built:
     """The solid swept by several closed, outward meshes, each along its own segments (an
-    arm's links): each body's pieces united on both grids, then the bodies united (so each
-    body's own swept volume comes too); the limit of :func:`build` is on all of them."""
-    planned = []
+    arm's links; consecutive segments of one screw joined, :func:`joined`): each body's
+    pieces united on both grids, then the bodies united (so each body's own swept volume
+    comes too); the limit of :func:`build` is on all of them. A body whose every segment
+    is swept in one step (:func:`one_step`) has one grid: its volume is not extrapolated,
+    and the area of the solid times the largest sagitta of those steps is added to the
+    volume's error."""
+    chosen: list[tuple[Plan, ...]] = []
+    chord = 0.0
     for mesh, segments in bodies:
+        moving = [s for s in joined(segments) if not s.still]
         vertices = np.asarray(mesh.vertices, dtype=float)
-        planned.append(
-            tuple(
+        own = one_step(mesh, moving, tolerance) if resolution is None else None
+        if own is None:
+            own = tuple(
                 plan(s, mesh, intervals(s, vertices, tolerance, resolution), tolerance)
-                for s in segments
-                if not s.still
+                for s in moving
             )
-        )
-    plans = tuple(p for body in planned for p in body)
+        else:
+            chord = max([chord, *(sagitta(s, vertices) for s in moving)])
+        chosen.append(own)
+    plans = tuple(p for body in chosen for p in body)
     triangles = sum(p.triangles for p in plans)
     if triangles > max_triangles:
         raise BuildError(
@@ -360,7 +403,7 @@ def build_bodies(
             "coarser --tolerance, fewer keyframes or a coarser mesh"
         )
     fine, coarse, volumes = [], [], []
-    for (mesh, segments), own in zip(bodies, planned):
+    for (mesh, segments), own in zip(bodies, chosen):
         if not own:  # a body that does not move: K at its pose
             placed = segments[0].place(mesh.vertices, 0.0) if segments else mesh.vertices
             still = solid_of(placed, mesh.faces, "the mesh")
@@ -373,4 +416,22 @@ def build_bodies(
         coarse.append(pair[1])
         volumes.append((4 * pair[0].volume() - pair[1].volume()) / 3)
     meshes = Pair(trimesh_of(unite(fine)), trimesh_of(unite(coarse)))
-    return Built(extrapolated(meshes, tolerance / REFINEMENT), plans, tuple(volumes))
+    solid = extrapolated(meshes, tolerance / REFINEMENT)
+    if chord:
+        solid = replace(solid, volume_error=(solid.volume_error or 0.0) + chord * solid.mesh_area)
+    return Built(solid, plans, tuple(volumes), chord)
+
+
+def one_step(
+    mesh: trimesh.Trimesh, segments: Sequence[ScrewSegment], tolerance: float
+) -> tuple[Plan, ...] | None:
+    """The plans of the segments each swept in one step, where every turning one's
+    sagitta (:func:`sagitta`) is within ONE_STEP of the ``tolerance`` (a motion sampled
+    into many short screws, whose grid of two steps would gain little from the
+    extrapolation it pays a second union for; a piece spans its segment either way);
+    None otherwise, or where no segment turns (a translation's pieces are exact)."""
+    vertices = np.asarray(mesh.vertices, dtype=float)
+    turning = [s for s in segments if s.angle]
+    if not turning or any(sagitta(s, vertices) > ONE_STEP * tolerance for s in turning):
+        return None
+    return tuple(plan(s, mesh, 1, tolerance) for s in segments)

@@ -14,6 +14,7 @@ test's search over the time (:mod:`swept.polyhedral.membership`).
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -22,6 +23,7 @@ from scipy.spatial.transform import Rotation
 from swept.frame import rotate
 
 STILL = 1e-12  # a turn (radians) below this is none: the segment is a translation
+SAME = 1e-9  # twists and poses equal to this (of their size) continue one screw
 
 
 def matrix(axis: np.ndarray, angle: float | np.ndarray) -> np.ndarray:
@@ -154,3 +156,47 @@ def screw_between(
     across = d - along
     centre = (across + np.cross(axis, across) / math.tan(angle / 2)) / 2
     return ScrewSegment(rotation, translation, omega, np.cross(centre, omega) + along)
+
+
+def joined(segments: Sequence[ScrewSegment]) -> tuple[ScrewSegment, ...]:
+    """The segments, each run of consecutive ones that continue one screw made one: where
+    a segment starts at the pose its predecessor ends at and has the same twist in its own
+    start frame (the keyframes of a uniform screw), ``P E(1) E(t) = P exp((1 + t) xi)``, so
+    a run of n is the first with n times its twist. Equal means to SAME of their size."""
+    out: list[ScrewSegment] = []
+    runs: list[int] = []
+    for segment in segments:
+        if out and _continues(out[-1], segment) and _same(out[-1], runs[-1], segment):
+            first, count = out[-1], runs[-1]
+            out[-1] = ScrewSegment(
+                first.rotation,
+                first.translation,
+                first.omega / count * (count + 1),
+                first.velocity / count * (count + 1),
+            )
+            runs[-1] = count + 1
+            continue
+        out.append(segment)
+        runs.append(1)
+    return tuple(out)
+
+
+def _close(a: np.ndarray, b: np.ndarray, size: float) -> bool:
+    return bool(np.abs(a - b).max() <= SAME * size)
+
+
+def _continues(last: ScrewSegment, segment: ScrewSegment) -> bool:
+    """``segment`` starts where ``last`` ends."""
+    rotation, translation = last.pose(1.0)
+    size = float(np.abs(translation).max() + np.abs(segment.translation).max())
+    return _close(rotation, segment.rotation, 1.0) and _close(
+        translation, segment.translation, size
+    )
+
+
+def _same(run: ScrewSegment, count: int, segment: ScrewSegment) -> bool:
+    """``segment``'s twist is that of each of the ``count`` segments joined in ``run``."""
+    omega, velocity = run.omega / count, run.velocity / count
+    turn = float(np.abs(omega).max() + np.abs(segment.omega).max())
+    speed = float(np.abs(velocity).max() + np.abs(segment.velocity).max())
+    return _close(omega, segment.omega, turn) and _close(velocity, segment.velocity, speed)
