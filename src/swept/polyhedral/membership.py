@@ -99,9 +99,11 @@ class MeshMembership:
             mid = (lo + hi) / 2
             reach = speed[owner] * (hi - lo) / 2
             body = segment.back(z[owner], mid)
-            found[owner[self._inside(body)]] = True
+            gap = self._box_gap(body)
+            boxed = np.flatnonzero(gap == 0)  # only there can the midpoint be inside K
+            found[owner[boxed[self._inside(body[boxed])]]] = True
             live = ~found[owner]
-            live &= self._box_gap(body) <= np.maximum(reach, tolerance)
+            live &= gap <= np.maximum(reach, tolerance)
             ask = np.flatnonzero(live & (reach <= far) & (reach > tolerance))
             if len(ask):
                 live[ask] = self._near(body[ask], reach[ask])
