@@ -10,6 +10,7 @@ import pytest
 import trimesh
 from scipy.spatial.transform import Rotation
 
+from polyhedral.meshes import l_block
 from swept.errors import BuildError
 from swept.polyhedral.assembly import FULL_TURN, ONE_STEP, build, one_step, plan, sagitta
 from swept.polyhedral.job import MeshSweep
@@ -31,9 +32,15 @@ def spans(item) -> list[int]:
 
 
 def test_coplanar_parts_are_one_piece():
-    """A translated cube: three faces move out, each two triangles, three pieces."""
-    item = plan(ScrewSegment(*STILL, np.zeros(3), np.array([0.3, -0.5, 0.7])), CUBE, 1, 1e-3)
-    assert item.parts.count == 6 and item.count == 3 and not item.pieces
+    """A translated cube: three faces move out, each two triangles, three pieces, each a
+    square swept as one polygon (its outline is convex). The L-block's top face is not
+    convex: it stays a region of its triangles."""
+    shift = ScrewSegment(*STILL, np.zeros(3), np.array([0.3, -0.5, 0.7]))
+    item = plan(shift, CUBE, 1, 1e-3)
+    assert item.parts.count == 6 and item.count == 3 and not item.regions
+    assert [(k, len(loops)) for (k, _, _), (loops, _) in item.pieces.items()] == [(4, 3)]
+    item = plan(shift, l_block(), 1, 1e-3)
+    assert len(item.regions) == 1 and len(item.regions[0][2]) > 2
 
 
 def test_a_pure_rotation_past_half_a_turn_is_one_piece_per_part():

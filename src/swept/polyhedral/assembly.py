@@ -4,7 +4,8 @@ Per segment, a time grid fine enough for the chordal tolerance (a point at dista
 the axis stays within the tolerance of the chord of its arc when the grid turns by
 ``2 acos(1 - tol / r)`` per step; a translation needs no grid: its pieces are exact
 prisms), the outward parts of the faces (:mod:`.faces`), each swept as closed pieces
-(:mod:`.pieces`), all united with K at the first pose in one manifold3d batch union.
+(:mod:`.pieces`), all united with K at the first pose in manifold3d batch unions (of
+GROUP pieces in their order, then of those groups).
 
 A piece must cover each of its points once, or its mesh intersects itself and the union is
 undefined. On a part the Jacobian keeps its sign, so a point is covered twice only where
@@ -44,13 +45,14 @@ from swept.errors import BuildError
 from swept.mesh.manifold import solid_of, trimesh_of, unite
 from swept.mesh.solid import Pair, Solid, extrapolated
 from swept.polyhedral.faces import FaceParts, outward_parts
-from swept.polyhedral.pieces import piece_arrays, region_arrays, with_midpoints
+from swept.polyhedral.pieces import convex_outline, piece_arrays, region_arrays, with_midpoints
 from swept.polyhedral.screw import ScrewSegment, joined
 
 FULL_TURN = 2 * math.pi * (1 - 1e-3)  # the most one piece turns: short of a full turn
 MAX_TRIANGLES = 1_500_000  # of the pieces on the fine grid, as swept.mesh.solid's limit
 REFINEMENT = 1.5  # shells thinner than tolerance / REFINEMENT are membranes of the union
 SAMPLES = 17  # times per segment at which the swept bounding box is estimated
+GROUP = 512  # pieces united at once, then the groups (for a motion of many short segments)
 ONE_STEP = 1 / 8  # of the tolerance: the sagitta under which a segment takes one step
 Progress = Callable[[str, int, int], None]
 
@@ -206,6 +208,7 @@ def plan(segment: ScrewSegment, mesh: trimesh.Trimesh, steps: int, tolerance: fl
         np.minimum.at(region_span, labels[k], spans[k])
     pieces: dict[tuple[int, int, int], list[tuple[np.ndarray, np.ndarray]]] = defaultdict(list)
     members: dict[int, list[tuple[np.ndarray, np.ndarray]]] = defaultdict(list)
+    planes: dict[int, np.ndarray] = {}
     for k, loops in parts.polygons.items():
         single = region_size[labels[k]] == 1
         for width in np.unique(spans[k][single]):
@@ -214,16 +217,21 @@ def plan(segment: ScrewSegment, mesh: trimesh.Trimesh, steps: int, tolerance: fl
                 pieces[(k, first, levels)].append((loops[chosen], mids[k][chosen]))
         for row in np.flatnonzero(~single):
             members[int(labels[k][row])].append((loops[row], mids[k][row]))
-    regions = tuple(
-        (first, levels, tuple(group))
-        for label, group in members.items()
-        for first, levels in _ranges(steps, int(region_span[label]))
-    )
+            planes[int(labels[k][row])] = parts.normals[parts.face[k][row]]
+    regions = []
+    for label, group in members.items():
+        outline = convex_outline(group, points, planes[label])
+        for first, levels in _ranges(steps, int(region_span[label])):
+            if outline is None:
+                regions.append((first, levels, tuple(group)))
+            else:
+                loop, sides = outline
+                pieces[(len(loop), first, levels)].append((loop[None], sides[None]))
     merged = {
         key: (np.concatenate([a for a, _ in v]), np.concatenate([b for _, b in v]))
         for key, v in pieces.items()
     }
-    return Plan(segment, steps, parts, points, merged, regions, clamped)
+    return Plan(segment, steps, parts, points, merged, tuple(regions), clamped)
 
 
 def _ranges(steps: int, width: int) -> list[tuple[int, int]]:
@@ -329,7 +337,8 @@ def union(
     mesh: trimesh.Trimesh, plans: Sequence[Plan], every: int, progress: Progress | None = None
 ) -> manifold3d.Manifold:
     """The union of K at the first pose and the pieces of every plan, on the grids of
-    ``every``-th node (1: the fine grid, 2: the coarse one)."""
+    ``every``-th node (1: the fine grid, 2: the coarse one): GROUP pieces at a time in
+    their order (each group near in time, so near in space), then the groups' unions."""
     vertices = np.asarray(mesh.vertices, dtype=float)
     start = None
     solids: list[manifold3d.Manifold] = []
@@ -349,7 +358,9 @@ def union(
             solids.append(solid_of(xyz, faces, "a plane's sweep"))
         if progress:
             progress("pieces", number, len(plans))
-    return unite(solids)
+    if len(solids) <= GROUP:
+        return unite(solids)
+    return unite([unite(solids[i : i + GROUP]) for i in range(0, len(solids), GROUP)])
 
 
 def build(

@@ -101,6 +101,40 @@ def _faces(k: int, levels: int) -> np.ndarray:
     return np.concatenate([walls, caps])
 
 
+def convex_outline(
+    members: list[tuple[np.ndarray, np.ndarray]], points: np.ndarray, normal: np.ndarray
+) -> tuple[np.ndarray, np.ndarray] | None:
+    """The boundary of polygons of one plane (``members``, (loop, mids) pairs, as for
+    :func:`region_arrays`) as one polygon, its ids and its sides' midpoints, counter-
+    clockwise about ``normal``, where it is a single convex loop (its sides the members'
+    unshared ones; points on a straight side allowed), which :func:`piece_arrays` sweeps
+    as it sweeps a part (its caps fans about its centre); None otherwise."""
+    starts = np.concatenate([loop for loop, _ in members])
+    ends = np.concatenate([np.roll(loop, -1) for loop, _ in members])
+    middles = np.concatenate([mids for _, mids in members])
+    span = int(max(starts.max(), ends.max())) + 1
+    outer = ~np.isin(starts * span + ends, ends * span + starts)
+    starts, ends, middles = starts[outer], ends[outer], middles[outer]
+    if len(np.unique(starts)) != len(starts):
+        return None  # a point the boundary passes twice
+    following = dict(zip(starts.tolist(), range(len(starts))))
+    order = [0]
+    while len(order) <= len(starts):
+        step = following.get(int(ends[order[-1]]))
+        if step is None or step == 0:
+            break
+        order.append(step)
+    if len(order) != len(starts) or ends[order[-1]] != starts[0]:
+        return None  # more than one loop
+    loop, sides = starts[order], middles[order]
+    edges = points[np.roll(loop, -1)] - points[loop]
+    turns = np.cross(edges, np.roll(edges, -1, axis=0)) @ normal
+    sizes = np.linalg.norm(edges, axis=1) * np.linalg.norm(np.roll(edges, -1, axis=0), axis=1)
+    if (turns < -1e-9 * sizes).any():
+        return None  # not convex
+    return loop, sides
+
+
 def region_arrays(
     table: np.ndarray,
     members: list[tuple[np.ndarray, np.ndarray]],
