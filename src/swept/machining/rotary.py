@@ -15,7 +15,7 @@ is the tilted cutter's Minkowski sum with the path: the 3-axis closed forms in t
 frame (:func:`tool_frame`). A move that turns the axis is not a Minkowski sum: the cutter's
 inscribed mesh is swept by the general engine along screws (:mod:`swept.polyhedral`).
 One angle turning, with the tip still or moving along the turning axis (which is then a
-fixed world axis through the tip), is exactly one screw; any other turn is bisected into
+fixed world axis through the tip), is exactly one screw; any other turn is cut into
 Chasles' screws within ``FRACTION`` of the tolerance of the true motion
 (:func:`swept.polyhedral.sampling.sampled_screws`). A turning arc (G2, G3 with A, B or C
 changing) is such a motion too: the tip follows the arc or helix (``Segment.point``), the

@@ -8,7 +8,7 @@ meshed as a closed surface, and all are united once (docs/meshes.md).
 
 - :mod:`.screw`: a constant-twist segment, its poses, Chasles' screw between two poses;
 - :mod:`.motion`: the spec's motions or a keyframe file -> segments;
-- :mod:`.sampling`: any motion of one parameter bisected into screws within a bound;
+- :mod:`.sampling`: any motion of one parameter cut into screws within a bound;
 - :mod:`.trajectory`: an arm's link meshes along a joint trajectory, sampled so;
 - :mod:`.sampled`: a mesh moved by a Python function of time, sampled so;
 - :mod:`.faces`: the parts of the faces that move outward, cut conformingly along folds;
