@@ -7,12 +7,14 @@ keyframes (positions by cubic spline, turns by scipy's RotationSpline). swept bu
 from one exact rotation, (b) from the screws between its keyframes, (c) by sampling the
 spline into screws within a quarter of the tolerance (swept.polyhedral.sampled); (b) and
 (c) have no closed form, so the truth is swept's certified value at a fine tolerance, its
-bound printed. The peers (libigl, gpytoolbox, Warp on the CPU: ``pip install -e
-".[bench]"``) get the same mesh and the true poses at their own counts. Printed per run:
-seconds, relative volume error, and for the peers their time and error over swept's (for
-(b) and (c), over the larger of swept's error and the truth's own bound).
+bound printed. swept runs at two tolerances (the finer first). The peers (libigl,
+gpytoolbox, Warp on the CPU: ``pip install -e ".[bench]"``) get the same mesh and the true
+poses at their own counts. Printed per run: seconds, relative volume error, and for the
+peers their time and error over swept's at each of its tolerances, "fine / coarse" (for
+(b) and (c), the error over the larger of swept's error and the truth's own bound).
 
     python benchmarks/bench_mesh_peers.py
+    python benchmarks/bench_mesh_peers.py --fastest   # each peer's fastest setting only
 """
 
 from __future__ import annotations
@@ -49,7 +51,7 @@ class Case:
     motion: Poses
     swept: Callable[[float], tuple[float, float]]  # tolerance -> (volume, bound)
     exact: float | None = None
-    tolerance: float = 1e-3  # swept's, timed
+    tolerances: tuple[float, ...] = (1e-3, 1e-2)  # swept's, timed
     truth_tolerance: float = 2e-4  # swept's finer run, the truth where there is no exact one
 
     def transforms(self, count: int) -> np.ndarray:
@@ -103,7 +105,7 @@ def bracket_case() -> Case:
         result = sweep_mesh(job, tolerance)
         return result.volume, float(result.solid.volume_bound)
 
-    return Case("bracket, keyframed screw 1.5 turns", bracket, motion, ours)
+    return Case("bracket, keyframed screw 1.5 turns", bracket, motion, ours, None, (1e-3, 3e-3))
 
 
 def bar_case() -> Case:
@@ -122,7 +124,7 @@ def bar_case() -> Case:
         result = sweep_motion(bar, motion, tolerance)
         return result.volume, float(result.solid.volume_bound)
 
-    return Case("ball-ended bar, 20-keyframe spline", bar, motion, ours, None, 3e-3, 1e-3)
+    return Case("ball-ended bar, 20-keyframe spline", bar, motion, ours, None, (3e-3, 1e-2), 1e-3)
 
 
 SETTINGS = (
@@ -160,13 +162,14 @@ def _arrays(case: Case) -> tuple[np.ndarray, np.ndarray]:
 
 
 def main() -> None:
+    fastest = "--fastest" in sys.argv[1:]
     installed = {peer for peer, _, _ in SETTINGS if peers.available(peer)}
     for peer in sorted({p for p, _, _ in SETTINGS} - installed):
         print(f"# {peer}: not installed, skipped (pip install -e '.[bench]')")
     peers.warm_up(installed)
     print(
         f"{'case':36} {'method':12} {'setting':28} {'seconds':>8} {'vol. error':>11}"
-        "  time/ours  error/ours"
+        "  time/ours (fine / coarse)  error/ours"
     )
     for case in (cube_case(), bracket_case(), bar_case()):
         truth, bound = case.exact, 0.0
@@ -176,27 +179,33 @@ def main() -> None:
                 f"# {case.name}: truth swept at tolerance {case.truth_tolerance:g}, "
                 f"{truth:.6g} +- {bound:.2g}"
             )
-        start = time.perf_counter()
-        volume, own = case.swept(case.tolerance)
-        ours_seconds = time.perf_counter() - start
-        ours_error = volume / truth - 1
-        print(
-            f"{case.name:36} {'swept':12} {f'tolerance {case.tolerance:g}':28} {ours_seconds:8.2f} "
-            f"{ours_error:+11.4%}  (own bound {own / truth:.2%})",
-            flush=True,
-        )
+        ours = []  # (seconds, error) per tolerance
+        for tolerance in case.tolerances:
+            start = time.perf_counter()
+            volume, own = case.swept(tolerance)
+            ours.append((time.perf_counter() - start, volume / truth - 1))
+            print(
+                f"{case.name:36} {'swept':12} {f'tolerance {tolerance:g}':28} "
+                f"{ours[-1][0]:8.2f} {ours[-1][1]:+11.4%}  (own bound {own / truth:.2%})",
+                flush=True,
+            )
+        done: set[str] = set()
         for peer, label, run in SETTINGS:
-            if peer not in installed:
+            if peer not in installed or (fastest and peer in done):
                 continue
+            done.add(peer)
             with peers.quiet():
                 start = time.perf_counter()
                 result = run(case)
                 seconds = time.perf_counter() - start
             error = result / truth - 1
-            floor = max(abs(ours_error), bound / truth, 1e-12)
+            times = " / ".join(f"{seconds / t:.3g}" for t, _ in ours)
+            errors = " / ".join(
+                f"{abs(error) / max(abs(e), bound / truth, 1e-12):.3g}" for _, e in ours
+            )
             print(
                 f"{case.name:36} {peer:12} {label:28} {seconds:8.2f} {error:+11.4%}"
-                f"  {seconds / ours_seconds:8.1f}x {abs(error) / floor:10.1f}x",
+                f"  {times:>12}x {errors:>12}x",
                 flush=True,
             )
 
