@@ -5,11 +5,12 @@ from __future__ import annotations
 
 import numpy as np
 import trimesh
+from scipy.spatial.transform import Rotation
 
 from swept.mesh.winding import winding_numbers
 from swept.polyhedral.assembly import swept_bounds
 from swept.polyhedral.membership import MeshMembership
-from swept.polyhedral.screw import ScrewSegment
+from swept.polyhedral.screw import ScrewSegment, screw_between
 
 CUBE = trimesh.creation.box(bounds=[[0, 0, 0], [1, 1, 1]])
 
@@ -54,3 +55,16 @@ def test_several_segments_are_a_union():
     membership = MeshMembership(CUBE, [right, up])
     points = np.array([[1.5, 0.5, 0.5], [1.5, 1.5, 0.5], [0.5, 1.5, 0.5], [2.5, 0.5, 0.5]])
     assert membership.contains(points).tolist() == [True, True, False, False]
+
+
+def test_a_segments_box_holds_the_mesh_at_every_time():
+    """The box a segment's search is limited to holds every vertex of a sphere at 4001
+    times along a screw that turns by 2.5 rad about a tilted axis while rising: a point
+    outside it cannot be in the sweep."""
+    ball = trimesh.creation.icosphere(2)
+    turns = Rotation.from_rotvec([[0, 0, 0], [1.2, -0.8, 2.0]]).as_matrix()
+    segment = screw_between(turns[0], np.zeros(3), turns[1], np.array([0.5, 2.0, -1.0]))
+    lower, upper = MeshMembership(ball, [segment])._swept_box(segment)
+    rotation, shift = segment.pose(np.linspace(0, 1, 4001))
+    placed = np.einsum("nij,kj->nki", rotation, ball.vertices) + shift[:, None]
+    assert (placed >= lower).all() and (placed <= upper).all()

@@ -26,6 +26,7 @@ from swept.mesh.proximity import within
 from swept.mesh.winding import winding_numbers
 from swept.polyhedral.screw import ScrewSegment
 
+BOX_TIMES = 17  # times at which a segment's box is placed
 CHUNK = 4096  # points searched together
 FAR = 0.05  # of K's diagonal: a reach beyond it is split without asking the distance
 MAX_INTERVALS = 2_000_000  # live intervals of one chunk before it is halved
@@ -39,11 +40,13 @@ class MeshMembership:
     segments: Sequence[ScrewSegment]
     lower: np.ndarray = field(init=False)
     upper: np.ndarray = field(init=False)
+    hull: np.ndarray = field(init=False)
 
     def __post_init__(self):
         bounds = np.asarray(self.mesh.bounds, dtype=float)
         object.__setattr__(self, "lower", bounds[0])
         object.__setattr__(self, "upper", bounds[1])
+        object.__setattr__(self, "hull", np.asarray(self.mesh.convex_hull.vertices, dtype=float))
 
     @property
     def diagonal(self) -> float:
@@ -56,12 +59,25 @@ class MeshMembership:
         tolerance = 1e-6 * self.diagonal if tolerance is None else float(tolerance)
         inside = np.zeros(len(points), dtype=bool)
         for segment in self.segments:
+            lower, upper = self._swept_box(segment)
+            near = np.all((points >= lower - tolerance) & (points <= upper + tolerance), axis=1)
             for start in range(0, len(points), CHUNK):
                 rows = np.arange(start, min(start + CHUNK, len(points)))
-                rows = rows[~inside[rows]]
+                rows = rows[~inside[rows] & near[rows]]
                 if len(rows):
                     inside[rows] = self._segment(segment, points[rows], tolerance)
         return inside
+
+    def _swept_box(self, segment: ScrewSegment) -> tuple[np.ndarray, np.ndarray]:
+        """A box that holds K along the whole segment: its hull's vertices at BOX_TIMES
+        times, grown by how far a point moves in half their spacing (every point runs its
+        helix at a constant speed, the largest at a hull vertex: the speed grows with the
+        distance from the axis, a convex function)."""
+        rotation, shift = segment.pose(np.linspace(0.0, 1.0, BOX_TIMES))
+        placed = np.einsum("nij,kj->nki", rotation, self.hull) + shift[:, None]
+        grow = float(segment.speed(self.hull).max()) / (2 * (BOX_TIMES - 1))
+        placed = placed.reshape(-1, 3)
+        return placed.min(axis=0) - grow, placed.max(axis=0) + grow
 
     def _inside(self, body: np.ndarray) -> np.ndarray:
         return winding_numbers(self.mesh.vertices, self.mesh.faces, body) > 0.5
