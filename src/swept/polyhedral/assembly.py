@@ -70,7 +70,7 @@ class Plan:
     points: np.ndarray  # the parts' points, then their sides' midpoints
     pieces: dict[tuple[int, int, int], tuple[np.ndarray, np.ndarray]]  # -> (loops, mids)
     regions: tuple[tuple[int, int, tuple[tuple[np.ndarray, np.ndarray], ...]], ...]
-    clamped: int  # parts near the edge of regression, swept in pieces of the least span
+    clamped: int  # parts swept past their lobe (near the edge of regression): the least span
 
     @property
     def count(self) -> int:
@@ -136,12 +136,9 @@ def swept_bounds(mesh: trimesh.Trimesh, segments: Sequence[ScrewSegment]) -> np.
     """(2, 3) the box of K's convex hull's vertices at SAMPLES times per segment: the swept
     solid's bounding box, within the sagitta of the arcs between the samples."""
     hull = np.asarray(mesh.convex_hull.vertices, dtype=float)
-    times = np.linspace(0, 1, SAMPLES)
-    placed = [hull]
-    for segment in segments:
-        rotation, shift = segment.pose(times)
-        placed.append((np.einsum("nij,kj->nki", rotation, hull) + shift[:, None]).reshape(-1, 3))
-    everything = np.concatenate(placed[1:] if segments else placed)
+    poses = (s.pose(np.linspace(0, 1, SAMPLES)) for s in segments)
+    placed = [(np.einsum("nij,kj->nki", r, hull) + x[:, None]).reshape(-1, 3) for r, x in poses]
+    everything = np.concatenate(placed) if placed else hull
     return np.array([everything.min(axis=0), everything.max(axis=0)])
 
 
@@ -426,7 +423,9 @@ def build_bodies(
         fine.append(pair[0])
         coarse.append(pair[1])
         volumes.append((4 * pair[0].volume() - pair[1].volume()) / 3)
-    meshes = Pair(trimesh_of(unite(fine)), trimesh_of(unite(coarse)))
+    united = trimesh_of(unite(fine))
+    same = all(a is b for a, b in zip(fine, coarse))  # one grid for every body
+    meshes = Pair(united, united if same else trimesh_of(unite(coarse)))
     solid = extrapolated(meshes, tolerance / REFINEMENT)
     if chord:
         solid = replace(solid, volume_error=(solid.volume_error or 0.0) + chord * solid.mesh_area)
