@@ -233,15 +233,19 @@ def _roots(
     return [(symbol, root) for root in sorted(roots)]
 
 
-def box_surface(region: Region, counts: tuple[int, int, int]) -> tuple[np.ndarray, np.ndarray]:
+def box_surface(
+    region: Region, grid: tuple[int | np.ndarray, int | np.ndarray, int | np.ndarray]
+) -> tuple[np.ndarray, np.ndarray]:
     """(q (n, N), triangles (m, 3)): the boundary of the region, outward in q-space.
 
     A structured grid on each of the six faces of the unit cube, sharing the lattice
     points of the edges, so the surface is closed; (e1 x e2) = +d on the face normal to
     axis d for the cyclic order (d, e1, e2), flipped on the lower side; then mapped onto
-    the region (:meth:`Region.points`), which keeps the orientation.
+    the region (:meth:`Region.points`), which keeps the orientation. ``grid`` gives per
+    axis a point count (uniform) or the sorted unit positions, 0 first and 1 last.
     """
-    na, nb, nc = counts
+    positions = [np.linspace(0.0, 1.0, g) if isinstance(g, int) else np.asarray(g) for g in grid]
+    na, nb, nc = (len(p) for p in positions)
     index = np.arange(na * nb * nc).reshape(na, nb, nc)
     pieces = []
     for d in range(3):
@@ -255,7 +259,7 @@ def box_surface(region: Region, counts: tuple[int, int, int]) -> tuple[np.ndarra
     triangles = np.concatenate(pieces)
     used, remap = np.unique(triangles, return_inverse=True)
     ia, ib, ic = np.unravel_index(used, (na, nb, nc))
-    unit = np.stack([ia / (na - 1), ib / (nb - 1), ic / (nc - 1)], -1)
+    unit = np.stack([positions[0][ia], positions[1][ib], positions[2][ic]], -1)
     return region.points(unit), remap.reshape(-1, 3)
 
 

@@ -23,6 +23,7 @@ from scipy.sparse.csgraph import connected_components
 
 from swept.errors import BuildError
 from swept.mesh.certify import Check
+from swept.mesh.lattice import Lattice, every_other, graded, lattice_triangles
 from swept.mesh.manifold import arrays_of, solid_of, trimesh_of, unite
 from swept.mesh.regions import (
     Region,
@@ -212,8 +213,13 @@ def union_pair(
             "no solid built"
         )
     spacing = _chordal_spacing(sweep, boxes, tolerance / refinement**2, spacing)
-    fine_counts = [_even(counts_for(box, spacing)) for box in boxes]
-    triangles = sum(_triangles(counts) for counts in fine_counts)
+    lattices = graded(
+        sweep.evaluate,
+        boxes,
+        tolerance / refinement**2,
+        [_even(counts_for(box, spacing)) for box in boxes],
+    )
+    triangles = sum(lattice_triangles(lattice) for lattice in lattices)
     if triangles > max_triangles:
         raise BuildError(
             f"the union would take {len(boxes)} pieces of {triangles} triangles in all, "
@@ -227,10 +233,9 @@ def union_pair(
             "along a curved rank-deficiency set they are not cut along); no solid built"
         )
     inward = [np.median(d) < 0 for d in dets]
-    coarse_counts = [triple((n - 1) // 2 + 1 for n in counts) for counts in fine_counts]
     fine, coarse = each(
         lambda grid: _union(sweep, boxes, inward, *grid),
-        [(fine_counts, tolerance), (coarse_counts, 4 * tolerance)],
+        [(lattices, tolerance), ([every_other(lattice) for lattice in lattices], 4 * tolerance)],
     )
     return Pair(fine, coarse, tuple(notes))
 
@@ -300,12 +305,6 @@ def _check_cover(sweep: Sweep, mesh: trimesh.Trimesh, count: int = 400) -> None:
         )
 
 
-def _triangles(counts: tuple[int, int, int]) -> int:
-    """Triangles of a region's boundary grid with these point counts."""
-    a, b, c = (n - 1 for n in counts)
-    return 4 * (a * b + b * c + a * c)
-
-
 def _even(counts: tuple[int, int, int]) -> tuple[int, int, int]:
     """Grid counts with an even number of intervals per axis, so that the coarse grid of
     the extrapolation is exactly every other line (a step ratio of 2 on every axis, which
@@ -317,10 +316,10 @@ def _union(
     sweep: Sweep,
     boxes: list[Region],
     inward: list[bool],
-    counts: list[tuple[int, int, int]],
+    lattices: list[Lattice],
     reach: float,
 ) -> trimesh.Trimesh:
-    """The union of the images of the boxes, each meshed with its grid ``counts`` and
+    """The union of the images of the boxes, each meshed on its ``lattices`` entry and
     oriented out (flipped where ``inward``: det x_q < 0 there), with the vertices it adds
     on box edges lifted onto their exact crease.
 
@@ -333,8 +332,8 @@ def _union(
     nothing.
     """
     pieces = []
-    for box, flip, count in zip(boxes, inward, counts):
-        q, triangles = box_surface(box, count)
+    for box, flip, lattice in zip(boxes, inward, lattices):
+        q, triangles = box_surface(box, lattice)
         if flip:
             triangles = triangles[:, ::-1]
         pieces.append((sweep.evaluate(q), q, triangles))
