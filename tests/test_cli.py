@@ -72,6 +72,7 @@ def test_examples_lists_builtins(capsys):
     listing = capsys.readouterr().out
     for name in ("paper-rotated-surface", "paper-robot-rrprr", "torus", "capsule"):
         assert name in listing
+    assert "seed" not in listing.lower()  # the papers by their authors, not by our label
 
 
 BAD_SPEC = """

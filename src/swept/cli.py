@@ -452,7 +452,7 @@ def demo(
     formats: FormatOption = "stl",
     time_limit: TimeLimitOption = TIME_LIMIT,
 ) -> None:
-    """Run the built-in default example (seed 000's rotated surface)."""
+    """Run the built-in default example (Abdel-Malek and Yang's rotated surface)."""
     run_sweep(examples.DEFAULT, out_dir, formats, None, 1e-3, 3.0, True, time_limit=time_limit)
 
 
