@@ -250,9 +250,11 @@ def solve_and_save(
         tasks: dict[str, TaskID] = {}
 
         def progress(stage: str, index: int, total: int) -> None:
+            # index -1: begun, nothing done; the bar pulses (no total) until a step ends
             if stage not in tasks:
-                tasks[stage] = bar.add_task(stage, total=total)
-            bar.update(tasks[stage], completed=index + 1)
+                tasks[stage] = bar.add_task(stage, total=None if index < 0 else total)
+            if index >= 0:
+                bar.update(tasks[stage], total=total, completed=index + 1)
 
         result = solve(
             sweep,

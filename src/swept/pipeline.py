@@ -221,7 +221,8 @@ def solve(
     progress : callable, optional
         Called as ``progress(stage, i, n)`` while a stage runs: ``"singular"``, ``"mesh"``,
         ``"solid"`` and ``"check"`` for a sweep (a stage's label when its solid is built
-        stage by stage), ``"moves"`` for a machining job.
+        stage by stage), ``"moves"`` for a machining job; ``i`` is -1 as a stage begins
+        (nothing done yet), then the index of each step as it ends.
     solid : bool, default True
         Trim the strata to the watertight boundary of x(Q) and measure it; False stops at the
         meshed strata.
@@ -317,7 +318,7 @@ def solve(
         return Result(sweep, analysis.strata, patches, notes, timings, absolute)
     start = time.perf_counter()
     if progress:
-        progress("solid", 0, 1)
+        progress("solid", -1, 1)  # started, nothing done: the bar runs until it is built
     # With 5 or more parameters no union of 3-face images is sure to cover x(Q) (a point's
     # preimage can miss every 3-face): where x(Q) is convex its strata's hull is, first.
     first = method == "jacobian" and len(sweep.parameters) >= 5
@@ -353,6 +354,8 @@ def solve(
         refused = str(exc).removesuffix("; no solid built")
         body = replace(hull, notes=(f"no union of 3-face regions: {refused}", *hull.notes))
     timings["solid"] = time.perf_counter() - start
+    if progress:
+        progress("solid", 0, 1)
     return _finished(sweep, analysis.strata, patches, notes, timings, absolute, body, progress)
 
 
@@ -399,11 +402,13 @@ def _finished(
     timings["classify"] = time.perf_counter() - start
     start = time.perf_counter()
     if progress:
-        progress("check", 0, 1)
+        progress("check", -1, 1)
     from swept.output.export import concatenate_patches
 
     soup = concatenate_patches(patches) if not len(body.mesh.faces) else None
     body = certify(sweep, body, tolerance, strata=soup)
+    if progress:
+        progress("check", 0, 1)
     timings["check"] = time.perf_counter() - start
     return Result(sweep, strata, patches, notes + body.notes, timings, tolerance, body, shares)
 
