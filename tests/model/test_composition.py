@@ -7,6 +7,7 @@ import numpy as np
 import sympy as sp
 
 import swept
+from swept.model.motions import carried, composed
 
 REPRO = Path(__file__).parents[1] / "fuzz_repro"
 
@@ -47,3 +48,13 @@ def test_fifteen_dh_rows_load():
     sweep = swept.load(REPRO / "many-dh-rows.toml")
     assert len(sweep.motions) == 15 and sum(len(c.args) for c in sweep.point) > 100
     assert time.perf_counter() - started < 30
+
+
+def test_the_composed_map_carries_a_point_as_the_sweep_does():
+    """composed (the motions as one map A x + xi, for the SDE) and carried (a point moved
+    motion by motion, for the sweep and the reach shell) are one composition."""
+    sweep = swept.load(swept.examples.path("paper-robot-rrprr"))
+    a, xi = composed(sweep.motions)
+    point = sweep.entity.position
+    assert list(carried(point, sweep.motions)) == list((a * point + xi).applyfunc(sp.expand))
+    assert list(carried(point, ())) == list(point)

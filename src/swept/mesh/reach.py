@@ -44,6 +44,7 @@ from functools import reduce
 import numpy as np
 import sympy as sp
 
+from swept.model.motions import carried
 from swept.model.sweep import Sweep
 
 PRECISION = 1e-3  # of the diagonal: how close the shell comes to the true extreme distances
@@ -88,10 +89,7 @@ def reach_shell(sweep: Sweep) -> Shell | None:
     )
     if len(left) > MOST_LEFT:
         return None
-    for motion in kept:
-        rotation, translation = motion.rigid()
-        point = (rotation * point + translation).applyfunc(sp.expand)
-    offset = point - local
+    offset = carried(point, kept) - local
     if sweep.domain is not None:
         offset = offset.xreplace(sweep.domain.substitution)
     symbols = [s for s in sweep.symbols if s in offset.free_symbols]

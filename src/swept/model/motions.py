@@ -7,6 +7,7 @@ point carried by its joints from the last to the first.
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Protocol
 
@@ -20,6 +21,26 @@ class Motion(Protocol):
     def kind(self) -> str: ...  # read-only: the motions are frozen dataclasses
 
     def rigid(self) -> tuple[sp.Matrix, sp.Matrix]: ...
+
+
+def carried(point: sp.Matrix, motions: Sequence[Motion]) -> sp.Matrix:
+    """``point`` (3 x 1) carried by ``motions``, motion 1 first, expanded after every motion:
+    each step then multiplies sums no longer than the result's, where one expansion at the
+    end (of a tree that triples with each motion) took minutes for twenty rotations."""
+    x = point.applyfunc(sp.expand)
+    for motion in motions:
+        rotation, translation = motion.rigid()
+        x = (rotation * x + translation).applyfunc(sp.expand)
+    return x
+
+
+def composed(motions: Sequence[Motion]) -> tuple[sp.Matrix, sp.Matrix]:
+    """x -> R_m( ... R_1 x + Y_1 ... ) + Y_m as one (A, xi), motion 1 applied first."""
+    a, xi = sp.eye(3), sp.zeros(3, 1)
+    for motion in motions:
+        r, y = motion.rigid()
+        a, xi = r * a, r * xi + y
+    return a, xi
 
 
 NEGLIGIBLE = 1e-17  # of a size that floats resolve: below double precision, exactly 0

@@ -14,7 +14,7 @@ from swept.expr import MAX_MAGNITUDE
 from swept.lambdified import vectorise
 from swept.model.domain import Domain
 from swept.model.entity import ImplicitEntity, ParametricEntity
-from swept.model.motions import NEGLIGIBLE, Motion
+from swept.model.motions import NEGLIGIBLE, Motion, carried
 from swept.model.parameter import Parameter
 
 
@@ -121,17 +121,9 @@ class Sweep:
 
     @cached_property
     def point(self) -> sp.Matrix:
-        """x(q) as a 3x1 SymPy matrix, motions composed in order (then phi, if any).
-
-        Expanded after every motion: each step then multiplies sums no longer than the
-        result's, where one expansion at the end (of a tree that triples with each motion)
-        took minutes for twenty rotations. The expanded form is canonical, so the map is
-        the same either way.
-        """
-        x = self.entity.position.applyfunc(sp.expand)
-        for motion in self.motions:
-            rotation, translation = motion.rigid()
-            x = (rotation * x + translation).applyfunc(sp.expand)
+        """x(q) as a 3x1 SymPy matrix, motions composed in order (then phi, if any),
+        expanded (:func:`~swept.model.motions.carried`)."""
+        x = carried(self.entity.position, self.motions)
         if self.domain is not None:
             x = x.xreplace(self.domain.substitution).applyfunc(sp.expand)
         ranges = {p.symbol: float(max(abs(p.lower), abs(p.upper))) for p in self.parameters}

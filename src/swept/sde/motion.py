@@ -18,6 +18,7 @@ import sympy as sp
 from swept.errors import MotionError
 from swept.lambdified import vectorise
 from swept.model import Sweep
+from swept.model.motions import composed
 
 T = sp.Symbol("t", real=True)
 RIGID_TOL = 1e-8
@@ -344,7 +345,7 @@ def _motion_parameters(sweep: Sweep, rigid: tuple[sp.Matrix, sp.Matrix]) -> list
 
 def _time_motion(sweep: Sweep, motions: Sequence, label: str) -> TimeMotion:
     """Compose ``motions`` (first applied first) with every parameter mapped onto t."""
-    a, xi = _compose(motions)
+    a, xi = composed(motions)
     parameters = _motion_parameters(sweep, (a, xi))
     driven = {p.symbol: p.lower + (p.upper - p.lower) * T for p in parameters}
     entity = set().union(*(c.free_symbols for c in sweep.entity_point))
@@ -387,16 +388,7 @@ def spec_motions(sweep: Sweep) -> tuple[TimeMotion, ...]:
 def composed_motion(sweep: Sweep) -> TimeMotion | None:
     """All motions composed, where one parameter drives them (a one-parameter sweep)."""
     driving = [m for m in sweep.motions if _motion_parameters(sweep, m.rigid())]
-    if len(driving) < 2 or len(_motion_parameters(sweep, _compose(sweep.motions))) != 1:
+    if len(driving) < 2 or len(_motion_parameters(sweep, composed(sweep.motions))) != 1:
         return None
     label = f"{sweep.source}: composed motion ({_describe(sweep, sweep.motions)})"
     return _time_motion(sweep, sweep.motions, label)
-
-
-def _compose(motions: Sequence) -> tuple[sp.Matrix, sp.Matrix]:
-    """x -> R_m( ... R_1 x + Y_1 ... ) + Y_m as one (A, xi), motion 1 applied first."""
-    a, xi = sp.eye(3), sp.zeros(3, 1)
-    for motion in motions:
-        r, y = motion.rigid()
-        a, xi = r * a, r * xi + y
-    return a, xi
