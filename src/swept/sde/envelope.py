@@ -36,7 +36,7 @@ from scipy.spatial import cKDTree
 from swept.errors import BuildError, EnvelopeError
 from swept.lambdified import vectorise
 from swept.mesh.manifold import solid_of, trimesh_of, unite
-from swept.mesh.solid import Solid
+from swept.mesh.solid import Pair, Solid, extrapolated
 from swept.model import Sweep
 from swept.sde.field import SweepField, sweep_field
 from swept.sde.motion import TimeMotion, composed_motion, move, spec_motions
@@ -433,19 +433,12 @@ def envelope_solid(
         coarse = _placed(mesh_surfaces(patches, max(resolution // 2, 4)), motion)
     steps = steps or default_steps(motion, fine, tolerance)
     steps += steps % 2
-    high = _build(fine, field, steps)
-    low = _build(coarse, field, steps // 2)
     notes = (
         f"envelope: {steps} time steps, {len(fine.faces)} boundary triangles; "
         f"pieces turn at most {np.degrees(TURN):.0f} degrees",
     )
-    return replace(
-        high,
-        volume=(4 * high.mesh_volume - low.mesh_volume) / 3,
-        area=(4 * high.mesh_area - low.mesh_area) / 3,
-        volume_error=abs(high.mesh_volume - low.mesh_volume) / 3,
-        notes=motion.notes + notes,
-    )
+    pair = Pair(_build(fine, field, steps), _build(coarse, field, steps // 2), motion.notes + notes)
+    return extrapolated(pair, thin=0.0)  # every shell kept, as the union left it
 
 
 def sweep_envelope(
@@ -473,8 +466,8 @@ def _placed(boundary: Boundary, motion: TimeMotion) -> Boundary:
     return boundary if motion.start is None else boundary.moved(*motion.start)
 
 
-def _build(boundary: Boundary, field: SweepField, steps: int) -> Solid:
-    """The union of sigma_0(M), sigma_1(M) and the pieces, with its shells counted."""
+def _build(boundary: Boundary, field: SweepField, steps: int) -> trimesh.Trimesh:
+    """The union of sigma_0(M), sigma_1(M) and the pieces."""
     motion = field.motion
     times = np.linspace(0.0, 1.0, steps + 1)
     nudge = 1e-2 / steps
@@ -484,15 +477,4 @@ def _build(boundary: Boundary, field: SweepField, steps: int) -> Solid:
     for t in (0.0, 1.0):
         a, xi = motion.frame(t)
         pieces.append(_manifold(xi + boundary.vertices @ a.T, boundary.faces, f"sigma_{t:g}(M)"))
-    mesh = trimesh_of(unite(pieces))
-    return Solid(mesh, *_shells(mesh))
-
-
-def _shells(mesh: trimesh.Trimesh) -> tuple[int, int]:
-    """(outer shells, void shells): connected shells of positive and of negative volume."""
-    if not len(mesh.faces):
-        return 0, 0
-    shell = trimesh.graph.connected_component_labels(mesh.face_adjacency, len(mesh.faces))
-    a, b, c = (mesh.vertices[mesh.faces[:, i]] for i in range(3))
-    volumes = np.bincount(shell, weights=np.einsum("ij,ij->i", a, np.cross(b, c)) / 6.0)
-    return int((volumes > 0).sum()), int((volumes < 0).sum())
+    return trimesh_of(unite(pieces))
