@@ -1,4 +1,4 @@
-"""The envelope swept solid (swept.sde.envelope) beside the Jacobian path (swept.solve).
+"""The envelope swept solid (swept.mesh.envelope) beside the Jacobian path (swept.solve).
 
 Cases: tests/cases/capsule.toml, ball_torus.toml and helix.toml (a ball translated, revolved
 on a circle, carried along a helix), each timed end to end from the loaded spec after one
@@ -19,7 +19,7 @@ sys.path.insert(0, str(Path(__file__).parents[1] / "tests"))
 
 import swept  # noqa: E402
 from cases import CASES  # noqa: E402
-from swept.sde.envelope import sweep_envelope  # noqa: E402
+from swept.mesh.envelope import sweep_envelope  # noqa: E402
 
 NAMES = ("capsule", "ball_torus", "helix")
 

@@ -10,6 +10,7 @@ import sys
 import pytest
 
 import swept
+import swept.sde
 
 HEAVY = ("sympy", "numpy", "scipy", "trimesh", "manifold3d", "skimage", "plotly", "matplotlib")
 
@@ -39,7 +40,10 @@ def test_the_motion_library_is_not_a_command():
     code = "import matplotlib\nmatplotlib.use('svg')\nimport swept.sde\n"
     code += "assert matplotlib.get_backend() == 'svg'\n"
     code += "import sys\nassert 'swept.spec' not in sys.modules"
+    # the envelope solid is a solid builder (swept.mesh.envelope): no mesh kernel here
+    code += "\nassert not {'swept.mesh', 'manifold3d', 'trimesh'} & set(sys.modules)"
     subprocess.run([sys.executable, "-c", code], check=True)
+    assert not {"envelope_solid", "sweep_envelope"} & set(swept.sde.__all__)
 
 
 def test_the_public_names_resolve():

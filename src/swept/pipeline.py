@@ -232,7 +232,7 @@ def solve(
         grids).
     method : {"jacobian", "envelope"}
         How the solid is built: from the regions of Q cut along the Jacobian's folds, or
-        from the grazing curves of the entity's boundary (swept.sde.envelope; one-parameter
+        from the grazing curves of the entity's boundary (swept.mesh.envelope; one-parameter
         motions of a solid entity).
     workers : int, optional
         For a machining job: its unions as dask tasks on a local cluster of this many
@@ -419,7 +419,7 @@ def _envelope(
     """The envelope path's solid; a sweep it cannot take (EnvelopeError) or whose motion
     the sweep differential equation cannot use (MotionError) is a :class:`BuildError`."""
     from swept.errors import MotionError
-    from swept.sde.envelope import sweep_envelope
+    from swept.mesh.envelope import sweep_envelope
 
     try:
         return sweep_envelope(sweep, tolerance=absolute / sweep.diagonal)

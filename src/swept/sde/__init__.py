@@ -3,13 +3,13 @@
 Motions of time sigma_t(x) = xi(t) + A(t) x (from a spec, callables, keyframes or markers),
 their sweep vector field X_sigma = xi' + B (x - xi), the autonomy test of Theorem 3.2, the
 screw normal form, trajectories by solve_ivp (with the isometric frame path), type 1 / type 2
-(Theorems 4.2, 4.3), the inverse problem, and the swept solid from the envelope of the
-grazing curves. ``analyze_motion(sweep)`` does it all for a spec.
+(Theorems 4.2, 4.3) and the inverse problem. ``analyze_motion(sweep)`` does it all for a
+spec. The swept solid from the envelope of the grazing curves, built from the sweep vector
+field, sits with the other solid builders (:mod:`swept.mesh.envelope`).
 """
 
 from swept.sde.analysis import MotionAnalysis, MotionEntry, analyze_motion, analyze_time_motion
 from swept.sde.autonomy import Autonomy, autonomy_of
-from swept.sde.envelope import EnvelopeError, ParametricSurface, envelope_solid, sweep_envelope
 from swept.sde.field import SweepField, sweep_field
 from swept.sde.flow import Trajectories, integrate_frame, integrate_points, trajectories
 from swept.sde.inverse import (
@@ -47,10 +47,6 @@ from swept.sde.sweep_type import Arc, PlanarRegion, SweepType, region_of_entity,
 __all__ = [
     "QUATERNION_ORDER",
     "KeyframeTable",
-    "EnvelopeError",
-    "ParametricSurface",
-    "envelope_solid",
-    "sweep_envelope",
     "Arc",
     "Autonomy",
     "ConvergenceStudy",

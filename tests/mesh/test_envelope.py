@@ -11,8 +11,7 @@ import trimesh
 
 import swept
 from cases import CASES
-from swept.sde import sweep_field, symbolic_motion
-from swept.sde.envelope import (
+from swept.mesh.envelope import (
     ParametricSurface,
     envelope_solid,
     mesh_surfaces,
@@ -21,6 +20,7 @@ from swept.sde.envelope import (
     surfaces_of_sweep,
     sweep_envelope,
 )
+from swept.sde import sweep_field, symbolic_motion
 from swept.sde.motion import T
 
 # achieved: capsule 7e-6, ball torus 7e-6, helix 8e-5 (relative, Richardson volume)
