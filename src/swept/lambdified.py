@@ -54,9 +54,12 @@ def _usable(name: str) -> bool:
     )
 
 
-def vectorise(exprs: list[sp.Expr], symbols: tuple[sp.Symbol, ...]):
-    """Lambdify ``exprs`` once; the result maps an (..., N) array to (..., len(exprs))."""
-    fn = lambdify(symbols, exprs)
+def vectorise(
+    exprs: list[sp.Expr], symbols: tuple[sp.Symbol, ...], **options
+) -> Callable[[np.ndarray], np.ndarray]:
+    """Lambdify ``exprs`` once (``options`` to :func:`lambdify`, e.g. ``cse=True``); the
+    result maps an (..., N) array to (..., len(exprs)), constants broadcast."""
+    fn = lambdify(symbols, exprs, **options)
 
     def evaluate(q: np.ndarray) -> np.ndarray:
         q = np.asarray(q, dtype=float)

@@ -61,7 +61,7 @@ against 30.2 s), of the 3R arm 3.7-5.2x (benchmarks/bench_contains.py, same answ
 
 from __future__ import annotations
 
-from collections.abc import Callable, Sequence
+from collections.abc import Callable
 from dataclasses import dataclass, replace
 from functools import lru_cache
 
@@ -72,7 +72,7 @@ from scipy.spatial import cKDTree
 
 from swept.errors import ArgumentError
 from swept.frame import complete_frame, rotate
-from swept.lambdified import lambdify
+from swept.lambdified import vectorise
 from swept.mesh.reach import Shell, reach_shell
 from swept.model.motions import DHJoint, Rotation, unit
 from swept.model.sweep import Sweep
@@ -405,19 +405,16 @@ class Evaluator:
     """x(q) and x_q together from one lambdified function with common subexpressions shared
     (trigonometric factors recur across the 3 + 3N entries; about 4x faster than separately)."""
 
-    function: Callable[..., Sequence[np.ndarray]]
+    function: Callable[[np.ndarray], np.ndarray]
     count: int  # N
 
     @classmethod
     def of(cls, sweep: Sweep) -> Evaluator:
         exprs = list(sweep.point) + list(sweep.jacobian)
-        return cls(lambdify(sweep.symbols, exprs, modules="numpy", cse=True), len(exprs) // 3 - 1)
+        return cls(vectorise(exprs, sweep.symbols, cse=True), len(exprs) // 3 - 1)
 
     def __call__(self, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        columns = self.function(*q.T)
-        values = np.stack(
-            [np.broadcast_to(np.asarray(c, dtype=float), q.shape[:1]) for c in columns], -1
-        )
+        values = self.function(q)
         return values[:, :3], values[:, 3:].reshape(-1, 3, self.count)
 
 

@@ -20,7 +20,7 @@ from functools import cached_property
 import numpy as np
 import sympy as sp
 
-from swept.lambdified import lambdify
+from swept.lambdified import vectorise
 from swept.model import Parameter, Sweep
 from swept.singular.budget import OutOfTime, time_limit
 from swept.singular.completeness import rank_drop_points, unexplained
@@ -293,12 +293,9 @@ class _Analyzer:
         # on a curved solution: test whether the factor vanishes all along it
         expr = self.form.to_expr(g).xreplace(curved)
         scale = sum(sp.Abs(t) for t in sp.Add.make_args(expr))
-        fn = lambdify(free, [expr, scale])
         samples = self.samples(free, 24)
         with np.errstate(all="ignore"):
-            value, size = (
-                np.broadcast_to(np.asarray(a, dtype=float), (len(samples),)) for a in fn(*samples.T)
-            )
+            value, size = vectorise([expr, scale], free)(samples).T
         ok = np.isfinite(value) & np.isfinite(size)
         if not ok.any():
             return "nonzero"
@@ -311,8 +308,7 @@ class _Analyzer:
         others = [q for q in free if q != root.parameter]
         samples = self.samples(others, 4096)
         with np.errstate(all="ignore"):
-            value = lambdify(others, root.value)(*samples.T)
-        value = np.broadcast_to(np.asarray(value, dtype=float), (len(samples),))
+            value = vectorise([root.value], tuple(others))(samples)[:, 0]
         lo, hi = (float(b) for b in self.bounds[root.parameter])
         return bool(np.any((value >= lo) & (value <= hi)))
 
@@ -351,11 +347,11 @@ class _Analyzer:
         symbols = self.sweep.symbols
         function = None
         if factor is not None:
-            lam = lambdify(symbols, self.form.to_expr(factor))
-            function = lambda q: np.broadcast_to(lam(*np.moveaxis(q, -1, 0)), q.shape[:-1])  # noqa: E731
+            determinant = vectorise([self.form.to_expr(factor)], symbols)
+            function = lambda q: determinant(q)[..., 0]  # noqa: E731
         constants = {**face.fixed, **{q: v for q, v in assignment.items() if not v.free_symbols}}
         curved = {
-            symbols.index(q): lambdify(free, v) for q, v in assignment.items() if v.free_symbols
+            symbols.index(q): vectorise([v], free) for q, v in assignment.items() if v.free_symbols
         }
         params, triangles = determinant_zero_set(
             self.sweep, constants, free, function, curved=curved

@@ -10,12 +10,10 @@ explains has lost a piece: it gets the numeric zero set of its determinant, and 
 
 from __future__ import annotations
 
-from collections.abc import Callable
-
 import numpy as np
 import sympy as sp
 
-from swept.lambdified import lambdify
+from swept.lambdified import vectorise
 from swept.model import Sweep
 
 STARTS = 192
@@ -77,6 +75,5 @@ def unexplained(sweep: Sweep, q: np.ndarray, folds) -> np.ndarray:
 def _evaluate(value: sp.Expr, symbols, q: np.ndarray) -> np.ndarray:
     if not value.free_symbols:
         return np.full(len(q), float(value))
-    fn: Callable = lambdify(symbols, value)
     with np.errstate(all="ignore"):
-        return np.broadcast_to(np.asarray(fn(*q.T), dtype=float), (len(q),))
+        return vectorise([value], tuple(symbols))(q)[:, 0]

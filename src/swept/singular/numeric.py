@@ -24,13 +24,14 @@ def determinant_zero_set(
     free: tuple[sp.Symbol, ...],
     function: Callable[[np.ndarray], np.ndarray] | None = None,
     resolution: int = RESOLUTION,
-    curved: dict[int, Callable] | None = None,
+    curved: dict[int, Callable[[np.ndarray], np.ndarray]] | None = None,
 ) -> tuple[np.ndarray, np.ndarray]:
     """(parameters (n, N), triangles (m, 3)) of {f = 0} on the face ``fixed``.
 
     ``f`` maps an (..., N) array of parameters to values; by default det x_q in ``free``.
     ``curved`` gives the other parameters that are functions of the free ones (index ->
-    function of the free values), on a branch solved in closed form.
+    a :func:`~swept.lambdified.vectorise` of one value in the free ones), on a branch solved
+    in closed form.
     """
     curved = curved or {}
     symbols = sweep.symbols
@@ -66,9 +67,10 @@ def determinant_zero_set(
     return params, tris.astype(int)
 
 
-def _fill(q: np.ndarray, curved: dict[int, Callable], columns: list[int]) -> None:
+def _fill(
+    q: np.ndarray, curved: dict[int, Callable[[np.ndarray], np.ndarray]], columns: list[int]
+) -> None:
     """Set the curved parameters of ``q`` (in place) from its free columns."""
     with np.errstate(all="ignore"):
         for index, fn in curved.items():
-            value = fn(*(q[..., c] for c in columns))
-            q[..., index] = np.broadcast_to(np.asarray(value, dtype=float), q.shape[:-1])
+            q[..., index] = fn(q[..., columns])[..., 0]

@@ -14,7 +14,7 @@ import numpy as np
 import sympy as sp
 from scipy.optimize import brentq
 
-from swept.lambdified import lambdify
+from swept.lambdified import vectorise
 from swept.singular.polyform import PolyForm
 
 SNAP = 1e-10  # a root this close to a bound (relative to the range) is the bound
@@ -107,11 +107,12 @@ def _kills(
     exprs = [form.to_expr(c).xreplace({root.parameter: root.value}) for c in coefficients]
     symbols = sorted(set().union(*(e.free_symbols for e in exprs)), key=str)
     rng = np.random.default_rng(6)
-    samples = [rng.uniform(float(bounds[x][0]), float(bounds[x][1]), 64) for x in symbols]
+    samples = np.empty((64, len(symbols)))  # no columns where the root leaves no parameter
+    for i, x in enumerate(symbols):
+        samples[:, i] = rng.uniform(float(bounds[x][0]), float(bounds[x][1]), 64)
     scale = sum(sp.Abs(t) for e in exprs for t in sp.Add.make_args(sp.expand(e)))
     with np.errstate(all="ignore"):
-        values = lambdify(symbols, [*exprs, scale])(*samples)
-    values = [np.broadcast_to(np.asarray(v, dtype=float), (64,)) for v in values]
+        values = vectorise([*exprs, scale], tuple(symbols))(samples).T
     size = np.maximum(values[-1], 1.0)
     return all(bool(np.all(np.abs(v) <= 1e-9 * size)) for v in values[:-1])
 
@@ -190,7 +191,7 @@ def _mostly_negative(
     rng = np.random.default_rng(5)
     samples = [rng.uniform(float(bounds[s][0]), float(bounds[s][1]), count) for s in symbols]
     with np.errstate(all="ignore"):
-        values = np.broadcast_to(np.asarray(lambdify(symbols, expr)(*samples), float), (count,))
+        values = vectorise([expr], tuple(symbols))(np.column_stack(samples))[:, 0]
     return bool(np.mean(values < 0) > 0.5)
 
 
@@ -241,13 +242,15 @@ def _periodic(thetas: list[sp.Expr], factor: sp.Expr, bound) -> list[sp.Expr]:
 def _numeric_roots(factor: sp.Expr, q: sp.Symbol, form: PolyForm, bound) -> list[sp.Expr]:
     """Roots of a transcendental factor in one parameter, by bracketing on a fine grid."""
     expr = factor.xreplace(form.values({q: q}))
-    fn = lambdify(q, expr)
+    fn = vectorise([expr], (q,))
     lo, hi = (float(v) for v in bound)
     grid = np.linspace(lo, hi, 4001)
-    values = np.broadcast_to(np.asarray(fn(grid), dtype=float), grid.shape)
+    values = fn(grid[:, None])[:, 0]
     roots = [grid[i] for i in np.flatnonzero(values == 0)]
     for i in np.flatnonzero(np.sign(values[:-1]) * np.sign(values[1:]) < 0):
-        roots.append(brentq(lambda t: float(fn(t)), grid[i], grid[i + 1], xtol=1e-14))
+        roots.append(
+            brentq(lambda t: float(fn(np.array([t]))[0]), grid[i], grid[i + 1], xtol=1e-14)
+        )
     return [sp.Float(r, 15) for r in sorted(set(roots))]
 
 

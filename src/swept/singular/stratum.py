@@ -9,7 +9,7 @@ from typing import Literal
 import numpy as np
 import sympy as sp
 
-from swept.lambdified import lambdify
+from swept.lambdified import vectorise
 from swept.model.sweep import Sweep
 from swept.singular.budget import OutOfTime, time_limit
 
@@ -109,7 +109,7 @@ class Stratum:
         if not curved:
             return None
         index = [self.sweep.symbols.index(q) for q in curved]
-        return index, lambdify(self.free, list(curved.values()))
+        return index, vectorise(list(curved.values()), self.free)
 
     def evaluate(self, uv: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Points, full parameters and validity at an (..., 2) array of free values.
@@ -126,8 +126,7 @@ class Stratum:
         with np.errstate(all="ignore"):
             if self._curved is not None:
                 index, fn = self._curved
-                for i, column in zip(index, fn(*np.moveaxis(uv, -1, 0))):
-                    q[..., i] = np.broadcast_to(np.asarray(column, dtype=float), shape)
+                q[..., index] = fn(uv)
             points = self.sweep.evaluate(q)
         lower, upper = self.sweep.lower, self.sweep.upper
         slack = 1e-9 * np.maximum(upper - lower, 1.0)
