@@ -113,6 +113,6 @@ def test_the_view_title_carries_the_volume_and_its_error() -> None:
 
     assert view_title({"name": "bare"}) == "bare"
     solid = {"volume": 2.5, "volume_error": 0.0123, "certified": True}
-    assert view_title({"name": "cube", "boundary": solid}) == "cube: V = 2.5 ± 0.012"
+    assert view_title({"name": "cube", "boundary": solid}) == "cube: V = 2.5 ± 0.012 units³"
     doubtful = {**solid, "certified": False}
     assert view_title({"name": "cube", "boundary": doubtful}).endswith("(not certified)")

@@ -42,14 +42,20 @@ __all__ = [
 
 
 def view_title(report: Mapping[str, Any]) -> str:
-    """The pictures' title: the name, and the solid's volume with its error when built."""
+    """The pictures' title: the name, and the solid's volume with its error when built, in
+    the spec's units cubed (swept does not know which units they are).
+
+    >>> view_title({"name": "capsule", "boundary": {"volume": 0.134038, "volume_error": 5.2e-4,
+    ...     "certified": True}})
+    'capsule: V = 0.134038 ± 0.00052 units³'
+    """
     title = str(report.get("name", "swept"))
     boundary = report.get("boundary")
     if boundary and boundary.get("volume") is not None:
         title += f": V = {boundary['volume']:.6g}"
         if boundary.get("volume_error") is not None:
             title += f" ± {boundary['volume_error']:.2g}"
-        title += "" if boundary.get("certified") else " (not certified)"
+        title += " units³" + ("" if boundary.get("certified") else " (not certified)")
     return title
 
 
