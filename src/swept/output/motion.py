@@ -2,14 +2,14 @@
 
 from __future__ import annotations
 
-import json
 from pathlib import Path
 from typing import Any
 
 from swept.errors import SpecError
 from swept.machining.job import Machining
-from swept.output.atomic import atomic_directory, write_bytes_atomic, write_text_atomic
+from swept.output.atomic import atomic_directory, write_bytes_atomic
 from swept.output.motion_picture import motion_png
+from swept.output.report import write_report
 from swept.polyhedral.job import MeshSweep
 from swept.sde.analysis import MotionAnalysis, analyze_motion
 from swept.sde.inverse import load_markers
@@ -74,9 +74,8 @@ def run_motion_command(
     if entry.sweep_type is not None:
         title += f", type {entry.sweep_type.type}"
     picture = motion_png(entry, analysis.points, title, analysis.shape)
-    report = json.dumps(analysis.report, indent=2) + "\n"
     out = Path(out)
     with atomic_directory(out, kind="motion") as work:
         write_bytes_atomic(work / "motion.png", picture)
-        write_text_atomic(work / "report.json", report)
+        write_report(work / "report.json", analysis.report)
     return str(analysis), [out / "report.json", out / "motion.png"]
