@@ -40,6 +40,7 @@ def test_the_bracket_example_runs_from_any_folder(tmp_path):
     written = trimesh.load(folder / "boundary.stl")
     assert written.volume == pytest.approx(boundary["mesh_volume"], rel=1e-6)
     assert "certified" in done.stdout and "screw" in done.stdout
+    assert "in 1 segment," in done.stdout and "1 component, 0 voids;" in done.stdout
 
 
 def test_the_committed_bracket_is_what_its_script_makes():

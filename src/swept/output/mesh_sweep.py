@@ -21,6 +21,7 @@ from swept.output.colours import hex_to_rgb
 from swept.output.decimate import drawable
 from swept.output.folder import write_folder
 from swept.output.picture import camera_direction, cube_axes, shade
+from swept.output.report import counted
 from swept.output.viewer import mesh_trace, plotly_page, write_plotly_script
 from swept.polyhedral.trajectory import FRACTION
 
@@ -162,14 +163,15 @@ def mesh_summary(report: dict) -> str:
     else:
         lines = [
             f"{report['name']}: a mesh of {entity['faces']} faces ({entity['file']}, volume "
-            f"{entity['volume']:.6g}), {motion['kind']} in {segments} "
-            f"segment{'s' if segments != 1 else ''}, turning {motion['turn']:.6g} rad, its "
+            f"{entity['volume']:.6g}), {motion['kind']} in "
+            f"{counted(segments, 'segment', 'segments')}, turning {motion['turn']:.6g} rad, its "
             f"centroid moving {motion['centroid_path']:.6g}",
         ]
     lines += [
         f"boundary: volume {boundary['volume']:.6g} ± {boundary['volume_error']:.2g}, area "
         f"{boundary['area']:.6g}, {'watertight' if boundary['watertight'] else 'not watertight'}"
-        f", {boundary['components']} component(s), {boundary['voids']} void(s); "
+        f", {counted(boundary['components'], 'component', 'components')}"
+        f", {counted(boundary['voids'], 'void', 'voids')}; "
         + (
             "exact prisms (translations)"
             if motion["exact"]

@@ -91,7 +91,8 @@ def stratum_entries(
     return entries
 
 
-def _count(n: int, one: str, many: str) -> str:
+def counted(n: int, one: str, many: str) -> str:
+    """``n`` and the noun for it: "1 void", "2 voids" (the summaries are read, not parsed)."""
     return f"{n} {one if n == 1 else many}"
 
 
@@ -103,7 +104,7 @@ def _tally(counter: Counter[str], order: Sequence[str]) -> str:
 def _boundary_words(labels: Counter[str]) -> str:
     """ "5 strata bound the solid, 3 partly, 15 lie inside": which strata are its boundary."""
     whole, part, inside = labels["all"], labels["part"], labels["none"]
-    words = [f"{_count(whole, 'stratum bounds', 'strata bound')} the solid"]
+    words = [f"{counted(whole, 'stratum bounds', 'strata bound')} the solid"]
     if part:
         words.append(f"{part} partly")
     if inside:
@@ -117,7 +118,7 @@ def format_summary(report: Mapping[str, Any]) -> str:
     strata = report.get("strata", [])
     kinds = Counter(str(s.get("kind")) for s in strata)
     closed = sum(1 for s in strata if s.get("closed_form", True))
-    head = f"{report.get('name', 'sweep')}: {_count(len(strata), 'stratum', 'strata')}"
+    head = f"{report.get('name', 'sweep')}: {counted(len(strata), 'stratum', 'strata')}"
     lines = [f"{head} ({_tally(kinds, list(KIND_COLOURS))})" if strata else head]
     if strata:
         lines.append(f"closed form: {closed}, numeric: {len(strata) - closed}")
@@ -132,9 +133,9 @@ def format_summary(report: Mapping[str, Any]) -> str:
         if "watertight" in boundary:
             parts.append("watertight" if boundary["watertight"] else "not watertight")
         if "components" in boundary:
-            parts.append(_count(boundary["components"], "component", "components"))
+            parts.append(counted(boundary["components"], "component", "components"))
         if "voids" in boundary:
-            parts.append(_count(boundary["voids"], "void", "voids"))
+            parts.append(counted(boundary["voids"], "void", "voids"))
         lines.append("boundary: " + ", ".join(parts))
         check = boundary.get("check")
         if check and boundary.get("certified"):
