@@ -1,4 +1,4 @@
-"""Public swept-volume codes (../shared/PEERS.md) on the capsule and the ball torus.
+"""Public swept-volume codes (docs/peers.md) on the capsule and the ball torus.
 
 Each peer gets what it is designed for: a fine icosphere (2562 vertices, whose own volume is
 0.22 % short of the ball's) and poses sampled along the motion, or for sweep3d the exact

@@ -1,4 +1,4 @@
-"""Spec files: every form of DESIGN.md, and every bad input, one clear line each."""
+"""Spec files: every form of docs/report.md, and every bad input, one clear line each."""
 
 import textwrap
 

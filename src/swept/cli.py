@@ -1,4 +1,4 @@
-"""The ``swept`` command: a thin layer over the Python API (DESIGN.md, the command line).
+"""The ``swept`` command: a thin layer over the Python API (docs/report.md, the command line).
 
 Exit status 0 on success, 2 on a bad spec, bad arguments, an output folder swept will not
 write or a solid it cannot build (one line on stderr, no traceback), 3 with ``--strict``

@@ -1,4 +1,4 @@
-"""``solve``: a sweep -> its strata, their meshes and the report (the flow of DESIGN.md)."""
+"""``solve``: a sweep -> its strata, their meshes and the report (the flow of docs/method.md)."""
 
 from __future__ import annotations
 
@@ -132,7 +132,7 @@ class Result:
 
     @cached_property
     def report(self) -> dict:
-        """The dict of report.json (DESIGN.md)."""
+        """The dict of report.json (docs/report.md §4)."""
         from swept.output.report import stratum_entries
 
         return {

@@ -1,4 +1,4 @@
-"""TOML spec -> :class:`~swept.model.Sweep` (the format of DESIGN.md).
+"""TOML spec -> :class:`~swept.model.Sweep` (the format of docs/report.md §1).
 
 The TOML structure is validated by pydantic models (unknown keys and wrong types are
 errors), expressions by :mod:`swept.expr` (never evaluated). Every problem is one

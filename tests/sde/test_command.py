@@ -1,4 +1,4 @@
-"""``run_motion_command``: report.json with the DESIGN.md keys, the picture, bad input."""
+"""``run_motion_command``: report.json with the keys of docs/report.md, the picture, bad input."""
 
 from __future__ import annotations
 

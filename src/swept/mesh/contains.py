@@ -1,4 +1,4 @@
-"""Membership in a swept solid: is the point y in x(Q)? (MATH.md A.7)
+"""Membership in a swept solid: is the point y in x(Q)? (docs/method.md §8)
 
 y is in x(Q) exactly when ``d(y) = min_{q in Q} |x(q) - y|`` is zero: a bounded nonlinear
 least-squares problem. It is solved for many points at once, every array holding one row per

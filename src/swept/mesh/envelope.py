@@ -1,15 +1,16 @@
-"""The swept solid from the envelope of the grazing curves (MATH.md B.4, B.6).
+"""The swept solid from the envelope of the grazing curves (docs/method.md §10).
 
 For a solid M with closed boundary dM (outward normal n) under sigma_t(x) = xi + A x, the
 grazing function is
 
     g(x, t) = X_sigma(sigma_t(x), t) . A(t) n(x) = (b(t) + Omega(t) x) . n(x),
 
-b = A^T xi', Omega = A^T A' (the velocity pulled back to the object, MATH.md B.2). Where g > 0
-the moving boundary advances (the front F_t), where g < 0 it trails (the back B_t); the
-grazing curves C_t = {g = 0} separate them. Over [t_j, t_k] the boundary of the swept region
-lies in sigma_tj(B_tj) u {sigma_t(C_t)} u sigma_tk(F_tk): a closed surface, the trailing
-half at the start, the envelope band of the grazing curves, the leading half at the end.
+b = A^T xi', Omega = A^T A' (the velocity pulled back to the object, docs/method.md §10).
+Where g > 0 the moving boundary advances (the front F_t), where g < 0 it trails (the back
+B_t); the grazing curves C_t = {g = 0} separate them. Over [t_j, t_k] the boundary of the
+swept region lies in sigma_tj(B_tj) u {sigma_t(C_t)} u sigma_tk(F_tk): a closed surface,
+the trailing half at the start, the envelope band of the grazing curves, the leading half
+at the end.
 
 dM is a triangle mesh (from a parametric surface, or given). At each time sample the mesh is
 cut along the piecewise-linear zero set of g (the silhouette relative to the motion), the

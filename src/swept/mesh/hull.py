@@ -1,6 +1,6 @@
 """A convex swept region as the convex hull of its strata, where no union can be built.
 
-The boundary of x(Q) lies in the union of its strata (MATH.md A.4), and every stratum lies
+The boundary of x(Q) lies in the union of its strata (docs/method.md §3), and every stratum lies
 in x(Q). So where x(Q) is convex, hull(strata) = x(Q): the hull is inside the convex x(Q),
 which holds every stratum, and it holds x(Q) = hull(boundary of x(Q)). The strata's
 tessellations are inscribed within the chordal tolerance, so the hull of their vertices

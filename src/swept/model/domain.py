@@ -1,6 +1,6 @@
 """A parameter domain that is not a box: constraints, and the box it is the image of.
 
-MATH.md A.1/A.3: an implicit entity is K = {u : l_i <= f_i(u) <= h_i}, and constraints may
+docs/method.md §1: an implicit entity is K = {u : l_i <= f_i(u) <= h_i}, and constraints may
 also tie parametric-entity or motion parameters. :func:`swept.model.cylindrical.decompose`
 writes such a domain D as the image of a box B under a map q = phi(p) (one variable at a
 time, between the bounds the constraints put on it), so the whole box machinery applies to

@@ -1,4 +1,4 @@
-"""Entities: the object that moves (MATH.md A.1)."""
+"""Entities: the object that moves (docs/method.md §1)."""
 
 from __future__ import annotations
 
@@ -23,7 +23,7 @@ class ParametricEntity:
 
 @dataclass(frozen=True)
 class ImplicitEntity:
-    """K = {u : l_i <= f_i(u) <= h_i} (MATH.md A.1): the point is u itself; the
+    """K = {u : l_i <= f_i(u) <= h_i} (docs/method.md §1): the point is u itself; the
     inequalities live in the sweep's :class:`~swept.model.domain.Domain`."""
 
     variables: tuple[sp.Symbol, sp.Symbol, sp.Symbol]

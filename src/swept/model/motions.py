@@ -1,4 +1,4 @@
-"""Rigid motions x -> R(v) x + Y(v), each in its own bounded parameters (MATH.md A.2).
+"""Rigid motions x -> R(v) x + Y(v), each in its own bounded parameters (docs/method.md §1).
 
 Every motion answers :meth:`rigid` with the exact 3x3 rotation R and translation Y; the
 sweep composes them, motion 1 first. A DH joint is one such motion, so a robot is a tool

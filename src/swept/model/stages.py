@@ -4,7 +4,7 @@ x(q) = M_m(v_m)( ... M_1(v_1) G(u) ) where every motion has its own parameters. 
 entity and the first motions carry three parameters, the set they sweep is a solid S_0,
 and each further motion of one parameter v in [lo, hi] sweeps the previous solid:
 S_k = M(lo) S_{k-1} u M(hi) S_{k-1} u M([lo, hi]) dS_{k-1} (every point of the sweep not
-in M(lo) S_{k-1} entered it through its boundary; Weld and Leu, MATH.md B.4), a problem
+in M(lo) S_{k-1} entered it through its boundary; Weld and Leu; docs/method.md §5), a problem
 of three parameters on each piece of the boundary, so the cost grows with the number of
 motions, not with the 2^N faces of Q.
 """

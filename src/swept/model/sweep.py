@@ -1,4 +1,4 @@
-"""The sweep: an entity carried by motions, i.e. the map x(q) on the box Q (MATH.md A.2)."""
+"""The sweep: an entity carried by motions, i.e. the map x(q) on the box Q (docs/method.md §1)."""
 
 from __future__ import annotations
 

@@ -1,4 +1,4 @@
-"""The report of ``swept motion`` (DESIGN.md): per motion, and for the composed motion,
+"""The report of ``swept motion`` (docs/report.md §5): per motion, and for the composed motion,
 ``autonomous``, ``B``, ``b``, ``kind`` and, for kind != general, ``omega``, ``axis_point``,
 ``axis_direction``, ``pitch``.
 
@@ -35,7 +35,7 @@ def screw_report(screw: ScrewForm) -> dict:
 
 
 def entry_report(entry) -> dict:
-    """The DESIGN.md keys of one motion, then the extras."""
+    """The keys of one motion docs/report.md lists, then the extras."""
     autonomy, screw = entry.autonomy, entry.screw
     out = {
         "label": entry.motion.label,

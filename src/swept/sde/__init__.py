@@ -1,4 +1,4 @@
-"""The sweep differential equation (Blackmore and Leu; MATH.md part B).
+"""The sweep differential equation (Blackmore and Leu; docs/method.md §10).
 
 Motions of time sigma_t(x) = xi(t) + A(t) x (from a spec, callables, keyframes or markers),
 their sweep vector field X_sigma = xi' + B (x - xi), the autonomy test of Theorem 3.2, the

@@ -1,4 +1,4 @@
-"""The sweep vector field and the sweep differential equation (MATH.md B.2).
+"""The sweep vector field and the sweep differential equation (docs/method.md §10).
 
 Differentiating x(t) = xi(t) + A(t) x0 and eliminating x0 = A^T (x - xi) gives
 

@@ -1,4 +1,4 @@
-"""Trajectories: integrating the SDE x' = B(t) x + d(t) with scipy's solve_ivp (MATH.md B.5).
+"""Trajectories: integrating the SDE x' = B(t) x + d(t) with scipy's solve_ivp (docs/method.md §10).
 
 All points go into one system, the right-hand side evaluated for every point at once. The flow
 is an isometry, so the *isometric path* integrates only the frame, the n + 1 points 0, e_1..e_n

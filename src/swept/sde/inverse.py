@@ -1,4 +1,4 @@
-"""The inverse problem (MATH.md B.5): the motion, and so the SDE, from tracked markers.
+"""The inverse problem (docs/method.md §10): the motion, and so the SDE, from tracked markers.
 
 A base point x0 of the object and n - 1 points on mutually orthogonal lines through it are
 tracked at times t_0 < ... < t_m. In body coordinates they are q_0 = 0 and q_i = l_i e_i, with

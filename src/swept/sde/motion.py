@@ -1,6 +1,6 @@
 """Motions of time: sigma_t(x) = xi(t) + A(t) x on t in [0, 1], A(t) in SO(n), n = 2, 3.
 
-The paper (MATH.md B.1) asks sigma_0 = identity. A motion that starts elsewhere is re-based to
+The paper (Blackmore and Leu) asks sigma_0 = identity. A motion that starts elsewhere is re-based to
 sigma_t o sigma_0^-1, which moves sigma_0(M) instead of M; the placement sigma_0 is kept in
 ``start`` and the re-basing is said in ``notes``. Every motion is numeric (vectorised over t);
 one that came from formulas also keeps its exact A(t), xi(t) in the symbol :data:`T`, from

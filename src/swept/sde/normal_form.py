@@ -1,4 +1,4 @@
-"""Normal form and classification of x' = Bx + b (MATH.md B.3, eqs. 3 and 4).
+"""Normal form and classification of x' = Bx + b (docs/method.md §10; the paper's eqs. 3, 4).
 
 n = 3: B = [w]x with w = (B32, B13, B21), omega = |w| = (B12^2 + B13^2 + B23^2)^(1/2). The
 orthogonal R = [e1 e2 u], u = w / omega, gives R^T B R = Delta = [[0, -omega, 0], [omega, 0, 0],

@@ -1,4 +1,4 @@
-"""The Jacobian rank-deficiency analysis (MATH.md A.5-A.6): faces of Q -> strata.
+"""The Jacobian rank-deficiency analysis (docs/method.md §3): faces of Q -> strata.
 
 For every face F of the box (some parameters at limits, the rest free):
 - dim F = 2: the face itself is a stratum (dropped if its image is a curve or a point);

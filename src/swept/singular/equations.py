@@ -1,7 +1,7 @@
 """A stratum of a constrained sweep as a system of equations in the user's parameters.
 
-MATH.md A.3-A.4 (eqs. 7, 9): with the inequalities l_i <= f_i(q) <= h_i made equations by
-slacks, a slack's column vanishes where its f_i sits at a limit, and the implicit sweep
+docs/method.md §3 (the paper's eqs. 7, 9): with the inequalities l_i <= f_i(q) <= h_i made
+equations by slacks, a slack's column vanishes where its f_i sits at a limit, and the implicit sweep
 Jacobian loses rank on the manifold {f_i = limit, i active} exactly where
 
     rank [ x_q ; grad f_active ] < 3 + (number active)

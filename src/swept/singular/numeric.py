@@ -1,8 +1,8 @@
 """Numeric strata: the zero set of the Jacobian determinant over a 3-D face, by marching cubes.
 
-The fallback when no closed form comes out in time (MATH.md A.7): det x_q(d) = 0 over the
-face's three free parameters is a surface in parameter space; marching cubes on a grid
-of the face triangulates it, and x maps it into space.
+The fallback when no closed form comes out in time (docs/method.md §3, numeric zero sets):
+det x_q(d) = 0 over the face's three free parameters is a surface in parameter space;
+marching cubes on a grid of the face triangulates it, and x maps it into space.
 """
 
 from __future__ import annotations

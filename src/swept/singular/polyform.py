@@ -1,4 +1,4 @@
-"""Trigonometric expressions made polynomial (MATH.md A.7).
+"""Trigonometric expressions made polynomial (docs/method.md §3, solving in closed form).
 
 Each parameter q that appears inside sin/cos with arguments linear in it gets an angle
 theta = k q (k the largest common factor of its coefficients) and two generators

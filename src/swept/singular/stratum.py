@@ -1,4 +1,4 @@
-"""A stratum: one candidate boundary surface of the swept solid (MATH.md A.5)."""
+"""A stratum: one candidate boundary surface of the swept solid (docs/method.md §3)."""
 
 from __future__ import annotations
 

@@ -1,6 +1,6 @@
 """Cylindrical decomposition: a constrained domain written as the image of a box.
 
-D = {q in a box : l_i <= f_i(q) <= h_i} (MATH.md A.1) is taken one variable at a time. Each
+D = {q in a box : l_i <= f_i(q) <= h_i} (docs/method.md §1) is taken one variable at a time. Each
 constraint on the variable w must be linear in w, or quadratic with a constant leading
 coefficient (w between two roots, or on the one side of a hole the domain keeps); over the
 rest of D the largest lower and the smallest upper bound are chosen (checked on samples),
