@@ -21,7 +21,14 @@ from typing import TYPE_CHECKING, Annotated
 import typer
 
 from swept import examples
-from swept.errors import BuildError, OutputError, SpecError, SweptError, TimeLimitError
+from swept.errors import (
+    ArgumentError,
+    BuildError,
+    OutputError,
+    SpecError,
+    SweptError,
+    TimeLimitError,
+)
 
 if TYPE_CHECKING:
     from rich.console import Console
@@ -150,7 +157,7 @@ def parse_formats(text: str) -> list[str]:
 
     try:
         return [check_format(f.strip()) for f in text.split(",") if f.strip()]
-    except ValueError as exc:
+    except ArgumentError as exc:
         raise BadArguments(f"--format: {exc}") from None
 
 

@@ -8,6 +8,7 @@ from pathlib import Path
 import pytest
 import trimesh
 
+from swept.errors import ArgumentError
 from swept.output import save
 from swept.output.atomic import MARKER
 from swept.output.report import stratum_entries
@@ -57,6 +58,6 @@ def test_failure_leaves_no_folder(tmp_path: Path, report, strata, patches) -> No
 
 
 def test_unknown_format_fails_before_any_work(tmp_path: Path, report, strata, patches) -> None:
-    with pytest.raises(ValueError, match="unknown mesh format 'step'"):
+    with pytest.raises(ArgumentError, match="unknown mesh format 'step'"):
         save(tmp_path / "run", report, strata, patches, formats=("stl", "step"))
     assert list(tmp_path.iterdir()) == []

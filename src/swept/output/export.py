@@ -10,6 +10,7 @@ from typing import Final
 import numpy as np
 import trimesh
 
+from swept.errors import ArgumentError
 from swept.mesh.patch import Patch
 from swept.output.atomic import write_bytes_atomic
 
@@ -17,10 +18,10 @@ MESH_FORMATS: Final = ("stl", "ply", "obj", "glb")
 
 
 def check_format(fmt: str) -> str:
-    """The lower-case format name, or a ``ValueError`` naming the supported ones."""
+    """The lower-case format name, or an :class:`ArgumentError` naming the supported ones."""
     name = fmt.lower().lstrip(".")
     if name not in MESH_FORMATS:
-        raise ValueError(
+        raise ArgumentError(
             f"unknown mesh format {fmt!r}: supported formats are {', '.join(MESH_FORMATS)}"
         )
     return name
