@@ -266,13 +266,20 @@ def extrapolated(pair: Pair, thin: float) -> Solid:
     if not len(fine.mesh.faces):
         return replace(fine, notes=pair.notes)
     coarse = _without_membranes(pair.coarse, 2 * thin)
+    volume = richardson(fine.mesh_volume, coarse.mesh_volume)
     return replace(
         fine,
-        volume=(4 * fine.mesh_volume - coarse.mesh_volume) / 3,
-        area=(4 * fine.mesh_area - coarse.mesh_area) / 3,
-        volume_error=abs(fine.mesh_volume - coarse.mesh_volume) / 3,
+        volume=volume,
+        area=richardson(fine.mesh_area, coarse.mesh_area),
+        volume_error=abs(volume - fine.mesh_volume),  # |V_h - V_2h| / 3
         notes=pair.notes,
     )
+
+
+def richardson(fine: float, coarse: float) -> float:
+    """(4 f - c) / 3: a quantity measured at steps h and 2h, its h^2 error term removed
+    (tessellations of exact surfaces err as c h^2 in volume and area)."""
+    return (4 * fine - coarse) / 3
 
 
 def union_meshes(meshes: list[trimesh.Trimesh]) -> trimesh.Trimesh:

@@ -43,7 +43,7 @@ from scipy.sparse.csgraph import connected_components
 
 from swept.errors import BuildError
 from swept.mesh.manifold import solid_of, trimesh_of, unite
-from swept.mesh.solid import Pair, Solid, extrapolated
+from swept.mesh.solid import Pair, Solid, extrapolated, richardson
 from swept.polyhedral.faces import FaceParts, outward_parts
 from swept.polyhedral.pieces import convex_outline, piece_arrays, region_arrays, with_midpoints
 from swept.polyhedral.screw import ScrewSegment, joined
@@ -422,7 +422,7 @@ def build_bodies(
             pair = (first, first if exact else union(mesh, own, 2))
         fine.append(pair[0])
         coarse.append(pair[1])
-        volumes.append((4 * pair[0].volume() - pair[1].volume()) / 3)
+        volumes.append(richardson(pair[0].volume(), pair[1].volume()))
     united = trimesh_of(unite(fine))
     same = all(a is b for a, b in zip(fine, coarse))  # one grid for every body
     meshes = Pair(united, united if same else trimesh_of(unite(coarse)))
