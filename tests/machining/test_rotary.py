@@ -126,6 +126,16 @@ def test_the_orientation_is_rz_ry_rx():
     assert np.allclose(orientation(u * np.array(TILT.rotary_end)), rotation, atol=1e-14)
 
 
+def _sampled_volume(mesh, poses, seed: int) -> tuple[float, float]:
+    """The flat cutter's sweep through ``poses``, measured by Monte Carlo in the mesh's box
+    grown by 0.5 (20 000 points): (volume, its standard error)."""
+    lower, upper = mesh.bounds[0] - 0.5, mesh.bounds[1] + 0.5
+    points = np.random.default_rng(seed).uniform(lower, upper, (20_000, 3))
+    share = (_min_distance(points, FLAT, poses) <= 0).mean()
+    box = float(np.prod(upper - lower))
+    return share * box, box * math.sqrt(share * (1 - share) / len(points))
+
+
 def _min_distance(points: np.ndarray, cutter: Cutter, poses) -> np.ndarray:
     rotation, tip = poses
     best = np.full(len(points), np.inf)
@@ -140,12 +150,7 @@ def test_a_tilt_while_the_tip_moves_against_a_monte_carlo_of_dense_true_poses():
     assert not path.exact and len(path.screws) > 1 and path.bound <= tolerance / 4
     mesh = trimesh_of(move_solid(FLAT, TILT, tolerance))
     assert mesh.is_watertight
-    lower, upper = mesh.bounds[0] - 0.5, mesh.bounds[1] + 0.5
-    points = np.random.default_rng(7).uniform(lower, upper, (20_000, 3))
-    inside = _min_distance(points, FLAT, _dense_poses(TILT, 2001)) <= 0
-    box = float(np.prod(upper - lower))
-    share = inside.mean()
-    estimate, error = share * box, box * math.sqrt(share * (1 - share) / len(points))
+    estimate, error = _sampled_volume(mesh, _dense_poses(TILT, 2001), seed=7)
     assert error < 0.015 * estimate  # the standard error: about 27 mm^3 of 2300
     assert abs(mesh.volume - estimate) <= 4 * error
 
@@ -244,13 +249,8 @@ def test_a_tilting_helix_against_a_monte_carlo_of_dense_true_poses():
     assert not path.exact and len(path.screws) > 1 and path.bound <= tolerance / 4
     mesh = trimesh_of(move_solid(FLAT, move, tolerance))
     assert mesh.is_watertight
-    lower, upper = mesh.bounds[0] - 0.5, mesh.bounds[1] + 0.5
-    points = np.random.default_rng(11).uniform(lower, upper, (20_000, 3))
     poses = _arc_poses(move, 2001, 10.0, 0.0, math.pi / 2, -2.0)
-    inside = _min_distance(points, FLAT, poses) <= 0
-    box = float(np.prod(upper - lower))
-    share = inside.mean()
-    estimate, error = share * box, box * math.sqrt(share * (1 - share) / len(points))
+    estimate, error = _sampled_volume(mesh, poses, seed=11)
     assert error < 0.02 * estimate  # the standard error: about 32 mm^3 of 2180
     assert abs(mesh.volume - estimate) <= 4 * error
 
