@@ -12,6 +12,7 @@ import json
 import time
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 import swept
@@ -103,14 +104,31 @@ def test_many_dh_rows_load_in_seconds():
     assert time.perf_counter() - started < 30
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="geometry: numpy LinAlgError (SVD did not converge) in "
-    "singular/equations.py _independent on NaN samples of the stratum equations",
-)
+def _cut_ball_shifted_volume(n: int = 1000) -> float:
+    """The truth by quadrature: K = {x >= 1/2, |p| <= 1, x + y + z <= 1/2} carried up z by
+    [0, 1]; over each (x, y) its section is [z_lo, z_hi] (the ball's bottom, the plane or
+    the ball's top), and the sweep's is [z_lo, z_hi + 1] where that is not empty."""
+    x = 0.5 + (np.arange(n) + 0.5) * 0.5 / n
+    y = -1 + (np.arange(4 * n) + 0.5) * 2 / (4 * n)
+    x, y = np.meshgrid(x, y, indexing="ij")
+    half = np.sqrt(np.clip(1 - x**2 - y**2, 0, None))
+    lo, hi = -half, np.minimum(half, 0.5 - x - y)
+    inside = (x**2 + y**2 <= 1) & (hi >= lo)
+    return float(np.where(inside, hi - lo + 1, 0).sum() * (0.5 / n) * (2 / (4 * n)))
+
+
 def test_cut_ball_shifted_x_runs(tmp_path):
+    """Its gradients are NaN at some of a stratum's points (an SVD of them failed), a sliver
+    beside a branch point once asked for 8.4e9 grid points, and its hull, about as thin
+    as the coarse tolerance, was dropped from the coarse grid (0.91 extrapolated, NOT
+    CERTIFIED): now the hull's volume, certified, within its error of the truth."""
     args = ["run", str(REPRO / "cut-ball-shifted-x.toml"), "--out", str(tmp_path / "o")]
     assert main([*args, "--no-view", "--tolerance", "0.1", "--budget", "0.5"]) == 0
+    boundary = json.loads((tmp_path / "o" / "report.json").read_text())["boundary"]
+    assert boundary["certified"]
+    truth = _cut_ball_shifted_volume()
+    assert abs(truth - 0.686522) < 1e-4  # the quadrature converged (n = 2000: 0.6865219)
+    assert abs(boundary["volume"] - truth) <= boundary["volume_error"]
 
 
 def test_found_polification_constant_minor_runs(tmp_path):

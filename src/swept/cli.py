@@ -681,5 +681,22 @@ def fail(message: str, status: int) -> int:
     return status
 
 
+def entry_point() -> None:
+    """The ``swept`` command: :func:`main`'s status as the process's.
+
+    Where the run was interrupted or stopped at its time limit while mesh threads were in
+    geometry kernel calls (:mod:`swept.mesh.threads`), the process ends at once, with its
+    output flushed: finalising the interpreter under them printed nanobind's list of
+    leaked objects after "swept: interrupted" and could crash.
+    """
+    status = main()
+    threads = sys.modules.get("swept.mesh.threads")  # not imported: no thread was started
+    if threads is not None and threads.running():
+        sys.stdout.flush()
+        sys.stderr.flush()
+        os._exit(status)
+    sys.exit(status)
+
+
 if __name__ == "__main__":
-    sys.exit(main())
+    entry_point()

@@ -375,7 +375,7 @@ def test_the_layers_of_a_face_partition_each_column(planes):
     """Folds d = (k + i q + j t) / 8 + 0.3 (planes, some crossing, some outside d's range):
     over each box of the cut face, at every (q, t) the layers stack from d's lower bound to
     its upper one, each starting where the one below ends, and their thicknesses add up to
-    the column's height."""
+    the column's height. A fold constant in (q, t) cuts the box itself in two instead."""
     from swept.mesh.regions import regions
 
     sweep = load(SLAB)
@@ -391,12 +391,12 @@ def test_the_layers_of_a_face_partition_each_column(planes):
     for region in cover.regions:
         boxes.setdefault((region.lower, region.upper), []).append(region)
     assert sum(np.prod(np.subtract(u, lo)) for lo, u in boxes) == pytest.approx(np.pi)
-    for stack in boxes.values():
+    for (lower, upper), stack in boxes.items():
         stack.sort(key=lambda r: r.layer)
         bottoms = [r.points(np.column_stack([np.zeros(64), unit[:, 1:]])) for r in stack]
         tops = [r.points(np.column_stack([np.ones(64), unit[:, 1:]])) for r in stack]
-        assert bottoms[0][:, 0] == pytest.approx(np.full(64, 0.3))
-        assert tops[-1][:, 0] == pytest.approx(np.full(64, 1.3))
+        assert bottoms[0][:, 0] == pytest.approx(np.full(64, lower[0]))
+        assert tops[-1][:, 0] == pytest.approx(np.full(64, upper[0]))
         for below, above in zip(tops, bottoms[1:]):
             assert above == pytest.approx(below)
         total = sum(r.thickness(unit) for r in stack)

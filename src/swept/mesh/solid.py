@@ -254,18 +254,39 @@ def _chordal_spacing(
     for box in boxes:
         counts = chordal_counts(sweep.evaluate, box, chord, counts_for(box, spacing))
         for axis, lo, hi, n in zip(box.axes, box.lower, box.upper, counts):
-            if hi > lo:
+            if n > 2:  # a box that needs only its two ends asks for no step (a sliver
+                # 1e-9 wide beside a branch point set a step of 1e-10 for all: 8.4e9 points)
                 needed[axis] = min(needed[axis], (hi - lo) / (n - 1))
     return needed
 
 
 def extrapolated(pair: Pair, thin: float) -> Solid:
     """The fine union as a solid (membranes under ``thin`` dropped), its volume and area
-    extrapolated from the two grids (Richardson: (4 V_h - V_2h) / 3)."""
+    extrapolated from the two grids (Richardson: (4 V_h - V_2h) / 3).
+
+    The coarse grid's membranes are those under ``2 thin`` (its slivers are coarser),
+    unless that drops a shell the fine grid kept (a solid about as thin as the tolerance:
+    a cut ball's hull, 0.16 thick at a tolerance of 0.29, was kept fine and dropped
+    coarse, and the extrapolation from 0.68 and 0 said 0.91); then both are judged at
+    ``thin``. Where the grids still disagree on the shells, nothing is extrapolated: the
+    fine mesh's volume is given, with their whole difference as its error.
+    """
     fine = _without_membranes(pair.fine, thin)
     if not len(fine.mesh.faces):
         return replace(fine, notes=pair.notes)
     coarse = _without_membranes(pair.coarse, 2 * thin)
+    if (coarse.components, coarse.voids) != (fine.components, fine.voids):
+        coarse = _without_membranes(pair.coarse, thin)
+    if (coarse.components, coarse.voids) != (fine.components, fine.voids):
+        note = (
+            f"the grids of spacing h and 2h give {fine.components} and {coarse.components} "
+            "shells: the volume is not extrapolated, and its error is their difference"
+        )
+        return replace(
+            fine,
+            volume_error=abs(fine.mesh_volume - coarse.mesh_volume),
+            notes=(*pair.notes, note),
+        )
     volume = richardson(fine.mesh_volume, coarse.mesh_volume)
     return replace(
         fine,

@@ -68,6 +68,7 @@ def staged_solid(
     if progress:
         progress(first_label, -1, 1)
     analysis = analyze(stages.inner, budget, diagonal=sweep.diagonal)
+    _closed(analysis, "the first stage")
     strata = list(analysis.strata)
     patches = [tessellate(s, tolerance, resolution) for s in strata]
     pair = union_pair(stages.inner, analysis, patches, tolerance, refinement)
@@ -100,7 +101,7 @@ def staged_solid(
                 swept.append(_extended(stratum, {stage.parameter.symbol: limit}, after))
             for sub in subs:
                 sub_analysis = analyze(sub, budget, diagonal=sweep.diagonal)
-                _closed(sub_analysis, stratum)
+                _closed(sub_analysis, f"the sweep of {stratum.condition}")
                 sub_patches = [tessellate(s, tolerance, resolution) for s in sub_analysis.strata]
                 jobs.append((sub, sub_analysis, sub_patches))
                 swept += [
@@ -269,13 +270,12 @@ def _intersect(a: list[tuple[float, float]], b: list[tuple[float, float]]):
     return out
 
 
-def _closed(analysis: Analysis, stratum: Stratum) -> None:
-    """A stage needs closed-form folds: regions are cut along them."""
+def _closed(analysis: Analysis, what: str) -> None:
+    """A stage needs closed-form folds: regions are cut along them, and the next stage
+    sweeps each stratum as a surface of two parameters (a fold known only as a numeric
+    zero set inside a box has three)."""
     if analysis.unfolded or any(not s.closed_form for s in analysis.strata):
-        raise BuildError(
-            f"the sweep of {stratum.condition} has folds with no closed form; "
-            "not swept stage by stage"
-        )
+        raise BuildError(f"{what} has folds with no closed form; not swept stage by stage")
 
 
 def _extended(stratum: Stratum, fixed: dict, after: Sweep) -> Stratum:

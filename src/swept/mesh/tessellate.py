@@ -71,7 +71,11 @@ def _from_samples(stratum: Stratum) -> Patch:
 
 
 def _compact(stratum_id: str, vertices, faces, params) -> Patch:
-    """Drop unreferenced vertices so that every vertex belongs to a triangle."""
+    """Drop triangles with a vertex that is not a finite point (a sampled zero set's
+    node where the map is undefined), then unreferenced vertices, so that every vertex
+    belongs to a triangle."""
+    faces = np.asarray(faces, dtype=np.int64).reshape(-1, 3)
+    faces = faces[np.isfinite(vertices).all(1)[faces].all(1)] if len(faces) else faces
     used = np.unique(faces)
     remap = np.full(len(vertices), -1)
     remap[used] = np.arange(len(used))

@@ -19,6 +19,13 @@ T = TypeVar("T")
 R = TypeVar("R")
 
 STEP = 0.05  # seconds between the caller's looks at the calls
+NAME = "swept mesh worker"
+
+
+def running() -> int:
+    """How many of :func:`each`'s threads are still alive: a caller interrupted or stopped
+    by a time limit leaves them finishing their calls, which nothing can stop."""
+    return sum(t.name == NAME and t.is_alive() for t in threading.enumerate())
 
 
 def each(
@@ -45,7 +52,7 @@ def each(
         return out
     calls = _Calls(function, items)
     for _ in range(workers):
-        threading.Thread(target=calls.work, daemon=True).start()
+        threading.Thread(target=calls.work, name=NAME, daemon=True).start()
     told = 0
     try:
         while told < len(items):

@@ -37,6 +37,8 @@ def winding_numbers(
     area2 = (b[:, 0] - a[:, 0]) * (c[:, 1] - a[:, 1]) - (b[:, 1] - a[:, 1]) * (c[:, 0] - a[:, 0])
     keep = area2 != 0  # a triangle seen edge-on from above is crossed by no ray
     tri, area2 = tri[keep], area2[keep]
+    if not len(tri):  # a flat surface, seen edge-on: it wraps no point
+        return total
     lo = np.minimum(tri[:, :, :2].min(1).min(0), p[:, :2].min(0))
     hi = np.maximum(tri[:, :, :2].max(1).max(0), p[:, :2].max(0))
     cells = int(np.clip(np.sqrt(len(tri)), 1, 2048))

@@ -81,7 +81,11 @@ def _gradient(limit: Limit, symbols: tuple[sp.Symbol, ...]) -> list[sp.Expr]:
 
 def _independent(limits: list[Limit], symbols: tuple[sp.Symbol, ...], q: np.ndarray) -> list[Limit]:
     """A subset of the active equations with independent gradients on the stratum: the k of
-    the rank condition (a limit tangent to another adds no row)."""
+    the rank condition (a limit tangent to another adds no row).
+
+    Only points where every gradient is finite count (LAPACK's SVD of a NaN matrix may
+    fail or, in some builds, crash); a limit with no such point adds no row, which leaves
+    the rank condition weaker, so it finds a superset of the candidate surfaces."""
     if not len(q):
         return limits
     chosen: list[Limit] = []
@@ -89,7 +93,8 @@ def _independent(limits: list[Limit], symbols: tuple[sp.Symbol, ...], q: np.ndar
     for limit in limits:
         g = vectorise(_gradient(limit, symbols), symbols)(q)
         trial = np.concatenate([rows, g[:, None, :]], 1)
-        if np.median(np.linalg.matrix_rank(trial, tol=1e-8)) == trial.shape[1]:
+        finite = trial[np.isfinite(trial).all(axis=(1, 2))]
+        if len(finite) and np.median(np.linalg.matrix_rank(finite, tol=1e-8)) == trial.shape[1]:
             chosen.append(limit)
             rows = trial
     return chosen
