@@ -400,4 +400,5 @@ def test_the_layers_of_a_face_partition_each_column(planes):
         for below, above in zip(tops, bottoms[1:]):
             assert above == pytest.approx(below)
         total = sum(r.thickness(unit) for r in stack)
-        assert total == pytest.approx(np.ones(64))
+        k = stack[0].slab_axis  # d where there are layers
+        assert total == pytest.approx(np.full(64, upper[k] - lower[k]))
