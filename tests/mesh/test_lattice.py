@@ -44,7 +44,8 @@ def test_a_graded_lattice_is_fine_at_the_step_coarse_elsewhere_and_meets_the_cho
     assert interval_errors(step, UNIT, first, 0).max() <= chord
     (lattice,) = graded(step, [UNIT], chord, [(257, 5, 5)])
     a = lattice[0]
-    assert a[0] == 0 and a[-1] == 1 and np.all(np.diff(a) >= 1 / 256 - 1e-12)
+    # never finer than that grid, but for the rounding up to whole coarse steps (~40)
+    assert a[0] == 0 and a[-1] == 1 and np.all(np.diff(a) >= 0.95 / 256)
     assert interval_errors(step, UNIT, lattice, 0).max() <= chord
     assert len(a) < 257 / 3
     near = np.abs(a - 0.7) < 0.15
@@ -68,6 +69,23 @@ def test_boxes_of_one_range_share_the_lattice_of_their_common_wall():
     upper = Region((0, 1, 2), (0.0, 0.0, 0.5), (1.0, 1.0, 1.0), (0.0, 0.0, 0.0))
     first, second = graded(step, [lower, upper], 1e-3, [(129, 5, 5), (129, 5, 5)])
     assert np.array_equal(first[0], second[0]) and np.array_equal(first[1], second[1])
+
+
+def test_boxes_either_side_of_a_mirror_get_mirrored_points():
+    """x = (|a|, b, c + tanh(40 (|a| - 0.7)) / 4) on a in [-1, 0] and [0, 1]: the two
+    images coincide, so the two grids along a are mirror images (a grid marched from
+    -1 crossed its mirror everywhere, and the union meshed one surface twice over)."""
+
+    def mirrored(q):
+        return step(np.column_stack([np.abs(q[:, 0]), q[:, 1:]]))
+
+    left = Region((0, 1, 2), (-1.0, 0.0, 0.0), (0.0, 1.0, 1.0), (0.0, 0.0, 0.0))
+    right = Region((0, 1, 2), (0.0, 0.0, 0.0), (1.0, 1.0, 1.0), (0.0, 0.0, 0.0))
+    first, second = graded(mirrored, [left, right], 1e-3, [(257, 5, 5), (257, 5, 5)])
+    a_left, a_right = first[0] - 1, second[0]  # the parameter a itself
+    assert len(a_right) < 257 / 3
+    assert a_left == pytest.approx(-a_right[::-1], abs=1e-12)
+    assert interval_errors(mirrored, right, second, 0).max() <= 1e-3
 
 
 def test_a_box_surface_on_a_graded_lattice_is_closed_outward_and_counted():

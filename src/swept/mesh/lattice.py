@@ -8,10 +8,17 @@ the step of the whole range (the RRPRR's wrist sweep: 203 points along q4 where 
 meet the tolerance). Here each parameter axis gets one global grid whose local step
 follows the chordal error measured along it (the h^2 law: h = h0 sqrt(chord / e)),
 refined until every interval meets the tolerance; each box takes the global points
-inside its range, so boxes of one range share their walls' lattice exactly, as the
+inside its range, so boxes share the lattice of every wall they have in common, as the
 uniform one did. The grid is built coarse and refined by midpoints, so the coarse grid
 of the Richardson pair is exactly every other line (step ratio 2 everywhere).
 Along a slab's graph axis the lattice stays uniform (its unit runs between the walls).
+
+Every box end along an axis is a point of its grid, and between two such cuts the
+points are equidistributed in the wanted density, a whole number of coarse steps: the
+placement is the same read from either end, so boxes either side of a fold whose images
+coincide by a symmetry (q in [-pi, 0] and [0, pi]) get mirrored points and one surface
+(a grid marched from the lower end crossed its mirror image everywhere: the 4-joint
+arm's union returned 88 634 triangles, not 22 880).
 """
 
 from __future__ import annotations
@@ -25,7 +32,6 @@ from swept.mesh.regions import SAFETY, Region
 Lattice = tuple[np.ndarray, np.ndarray, np.ndarray]  # unit positions per axis, 0 ... 1
 ROUNDS = 3  # refinements of the graded grids where an interval still exceeds the chord
 FINEST = 1.0  # a graded step never finer than the first (uniform) grid's over this
-END_GAP = 0.5  # of the local coarse step: a global point nearer a box's end is skipped
 
 
 def uniform(counts: tuple[int, int, int]) -> Lattice:
@@ -55,6 +61,10 @@ def graded(
     those grids (which :func:`swept.mesh.solid.union_pair` chose, as before)."""
     lattices = [uniform(c) for c in counts]
     steps: dict[int, list[tuple[float, float, float]]] = {}  # axis: (start, end, step)
+    cuts: dict[int, set[float]] = {}  # axis: the boxes' ends along it
+    for box in boxes:
+        for k, axis in enumerate(box.axes):
+            cuts.setdefault(axis, set()).update((box.lower[k], box.upper[k]))
     for round_ in range(ROUNDS + 1):
         over = False
         for box, lattice, first_counts in zip(boxes, lattices, counts):
@@ -72,7 +82,7 @@ def graded(
                 steps.setdefault(axis, []).extend(zip(t[:-1], t[1:], wanted))
         if round_ and not over:
             break
-        grids = {axis: _grid(cells) for axis, cells in steps.items()}
+        grids = {axis: _grid(cells, sorted(cuts[axis])) for axis, cells in steps.items()}
         lattices = [_lattice(box, lattice, grids) for box, lattice in zip(boxes, lattices)]
     return lattices
 
@@ -101,12 +111,13 @@ def interval_errors(evaluate: Callable, box: Region, lattice: Lattice, k: int) -
     return errors
 
 
-def _grid(cells: list[tuple[float, float, float]]) -> np.ndarray:
+def _grid(cells: list[tuple[float, float, float]], cuts: list[float]) -> np.ndarray:
     """The global coarse grid of an axis: cells (start, end, wanted fine step) from every
-    box, the step at a point the smallest any cell over it wants; points equidistributed
-    in the count of fine steps, every second one kept (each coarse step two fine ones)."""
+    box, the step at a point the smallest any cell over it wants; every cut (a box's end)
+    is a point, and between two cuts a whole number of coarse steps (two fine ones
+    each), equidistributed in the count of fine steps."""
     array = np.array(cells)
-    edges = np.unique(array[:, :2])
+    edges = np.unique(np.concatenate([array[:, :2].ravel(), cuts]))
     middles = (edges[:-1] + edges[1:]) / 2
     step = np.full(len(middles), np.inf)
     for start, end, wanted in array:
@@ -114,13 +125,18 @@ def _grid(cells: list[tuple[float, float, float]]) -> np.ndarray:
         step[covered] = np.minimum(step[covered], wanted)
     step = np.where(np.isfinite(step), step, np.diff(edges))  # gaps no box measured
     count = np.concatenate([[0.0], np.cumsum(np.diff(edges) / step)])
-    marks = np.arange(2.0, count[-1], 2.0)
-    return np.interp(marks, count, edges)
+    at = np.interp(cuts, edges, count)
+    steps = np.maximum(np.ceil(np.diff(at) / 2 - 1e-9), 1).astype(np.int64)
+    interval = np.repeat(np.arange(len(steps)), steps - 1)
+    k = np.arange(len(interval)) - np.repeat(np.cumsum(steps - 1) - (steps - 1), steps - 1) + 1
+    marks = at[interval] + np.diff(at)[interval] * k / steps[interval]
+    return np.unique(np.concatenate([cuts, np.interp(marks, count, edges)]))
 
 
 def _lattice(box: Region, lattice: Lattice, grids: dict[int, np.ndarray]) -> Lattice:
-    """The box's fine lattice from the global coarse grids: along each graded axis, its
-    two ends and the grid's points between them, refined by midpoints."""
+    """The box's fine lattice from the global coarse grids: along each graded axis, the
+    grid's points from one end of the box to the other (both are points of it), refined
+    by midpoints."""
     out = list(lattice)
     for k, axis in enumerate(box.axes):
         if (box.graphs and k == box.slab_axis) or axis not in grids:
@@ -130,14 +146,6 @@ def _lattice(box: Region, lattice: Lattice, grids: dict[int, np.ndarray]) -> Lat
             continue
         grid = grids[axis]
         points = np.concatenate([[lo], grid[(grid > lo) & (grid < hi)], [hi]])
-        while len(points) > 3:  # no sliver of an interval at either end
-            gaps = np.diff(points)
-            if gaps[0] < END_GAP * gaps[1]:
-                points = np.delete(points, 1)
-            elif gaps[-1] < END_GAP * gaps[-2]:
-                points = np.delete(points, -2)
-            else:
-                break
         fine = np.empty(2 * len(points) - 1)
         fine[::2], fine[1::2] = points, (points[:-1] + points[1:]) / 2
         out[k] = (fine - lo) / (hi - lo)
