@@ -32,17 +32,17 @@ import trimesh
 from scipy.optimize import linear_sum_assignment
 from scipy.sparse import coo_matrix
 from scipy.sparse.csgraph import connected_components
-from scipy.spatial import cKDTree
 
 from swept.errors import BuildError, EnvelopeError
 from swept.lambdified import vectorise
 from swept.mesh.manifold import solid_of, trimesh_of, unite
 from swept.mesh.solid import Pair, Solid, extrapolated
+from swept.mesh.weld import weld
 from swept.model import Sweep
 from swept.sde.field import SweepField, sweep_field
 from swept.sde.motion import TimeMotion, composed_motion, move, spec_motions
 
-WELD = 1e-9  # relative to the bounding-box diagonal: points this close are one vertex
+WELD = 1e-9  # relative to the bounding-box diagonal: the welding grid's step
 CLAMP = 1e-3  # crossings stay this fraction of an edge away from its ends (no slivers)
 RESTING = 1e-9  # |g| below this times the largest speed counts as zero
 TURN = np.pi / 3  # a piece turns the object at most this much ...
@@ -130,15 +130,12 @@ def mesh_surfaces(surfaces: Sequence[ParametricSurface], resolution: int) -> Bou
         offset += len(point_parts[-1])
     points = np.concatenate(point_parts)
     normals, faces = np.concatenate(normal_parts), np.concatenate(face_parts)
-    label = _weld(points)
+    label, first = weld(points, WELD)
     faces = label[faces]
     faces = faces[(faces[:, 0] != faces[:, 1]) & (faces[:, 1] != faces[:, 2])]
     faces = faces[faces[:, 0] != faces[:, 2]]
-    count = label.max() + 1
-    first = np.full(count, len(points))
-    np.minimum.at(first, label, np.arange(len(points)))
     unit = normals / np.maximum(np.linalg.norm(normals, axis=1, keepdims=True), 1e-300)
-    summed = np.zeros((count, 3))
+    summed = np.zeros((len(first), 3))
     np.add.at(
         summed, label, unit * np.sign(np.einsum("ij,ij->i", unit, unit[first[label]]))[:, None]
     )
@@ -159,15 +156,6 @@ def _line_lengths(x: np.ndarray) -> tuple[float, float]:
     l1 = np.linalg.norm(np.diff(x, axis=0), axis=-1).sum(0).mean()
     l2 = np.linalg.norm(np.diff(x, axis=1), axis=-1).sum(1).mean()
     return float(l1), float(l2)
-
-
-def _weld(points: np.ndarray) -> np.ndarray:
-    """A label per point; points within WELD of the diagonal share one (transitively)."""
-    radius = WELD * (np.linalg.norm(points.max(0) - points.min(0)) or 1.0)
-    pairs = cKDTree(points).query_pairs(radius, output_type="ndarray")
-    n = len(points)
-    graph = coo_matrix((np.ones(len(pairs)), (pairs[:, 0], pairs[:, 1])), shape=(n, n))
-    return connected_components(graph, directed=False)[1]
 
 
 def surfaces_of_sweep(sweep: Sweep) -> tuple[ParametricSurface, ...]:

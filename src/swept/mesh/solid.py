@@ -18,8 +18,6 @@ from functools import cached_property
 
 import numpy as np
 import trimesh
-from scipy.sparse import coo_matrix
-from scipy.sparse.csgraph import connected_components
 
 from swept.errors import BuildError
 from swept.mesh.certify import Check
@@ -35,6 +33,7 @@ from swept.mesh.regions import (
     triple,
 )
 from swept.mesh.threads import each
+from swept.mesh.weld import weld
 from swept.mesh.winding import winding_numbers
 from swept.model import Sweep
 
@@ -588,29 +587,12 @@ def _halved(region: Region, k: int) -> list[Region]:
 
 
 def _snap(points: list[np.ndarray]) -> None:
-    """Make coordinates that agree to rounding identical, across all pieces (in place).
-
-    Points are linked when they share a cell of a grid of step ``SNAP * extent``, or of the
-    same grid shifted by half a step (so near neighbours across a cell wall still meet);
-    each linked group takes the coordinates of its first point. O(n log n), however many
-    points coincide (a collapsed face has thousands at one place).
-    """
+    """Make coordinates that agree to rounding identical, across all pieces (in place):
+    each group :func:`swept.mesh.weld.weld` finds (on a grid of step ``SNAP`` times the
+    diagonal) takes the coordinates of its first point."""
     stacked = np.concatenate(points)
-    n = len(stacked)
-    step = SNAP * (np.linalg.norm(stacked.max(0) - stacked.min(0)) or 1.0)
-    row_parts, col_parts = [], []
-    for shift in (0.0, 0.5):
-        cells = np.floor(stacked / step + shift).astype(np.int64)
-        _, group = np.unique(cells, axis=0, return_inverse=True)
-        row_parts.append(np.arange(n))
-        col_parts.append(n + group.ravel() + (0 if shift == 0 else n))
-    rows, cols = np.concatenate(row_parts), np.concatenate(col_parts)
-    graph = coo_matrix((np.ones(len(rows)), (rows, cols)), shape=(3 * n, 3 * n))
-    _, labels = connected_components(graph, directed=False)
-    labels = labels[:n]
-    first = np.full(labels.max() + 1, n)
-    np.minimum.at(first, labels, np.arange(n))
-    snapped = stacked[first[labels]]
+    label, first = weld(stacked, SNAP)
+    snapped = stacked[first[label]]
     start = 0
     for p in points:
         p[:] = snapped[start : start + len(p)]
