@@ -7,9 +7,9 @@ point carried by its joints from the last to the first.
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
-from typing import Protocol
+from typing import Any, Protocol
 
 import sympy as sp
 
@@ -36,10 +36,15 @@ def carried(point: sp.Matrix, motions: Sequence[Motion]) -> sp.Matrix:
 
 def composed(motions: Sequence[Motion]) -> tuple[sp.Matrix, sp.Matrix]:
     """x -> R_m( ... R_1 x + Y_1 ... ) + Y_m as one (A, xi), motion 1 applied first."""
-    a, xi = sp.eye(3), sp.zeros(3, 1)
-    for motion in motions:
-        r, y = motion.rigid()
-        a, xi = r * a, r * xi + y
+    return chained((motion.rigid() for motion in motions), sp.eye(3), sp.zeros(3, 1))
+
+
+def chained(maps: Iterable[tuple[Any, Any]], a: Any, xi: Any) -> tuple[Any, Any]:
+    """x -> a x + xi, then each rigid map x -> R x + Y of ``maps`` in order, as one (A, xi):
+    in SymPy matrices (:func:`composed`) or in NumPy arrays (a mesh sweep's placements,
+    already numbers), the same products in the same order."""
+    for r, y in maps:
+        a, xi = r @ a, r @ xi + y
     return a, xi
 
 

@@ -20,7 +20,7 @@ import sympy as sp
 
 from swept.errors import SpecError
 from swept.model import Parameter, Rotation, Screw, Translation
-from swept.model.motions import Motion, unit
+from swept.model.motions import Motion, chained, unit
 from swept.polyhedral.screw import ScrewSegment, matrix, screw_between
 from swept.sde.keyframes import read_keyframes
 
@@ -45,11 +45,9 @@ def _constant(motion: Motion, key: str, fail: Fail) -> Rigid:
 
 
 def _compose(parts: Sequence[Rigid]) -> Rigid:
-    """The rigid maps applied in order, the first first."""
-    r, x = np.eye(3), np.zeros(3)
-    for rotation, shift in parts:
-        r, x = rotation @ r, rotation @ x + shift
-    return r, x
+    """The rigid maps applied in order, the first first (the model's composition, in
+    floats)."""
+    return chained(parts, np.eye(3), np.zeros(3))
 
 
 def _rate(expression: sp.Expr, v: sp.Symbol, key: str, fail: Fail) -> float:
