@@ -143,12 +143,12 @@ def test_a_box_region_maps_the_unit_cube_affinely_and_keeps_the_base():
 
 def slab(graphs, layer, lower=(0.0, 0.0, 0.0), upper=(1.0, 1.0, 1.0)):
     """A region of the 3-box sliced along its third axis by graphs of the first two."""
-    from swept.lambdified import lambdify
+    from swept.lambdified import vectorise
     from swept.mesh.regions import CONTINUED, Region
 
     x, y = sp.symbols("x y", real=True)
     exprs = tuple(sp.sympify(g, locals={"x": x, "y": y}) for g in graphs)
-    functions = tuple(lambdify([x, y], g, modules=[CONTINUED, "numpy"]) for g in exprs)
+    functions = tuple(vectorise([g], (x, y), modules=[CONTINUED, "numpy"]) for g in exprs)
     return Region((0, 1, 2), lower, upper, (0.0, 0.0, 0.0), exprs, 2, layer, functions)
 
 

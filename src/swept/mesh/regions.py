@@ -20,7 +20,7 @@ import numpy as np
 import sympy as sp
 from scipy.optimize import brentq
 
-from swept.lambdified import lambdify
+from swept.lambdified import lambdify, vectorise
 from swept.model import Sweep
 from swept.singular.analysis import Fold, faces
 
@@ -54,7 +54,7 @@ class Region:
     graphs: tuple[sp.Expr, ...] = ()
     slab_axis: int = 2
     layer: int = 0
-    functions: tuple[Callable, ...] = field(default=(), repr=False)  # the graphs, lambdified
+    functions: tuple[Callable, ...] = field(default=(), repr=False)  # the graphs, vectorise'd
 
     def points(self, unit: np.ndarray) -> np.ndarray:
         """Full q for points of the unit cube (one row per point) mapped onto the region."""
@@ -82,8 +82,8 @@ class Region:
             ]
             sides = [np.full(len(unit), lo[k]), np.full(len(unit), hi[k])]
             for fn in self.functions:
-                g = _graph(fn, at, len(unit))
-                limit = 2 * _graph(fn, steps[0], len(unit)) - _graph(fn, steps[1], len(unit))
+                g = _graph(fn, at)
+                limit = 2 * _graph(fn, steps[0]) - _graph(fn, steps[1])
                 with np.errstate(invalid="ignore"):
                     jump = ~(np.abs(g - limit) <= 1e-6 * (hi[k] - lo[k]))
                 g[jump] = limit[jump]
@@ -109,10 +109,11 @@ def _continued(inverse: Callable) -> Callable:
 CONTINUED = {"arccos": _continued(np.arccos), "arcsin": _continued(np.arcsin)}
 
 
-def _graph(fn: Callable, arguments: list[np.ndarray], count: int) -> np.ndarray:
-    """A lambdified graph's values at the points, as floats (NaN where undefined)."""
+def _graph(fn: Callable[[np.ndarray], np.ndarray], arguments: list[np.ndarray]) -> np.ndarray:
+    """A graph's values (``fn`` from :func:`~swept.lambdified.vectorise`) at the points whose
+    coordinates ``arguments`` lists, one array per argument (NaN where undefined)."""
     with np.errstate(all="ignore"):
-        return np.array(np.broadcast_to(np.asarray(fn(*arguments), dtype=float), (count,)))
+        return fn(np.column_stack(arguments))[:, 0]
 
 
 @dataclass(frozen=True)
@@ -162,7 +163,9 @@ def regions(sweep: Sweep, folds: tuple[Fold, ...], unfolded=()) -> Cover:
         ]
         ((slab_axis, curves),) = graphs.items() if graphs else ((2, []),)
         others = [face.free[k] for k in range(3) if k != slab_axis]
-        functions = tuple(lambdify(others, g, modules=[CONTINUED, "numpy"]) for g in curves)
+        functions = tuple(
+            vectorise([g], tuple(others), modules=[CONTINUED, "numpy"]) for g in curves
+        )
         for i in range(len(breaks[0]) - 1):
             for j in range(len(breaks[1]) - 1):
                 for k in range(len(breaks[2]) - 1):
@@ -188,11 +191,7 @@ def _enters(sweep: Sweep, face, fold: Fold, count: int = 4096) -> bool:
     bounds = [sweep.parameters[sweep.symbols.index(s)].bounds for s in (*others, fold.parameter)]
     rng = np.random.default_rng(3)
     samples = [rng.uniform(lo, hi, count) for lo, hi in bounds[:2]]
-    with np.errstate(all="ignore"):
-        g = np.asarray(
-            lambdify(others, fold.value)(*samples),
-            dtype=float,
-        )
+    g = _graph(vectorise([fold.value], tuple(others)), samples)
     lo, hi = bounds[2]
     return bool(np.any((g > lo) & (g < hi)))
 
@@ -220,7 +219,7 @@ def _roots(
     (symbol,) = symbols
     lo, hi = sweep.parameters[sweep.symbols.index(symbol)].bounds
     t = np.linspace(lo, hi, 4001)
-    values = _graph(lambdify(symbol, expr), [t], len(t))
+    values = _graph(vectorise([expr], (symbol,)), [t])
     fn = lambdify(symbol, expr, modules="math")
     crossings = np.flatnonzero(np.sign(values[:-1]) * np.sign(values[1:]) < 0)
     roots = [brentq(fn, t[i], t[i + 1], xtol=1e-14) for i in crossings]
@@ -228,7 +227,7 @@ def _roots(
     # sign 0, and the products beside it are 0, not negative
     roots += [float(t[i]) for i in np.flatnonzero(values[1:-1] == 0) + 1]
     if where is not None and roots:
-        side = _graph(lambdify(symbol, where), [np.array(roots)], len(roots))
+        side = _graph(vectorise([where], (symbol,)), [np.array(roots)])
         roots = [r for r, below in zip(roots, side < 0) if below]
     return [(symbol, root) for root in sorted(roots)]
 

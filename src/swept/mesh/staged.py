@@ -24,7 +24,7 @@ import trimesh
 from scipy.optimize import brentq
 
 from swept.errors import BuildError
-from swept.lambdified import lambdify
+from swept.lambdified import vectorise
 from swept.mesh.classify import boundary_shares
 from swept.mesh.patch import Patch
 from swept.mesh.solid import Pair, Solid, extrapolated, union_meshes, union_pair
@@ -220,17 +220,23 @@ def _valid_boxes(stratum: Stratum) -> list[tuple[tuple[float, float], tuple[floa
         (p,) = used
         k = stratum.free.index(p)
         lo, hi = stratum.sweep.parameters[stratum.sweep.symbols.index(q)].bounds
-        runs = _runs(lambdify(p, value), *stratum.domain[k], lo, hi)
+        runs = _runs(vectorise([value], (p,)), *stratum.domain[k], lo, hi)
         intervals[k] = _intersect(intervals[k], runs)
     return [(i, j) for i in intervals[0] for j in intervals[1] if i[1] > i[0] and j[1] > j[0]]
 
 
-def _runs(fn, start: float, stop: float, lo: float, hi: float) -> list[tuple[float, float]]:
-    """The maximal intervals of [start, stop] where lo <= fn <= hi (fn defined)."""
+def _runs(
+    curve: Callable[[np.ndarray], np.ndarray], start: float, stop: float, lo: float, hi: float
+) -> list[tuple[float, float]]:
+    """The maximal intervals of [start, stop] where lo <= curve(t) <= hi (and defined), for
+    ``curve`` a function of the one parameter t from :func:`~swept.lambdified.vectorise`."""
+
+    def fn(t: float | np.ndarray) -> np.ndarray:
+        return curve(np.asarray(t)[..., None])[..., 0]
 
     def inside(t: np.ndarray) -> np.ndarray:
         with np.errstate(all="ignore"):
-            v = np.broadcast_to(np.asarray(fn(t), dtype=float), np.shape(t))
+            v = fn(t)
         slack = 1e-12 * max(hi - lo, 1.0)
         return np.isfinite(v) & (v >= lo - slack) & (v <= hi + slack)
 
