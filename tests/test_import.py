@@ -4,8 +4,10 @@ backend untouched), and the public names at the top."""
 
 from __future__ import annotations
 
+import ast
 import subprocess
 import sys
+from pathlib import Path
 
 import pytest
 
@@ -44,6 +46,18 @@ def test_the_motion_library_is_not_a_command():
     code += "\nassert not {'swept.mesh', 'manifold3d', 'trimesh'} & set(sys.modules)"
     subprocess.run([sys.executable, "-c", code], check=True)
     assert not {"envelope_solid", "sweep_envelope"} & set(swept.sde.__all__)
+
+
+def test_no_motion_module_imports_the_output_or_the_spec_parser():
+    """swept.sde is a library beneath both, even inside a function: a lazy import there
+    was an upward arrow (MotionAnalysis.report imported swept.output)."""
+    upward = ("swept.output", "swept.spec", "swept.cli")
+    for path in Path(swept.sde.__file__).parent.glob("*.py"):
+        for node in ast.walk(ast.parse(path.read_text(encoding="utf-8"))):
+            names = [a.name for a in node.names] if isinstance(node, ast.Import) else []
+            if isinstance(node, ast.ImportFrom):
+                names = [node.module or ""]
+            assert not [n for n in names if n.startswith(upward)], (path.name, names)
 
 
 def test_the_public_names_resolve():

@@ -12,6 +12,7 @@ from scipy.spatial.transform import Rotation
 import swept
 from swept.errors import SpecError
 from swept.output.motion import run_motion_command
+from swept.output.motion_report import analysis_report
 from swept.sde import analyze_motion, markers_of
 
 EXAMPLES = Path(swept.__file__).parent / "examples"
@@ -38,7 +39,7 @@ def test_spec_report(tmp_path):
 def test_composed_motion_reported():
     spec = (EXAMPLES / "sde-square-rotation-type1.toml").read_text()
     spec += '\n[[motions]]\ntype = "translation"\noffset = [0, 0, "v"]\n'
-    report = analyze_motion(swept.load(spec)).report
+    report = analysis_report(analyze_motion(swept.load(spec)))
     assert [m["kind"] for m in report["motions"]] == ["rotation", "translation"]
     composed = report["composed"]
     assert composed["kind"] == "twist" and np.isclose(composed["pitch"], 1.0)
@@ -54,7 +55,7 @@ def test_translation_report_has_null_pitch():
             'type = "translation"\noffset = ["v", 0, 0]',
         )
     )
-    entry = analyze_motion(swept.load(spec)).report["motions"][0]
+    entry = analysis_report(analyze_motion(swept.load(spec)))["motions"][0]
     assert entry["kind"] == "translation" and entry["pitch"] is None
     json.dumps(entry, allow_nan=False)
 

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from dataclasses import replace
 from pathlib import Path
 from typing import Any
 
@@ -9,6 +10,7 @@ from swept.errors import SpecError
 from swept.machining.job import Machining
 from swept.output.atomic import atomic_directory, write_bytes_atomic
 from swept.output.motion_picture import motion_png
+from swept.output.motion_report import analysis_report
 from swept.output.report import write_report
 from swept.polyhedral.job import MeshSweep
 from swept.sde.analysis import MotionAnalysis, analyze_motion
@@ -17,8 +19,11 @@ from swept.sde.keyframes import read_keyframes
 from swept.spec import load
 
 
-def motion_analysis(spec: str | None, keyframes: str | None, markers: str | None) -> MotionAnalysis:
-    """The analysis of exactly one of: a spec, a keyframe CSV, a marker CSV."""
+def motion_analysis(
+    spec: str | None, keyframes: str | None, markers: str | None
+) -> tuple[MotionAnalysis, dict[str, Any]]:
+    """The analysis of exactly one of: a spec, a keyframe CSV, a marker CSV; and what
+    report.json says of a CSV besides (its source, a marker fit)."""
     given = [x for x in (spec, keyframes, markers) if x is not None]
     if len(given) != 1:
         raise SpecError("swept motion: give exactly one of SPEC, --keyframes FILE, --markers FILE")
@@ -34,7 +39,7 @@ def motion_analysis(spec: str | None, keyframes: str | None, markers: str | None
                 f"{spec}: a mesh sweep: its motion is screws of constant twist, reported by "
                 "swept run (a keyframe file is analysed with swept motion --keyframes FILE)"
             )
-        return analyze_motion(sweep)
+        return analyze_motion(sweep), {}
     extra: dict[str, Any]
     if keyframes is not None:
         table = read_keyframes(keyframes)
@@ -53,14 +58,7 @@ def motion_analysis(spec: str | None, keyframes: str | None, markers: str | None
                 "procrustes_residual_rms": fit.residual_rms,
             },
         }
-    return MotionAnalysis(
-        Path(given[0]).stem,
-        analysis.entries,
-        analysis.composed,
-        analysis.points,
-        extra,
-        analysis.shape,
-    )
+    return replace(analysis, name=Path(given[0]).stem), extra
 
 
 def run_motion_command(
@@ -68,7 +66,7 @@ def run_motion_command(
 ) -> tuple[str, list[Path]]:
     """Analyse, then write the folder ``out`` with report.json and motion.png as one atomic
     folder (both new or both old, as ``swept run``'s); (summary, paths)."""
-    analysis = motion_analysis(spec, keyframes, markers)
+    analysis, extra = motion_analysis(spec, keyframes, markers)
     entry = analysis.whole or analysis.entries[0]
     title = f"{analysis.name}: {entry.kind}"
     if entry.sweep_type is not None:
@@ -77,5 +75,5 @@ def run_motion_command(
     out = Path(out)
     with atomic_directory(out, kind="motion") as work:
         write_bytes_atomic(work / "motion.png", picture)
-        write_report(work / "report.json", analysis.report)
+        write_report(work / "report.json", analysis_report(analysis, extra))
     return str(analysis), [out / "report.json", out / "motion.png"]

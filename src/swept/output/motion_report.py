@@ -13,6 +13,7 @@ import math
 
 import numpy as np
 
+from swept.sde.analysis import MotionAnalysis, MotionEntry
 from swept.sde.normal_form import ScrewForm
 
 
@@ -34,7 +35,7 @@ def screw_report(screw: ScrewForm) -> dict:
     }
 
 
-def entry_report(entry) -> dict:
+def entry_report(entry: MotionEntry) -> dict:
     """The keys of one motion docs/report.md lists, then the extras."""
     autonomy, screw = entry.autonomy, entry.screw
     out = {
@@ -84,12 +85,13 @@ def entry_report(entry) -> dict:
     return out
 
 
-def analysis_report(analysis) -> dict:
-    """report.json of ``swept motion``."""
+def analysis_report(analysis: MotionAnalysis, extra: dict | None = None) -> dict:
+    """report.json of ``swept motion``; ``extra``: its keys beyond the motions (where a
+    keyframe or marker file came from, the marker fit)."""
     out = {
         "name": analysis.name,
         "motions": [entry_report(e) for e in analysis.entries],
         "composed": None if analysis.composed is None else entry_report(analysis.composed),
     }
-    out.update(analysis.extra)
+    out.update(extra or {})
     return out

@@ -9,7 +9,6 @@ also gets the type 1 / type 2 decision when the entity is a convex planar region
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from functools import cached_property
 
 import numpy as np
 
@@ -116,13 +115,13 @@ def analyze_time_motion(
 
 @dataclass(frozen=True, eq=False)
 class MotionAnalysis:
-    """The analysis of a sweep's motions; ``report`` is the dict of report.json."""
+    """The analysis of a sweep's motions (report.json's dict is the output side's:
+    :func:`swept.output.motion_report.analysis_report`)."""
 
     name: str
     entries: tuple[MotionEntry, ...]
     composed: MotionEntry | None = None
     points: np.ndarray | None = field(default=None, repr=False)
-    extra: dict = field(default_factory=dict)
     shape: tuple[int, ...] | None = None  # the grid ``points`` come in (see entity_grid)
 
     @property
@@ -131,12 +130,6 @@ class MotionAnalysis:
         if self.composed is not None:
             return self.composed
         return self.entries[0] if len(self.entries) == 1 else None
-
-    @cached_property
-    def report(self) -> dict:
-        from swept.output.motion_report import analysis_report
-
-        return analysis_report(self)
 
     def __str__(self) -> str:
         parts = [f"motion analysis of {self.name}"] + [str(e) for e in self.entries]
@@ -184,8 +177,9 @@ def analyze_motion(source: Sweep | TimeMotion, tol: float | None = None) -> Moti
         One :class:`MotionEntry` per motion (``entries``), the composed motion where one
         parameter drives them all (``composed``), ``whole`` (the entry that moves the entity
         as the sweep does: it carries the type 1 / type 2 verdict when the entity is a convex
-        planar region), the entity's (P, 3) grid ``points`` at its starting place, and
-        ``report`` (the dict of ``swept motion``'s report.json).
+        planar region), and the entity's (P, 3) grid ``points`` at its starting place
+        (:func:`swept.output.motion_report.analysis_report` makes ``swept motion``'s
+        report.json of it).
 
     Raises
     ------
