@@ -22,7 +22,7 @@ from scipy.optimize import brentq
 
 from swept.lambdified import lambdify, vectorise
 from swept.model import Sweep
-from swept.singular.analysis import Fold, faces
+from swept.singular.analysis import Fold, face_name, faces
 
 T = TypeVar("T")
 
@@ -124,19 +124,12 @@ class Cover:
     uncut: tuple[str, ...]
 
 
-def _named(fixed: dict) -> str:
-    """A face of Q in words: "the face s = 0, t = 1", or "the interior of Q"."""
-    if not fixed:
-        return "the interior of Q"
-    return "the face " + ", ".join(f"{symbol} = {value}" for symbol, value in fixed.items())
-
-
 def regions(sweep: Sweep, folds: tuple[Fold, ...], unfolded=()) -> Cover:
     """Regions on the 3-faces of Q, cut along their folds."""
     symbols = sweep.symbols
     mid = (sweep.lower + sweep.upper) / 2
     out: list[Region] = []
-    uncut = [f"det x_q = 0 has no closed form on {_named(face.fixed)}" for face in unfolded]
+    uncut = [f"det x_q = 0 has no closed form on {face_name(face.fixed)}" for face in unfolded]
     for face in faces(sweep.parameters, 3):
         axes = triple(symbols.index(s) for s in face.free)  # a 3-face: three free
         mine = [f for f in folds if f.face == face]
@@ -151,7 +144,7 @@ def regions(sweep: Sweep, folds: tuple[Fold, ...], unfolded=()) -> Cover:
                 for symbol, value in _jumps(sweep, fold):
                     cuts[face.free.index(symbol)].add(value)
         if len(graphs) > 1:
-            uncut.append(f"the folds on {_named(face.fixed)} curve along several parameters")
+            uncut.append(f"the folds on {face_name(face.fixed)} curve along several parameters")
             graphs = {}
         base = mid.copy()
         for s, value in face.fixed.items():

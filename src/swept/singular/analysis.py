@@ -35,6 +35,7 @@ Assignment = dict[sp.Symbol, sp.Expr]
 
 ZERO_TOL = 1e-9
 RANK_DROP = 0.02  # sigma_3 / sigma_1 below this at a numeric zero set's vertex: singular
+WIDTH = 80  # characters of an expression a note prints, at most
 
 
 @dataclass(frozen=True)
@@ -104,7 +105,8 @@ class _Analyzer:
         self.bounds = {p.symbol: (p.lower, p.upper) for p in sweep.parameters}
         self.minors: dict[tuple[sp.Symbol, ...], Minor] = {}
         self.notes: list[str] = []
-        # (solved so far, parameters left free, the factor no closed form came for, why)
+        # (solved so far, parameters left free, the factor no closed form came for, why:
+        # the note's clause after its subject, "has no closed form in the time allowed ...")
         self.unresolved: list[tuple[Assignment, tuple, sp.Expr | None, str]] = []
         self.rng = np.random.default_rng(1)
 
@@ -155,8 +157,9 @@ class _Analyzer:
             try:
                 with time_limit(self.budget):
                     branches = self.solve_face(face)
-            except OutOfTime as exc:
-                branches, self.unresolved = [], [({}, face.free, None, str(exc))]
+            except OutOfTime:
+                late = f"has no closed form in the time allowed (symbolic budget {self.budget:g} s)"
+                branches, self.unresolved = [], [({}, face.free, None, late)]
             if len(face.free) == 3:
                 mine = [Fold(face, *next(iter(a.items()))) for a, _ in branches if len(a) == 1]
                 folds += mine
@@ -166,16 +169,20 @@ class _Analyzer:
                 if self.unresolved:
                     unfolded.append(face)
             for assignment, free, factor, reason in self.unresolved:
-                solved = ", ".join(f"{k} = {v}" for k, v in assignment.items())
-                where = f"{_face_text(face)}{': ' + solved if solved else ''}"
                 if len(free) == 3 and (factor is not None or not assignment):
                     stratum = self.numeric_stratum(face, kind, factor, assignment, free)
                     assert stratum.samples is not None  # a numeric stratum has its samples
-                    if len(stratum.samples[1]):
-                        numeric.append(stratum)
-                        self.notes.append(f"{where}: numeric zero set ({reason})")
+                    if not len(stratum.samples[1]):
+                        continue  # an empty zero set: nothing meshed, nothing to say
+                    numeric.append(stratum)
+                    zeros = "it is" if factor is None else "that factor's zeros are"
+                    outcome = f"{zeros} meshed as a numeric zero set"
                 else:
-                    self.notes.append(f"{where}: unresolved ({reason}); not meshed")
+                    outcome = (
+                        "it is not meshed (numeric zero sets take three free parameters, "
+                        f"not {len(free)}): strata may be missing there"
+                    )
+                self.notes.append(_unresolved_note(face, assignment, reason, outcome))
             for assignment, free in branches:
                 condition = _condition_text(face, assignment)
                 fixed = {**face.fixed, **assignment}
@@ -203,8 +210,8 @@ class _Analyzer:
         missed = int(unexplained(self.sweep, points, folds).sum())
         if missed:
             reason = (
-                f"{missed} of {len(points)} points where Newton's method found det x_q = 0 "
-                "lie on no closed-form fold"
+                f"is incomplete in closed form: {missed} of {len(points)} points where "
+                "Newton's method found det x_q = 0 lie on no closed-form fold"
             )
             self.unresolved.append(({}, face.free, None, reason))
 
@@ -242,9 +249,9 @@ class _Analyzer:
             if not any(self.form.parameters_in(f) & functional for f in fs)
         ]
         if not solvable:
-            self.unresolved.append(
-                (assignment, free, live_systems[0][0], "conditions left on a curved solution")
-            )
+            factor = live_systems[0][0]
+            curved = f"leaves its factor {self.text(factor)} with no closed form along that branch"
+            self.unresolved.append((assignment, free, factor, curved))
             return []
         pick = min(solvable, key=self.difficulty)
         rest = [s for s in live_systems if s is not pick]
@@ -253,7 +260,8 @@ class _Analyzer:
             try:
                 roots = solve_factor(factor, list(free), self.form, self.bounds)
             except Unresolved as exc:
-                self.unresolved.append((assignment, free, factor, str(exc)))
+                why = f"has no closed form for its factor {self.text(factor)}: {exc}"
+                self.unresolved.append((assignment, free, factor, why))
                 continue
             for root in roots:
                 if root.value.free_symbols and not self.reachable(root, free):
@@ -262,6 +270,11 @@ class _Analyzer:
                 sub[root.parameter] = root.value
                 out += self.split(rest, sub, tuple(q for q in free if q != root.parameter))
         return out
+
+    def text(self, factor: sp.Expr) -> str:
+        """A factor for a note: in the parameters' sines and cosines (not the generators
+        c_q, s_q), cut to WIDTH characters."""
+        return short(self.form.to_expr(factor))
 
     def difficulty(self, factors: list[sp.Expr]) -> tuple[int, int, int]:
         """Solve first the minors whose factors give constants, then the smallest."""
@@ -481,8 +494,29 @@ def _limits_text(fixed: Assignment) -> str:
     return ", ".join(f"{k} = {v}" for k, v in fixed.items()) + " (limits)" if fixed else ""
 
 
-def _face_text(face: Face) -> str:
-    return f"face [{_limits_text(face.fixed) or 'interior'}] free ({_names(face.free)})"
+def face_name(fixed: Assignment) -> str:
+    """A face of Q in words: "the face s = 0, t = 1", or "the interior of Q"."""
+    if not fixed:
+        return "the interior of Q"
+    return "the face " + ", ".join(f"{symbol} = {short(value)}" for symbol, value in fixed.items())
+
+
+def short(expr: object) -> str:
+    """``expr`` as text for a note, cut to WIDTH characters with "…" (a factor with no
+    closed form can print as thousands)."""
+    text = str(expr)
+    return text if len(text) <= WIDTH else text[: WIDTH - 1] + "…"
+
+
+def _unresolved_note(face: Face, assignment: Assignment, reason: str, outcome: str) -> str:
+    """One sentence: where (the face by its fixed values, its free parameters), what (the
+    fold det x_q = 0 of a 3-face, the rank drop of a larger one; on a branch, that
+    branch), ``reason`` (why no closed form) and ``outcome`` (what was meshed instead)."""
+    what = "the fold det x_q = 0" if len(face.free) == 3 else "the rank drop of x_q"
+    if assignment:
+        what += ", on its branch " + ", ".join(f"{q} = {short(v)}" for q, v in assignment.items())
+        what += ","
+    return f"on {face_name(face.fixed)} ({_names(face.free)} free) {what} {reason}; {outcome}"
 
 
 def _condition_text(face: Face, assignment: Assignment) -> str:

@@ -21,7 +21,8 @@ SNAP = 1e-10  # a root this close to a bound (relative to the range) is the boun
 
 
 class Unresolved(Exception):
-    """No closed-form solution for this factor."""
+    """No closed-form solution for this factor; the message says why, of the factor ("no
+    parameter enters it linearly"), which the caller names in its note."""
 
 
 @dataclass(frozen=True)
@@ -41,7 +42,7 @@ def solve_factor(
     """All solutions of ``factor = 0`` (in generators) among ``unknowns``, values in bounds."""
     involved = [q for q in unknowns if q in form.parameters_in(factor)]
     if not involved:
-        raise Unresolved("factor has no unknown")
+        raise Unresolved("it involves none of the parameters left free")
     if len(involved) == 1:
         return constant_roots(factor, involved[0], form, bounds[involved[0]])
     found = []
@@ -50,7 +51,7 @@ def solve_factor(
         if roots is not None:
             found.append(roots + _degenerate_roots(factor, q, unknowns, form, bounds))
     if not found:
-        raise Unresolved(f"{factor} is not linear in any one parameter")
+        raise Unresolved("no parameter enters it linearly")
     # a solution defined for every value of the others first: acos(g) of a varying g
     # exists only where |g| <= 1, and its slope is infinite at that edge; and one that
     # needs no degenerate pieces (see _degenerate_roots)
