@@ -67,6 +67,14 @@ def console(stderr: bool = False) -> Console:
     return Console(stderr=stderr, soft_wrap=True)
 
 
+def escape(text: str) -> str:
+    """``text`` to print as it is inside rich markup: rich reads "[s = 0 (limits)]" as a
+    style tag and drops it. Printed without markup, text needs no escaping."""
+    from rich.markup import escape as escaped
+
+    return escaped(text)
+
+
 def command(name: str | None = None) -> Callable[[Callable[..., None]], Callable[..., None]]:
     """``app.command``, with the whole docstring in the command list of ``swept --help``
     (click's plain help would cut it to its first words)."""
@@ -106,7 +114,7 @@ def reported_warnings() -> Iterator[None]:
         yield  # on an error only its one line is printed
     for w in caught:
         text = " ".join(str(w.message).split())
-        console(stderr=True).print(f"[yellow]warning:[/yellow] {text}", highlight=False)
+        console(stderr=True).print(f"[yellow]warning:[/yellow] {escape(text)}", highlight=False)
 
 
 def load_spec(spec: str) -> Sweep | Machining | MeshSweep:
@@ -275,10 +283,11 @@ def solve_and_save(
         )
         bar.add_task("writing output", total=None)
         paths = result.save(target, names, view)
-    console().print(str(result), highlight=False)
+    console().print(str(result), highlight=False, markup=False)
     for note in result.notes:
-        console().print(f"note: {note}", highlight=False)
-    console().print(f"wrote {', '.join(p.name for p in paths)} to {target}", highlight=False)
+        console().print(f"note: {note}", highlight=False, markup=False)
+    wrote = f"wrote {', '.join(p.name for p in paths)} to {target}"
+    console().print(wrote, highlight=False, markup=False)
     return result, target
 
 
@@ -417,7 +426,7 @@ def run_several(
     claimed: set[str] = set()
     for spec in names:
         start = time.perf_counter()
-        console().print(f"[bold]== {spec}[/bold]", highlight=False)
+        console().print(f"[bold]== {escape(spec)}[/bold]", highlight=False)
         name, volume = spec, "-"
         try:
             result = one(spec, False, parent, claimed)
@@ -508,8 +517,9 @@ def analyse_motion(
             str(markers) if markers else None,
             target,
         )
-    console().print(summary, highlight=False)
-    console().print(f"wrote {', '.join(p.name for p in paths)} to {target}", highlight=False)
+    console().print(summary, highlight=False, markup=False)
+    wrote = f"wrote {', '.join(p.name for p in paths)} to {target}"
+    console().print(wrote, highlight=False, markup=False)
 
 
 @command()
