@@ -127,8 +127,9 @@ def _grid(cells: list[tuple[float, float, float]], cuts: list[float]) -> np.ndar
     count = np.concatenate([[0.0], np.cumsum(np.diff(edges) / step)])
     at = np.interp(cuts, edges, count)
     steps = np.maximum(np.ceil(np.diff(at) / 2 - 1e-9), 1).astype(np.int64)
-    interval = np.repeat(np.arange(len(steps)), steps - 1)
-    k = np.arange(len(interval)) - np.repeat(np.cumsum(steps - 1) - (steps - 1), steps - 1) + 1
+    inner = steps - 1  # points strictly between two cuts
+    interval = np.repeat(np.arange(len(steps)), inner)
+    k = 1 + np.arange(len(interval)) - np.repeat(np.cumsum(inner) - inner, inner)
     marks = at[interval] + np.diff(at)[interval] * k / steps[interval]
     return np.unique(np.concatenate([cuts, np.interp(marks, count, edges)]))
 
