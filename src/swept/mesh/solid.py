@@ -279,7 +279,8 @@ def extrapolated(pair: Pair, thin: float) -> Solid:
     if (coarse.components, coarse.voids) != (fine.components, fine.voids):
         note = (
             f"the grids of spacing h and 2h give {fine.components} and {coarse.components} "
-            "shells: the volume is not extrapolated, and its error is their difference"
+            f"components, {fine.voids} and {coarse.voids} voids: the volume is not "
+            "extrapolated, and its error is their difference"
         )
         return replace(
             fine,
