@@ -17,6 +17,7 @@ from contextlib import contextmanager
 
 TIMER = getattr(signal, "ITIMER_PROF", None)  # user and system time of all threads
 SIGNAL = getattr(signal, "SIGPROF", None)
+AGAIN = 0.05  # CPU seconds between repeats of the signal once the budget is spent
 
 
 class OutOfTime(Exception):
@@ -31,6 +32,9 @@ def time_limit(seconds: float) -> Iterator[None]:
     Limits nest: an inner one never outlasts the outer, and on leaving it the outer's
     timer runs on with what is left of it (an inner limit that switched the timer off on
     exit left the rest of a face's analysis unbounded: factoring ran for minutes).
+    Once spent, the signal repeats every ``AGAIN`` seconds until the block is left: an
+    exception raised while Python runs a garbage-collector callback or a ``__del__`` is
+    printed and dropped, and a single signal landing there left the block unbounded.
     Elsewhere (other threads, no SIGPROF) the block runs unbounded: the limit is a
     guard against hangs, not part of the result.
     """
@@ -52,12 +56,17 @@ def time_limit(seconds: float) -> Iterator[None]:
     outer, _ = signal.getitimer(TIMER)
     started = time.process_time()
     previous = signal.signal(SIGNAL, expire)
-    signal.setitimer(TIMER, min(seconds, outer) if outer > 0 else seconds)
+    signal.setitimer(TIMER, min(seconds, outer) if outer > 0 else seconds, AGAIN)
     try:
         yield
     finally:
-        signal.setitimer(TIMER, 0)
-        signal.signal(SIGNAL, previous)
-        if outer > 0:  # the outer limit's rest; at once if it ran out meanwhile
-            left = outer - (time.process_time() - started)
-            signal.setitimer(TIMER, max(left, 1e-6))
+        for _ in range(1000):  # a repeat landing in here is dropped and the timers reset
+            try:
+                signal.setitimer(TIMER, 0)
+                signal.signal(SIGNAL, previous)
+                if outer > 0:  # the outer limit's rest; at once if it ran out meanwhile
+                    left = outer - (time.process_time() - started)
+                    signal.setitimer(TIMER, max(left, 1e-6), AGAIN)
+                break
+            except OutOfTime:
+                continue
