@@ -31,6 +31,24 @@ def unite(solids: list[manifold3d.Manifold]) -> manifold3d.Manifold:
     return manifold3d.Manifold.batch_boolean(solids, manifold3d.OpType.Add)
 
 
+def unite_in_turn(solids: list[manifold3d.Manifold]) -> manifold3d.Manifold:
+    """Their union, one solid at a time in the order given, each step evaluated.
+
+    The batch unites the smallest pairs first, which is right for pieces that meet along
+    curves; pieces on the same surfaces (a stage's sweeps of a wrist's strata all lie on
+    the same shells) were paired with each other and cut into slivers, the RRPRR's last
+    union took 279 s (coarse grid). Begun from the two moved solids of the stage, which
+    hold most of each sweep, it took 49 s (22 s with the wrist's flipped strata swept
+    once, swept.singular.twins). A manifold3d sum is lazy: without evaluating each step,
+    the tree of sums is flattened into a batch again.
+    """
+    union = solids[0]
+    for solid in solids[1:]:
+        union = union + solid
+        union.num_tri()
+    return union
+
+
 def arrays_of(solid: manifold3d.Manifold) -> tuple[np.ndarray, np.ndarray]:
     """(n, 3 + k) vertices with their properties, (m, 3) int64 faces. Where properties
     differ across an edge manifold3d splits the vertex; the faces use the first copy (its

@@ -22,7 +22,7 @@ import trimesh
 from swept.errors import BuildError
 from swept.mesh.certify import Check
 from swept.mesh.lattice import Lattice, every_other, graded, lattice_triangles
-from swept.mesh.manifold import arrays_of, solid_of, trimesh_of, unite
+from swept.mesh.manifold import arrays_of, solid_of, trimesh_of, unite, unite_in_turn
 from swept.mesh.regions import (
     Region,
     box_surface,
@@ -304,14 +304,15 @@ def richardson(fine: float, coarse: float) -> float:
 
 
 def union_meshes(meshes: list[trimesh.Trimesh]) -> trimesh.Trimesh:
-    """The union of closed, outward meshes (manifold3d), as one mesh."""
+    """The union of closed, outward meshes (manifold3d), as one mesh, united in the order
+    given (:func:`swept.mesh.manifold.unite_in_turn`)."""
     pieces = [m for m in meshes if len(m.faces)]
     if not pieces:
         return trimesh.Trimesh()
     points = [np.array(m.vertices, dtype=np.float64) for m in pieces]
     _snap(points)
     solids = [solid_of(x, m.faces, "a piece of the solid") for x, m in zip(points, pieces)]
-    return trimesh_of(unite(solids))
+    return trimesh_of(unite_in_turn(solids))
 
 
 def _check_cover(sweep: Sweep, mesh: trimesh.Trimesh, count: int = 400) -> None:
