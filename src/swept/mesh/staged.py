@@ -34,6 +34,7 @@ from swept.model import Parameter, ParametricEntity, Sweep
 from swept.model.stages import Stage, Stages
 from swept.singular.analysis import Analysis, analyze, distinct
 from swept.singular.stratum import Kind, Stratum
+from swept.singular.twins import Box, covered
 
 GRID = 2001  # samples of a solved value along its parameter, to find where it is in bounds
 
@@ -90,7 +91,20 @@ def staged_solid(
                 fine.append(_moved(pair.fine, stage, value))
                 coarse.append(_moved(pair.coarse, stage, value))
         swept: list[Stratum] = []
-        plans = [(stratum, _sweeps(sweep, stratum, stage)) for stratum in kept]
+        plans, shared = [], 0
+        earlier: list[tuple[Stratum, list[Box]]] = []
+        for stratum in kept:
+            whole = _boxes(stratum)
+            boxes = _uncovered(stratum, whole, earlier)
+            shared += boxes != whole
+            earlier.append((stratum, boxes))
+            plans.append((stratum, [_sweep(sweep, stratum, stage, box) for box in boxes]))
+        if shared:
+            notes.append(
+                f"stage {k + 2}: {shared} of {len(kept)} strata lie on earlier ones' surfaces "
+                "with a free angle shifted (a wrist's flip); only what those do not cover "
+                "is swept"
+            )
         label = f"stage {k + 2} of {count} ({stage.parameter.name})"
         total = sum(len(subs) for _, subs in plans)
         if progress:
@@ -169,28 +183,65 @@ def _moved(mesh: trimesh.Trimesh, stage: Stage, value: sp.Expr) -> trimesh.Trime
     return trimesh.Trimesh(points, mesh.faces, process=False)
 
 
-def _sweeps(sweep: Sweep, stratum: Stratum, stage: Stage) -> list[Sweep]:
-    """The three-parameter sweeps of the stratum by the stage's motion, one per box of its
-    domain on which its solved values stay within their bounds."""
+def _sweep(sweep: Sweep, stratum: Stratum, stage: Stage, box: Box) -> Sweep:
+    """The three-parameter sweep of the stratum over ``box`` by the stage's motion."""
+    (a0, a1), (b0, b1) = box
     a, b = stratum.free
+    return Sweep(
+        name=sweep.name,
+        parameters=(Parameter(a.name, a0, a1), Parameter(b.name, b0, b1), stage.parameter),
+        entity=ParametricEntity(tuple(stratum.point)),
+        motions=stage.motions,
+        constants=sweep.constants,
+        source=sweep.source,
+    )
+
+
+def _boxes(stratum: Stratum) -> list[Box]:
+    """The boxes of the stratum's domain on which its solved values stay within their
+    bounds, with exact ends."""
+    a, b = stratum.free
+    return [
+        (_exact(stratum, a, a0, a1), _exact(stratum, b, b0, b1))
+        for (a0, a1), (b0, b1) in _valid_boxes(stratum)
+    ]
+
+
+def _uncovered(
+    stratum: Stratum, boxes: list[Box], earlier: list[tuple[Stratum, list[Box]]]
+) -> list[Box]:
+    """``boxes`` less what the ``earlier`` strata's boxes already sweep under a shift of a
+    free angle (:func:`swept.singular.twins.covered`)."""
     out = []
-    for (a0, a1), (b0, b1) in _valid_boxes(stratum):
-        parameters = (
-            Parameter(a.name, *_exact(stratum, a, a0, a1)),
-            Parameter(b.name, *_exact(stratum, b, b0, b1)),
-            stage.parameter,
-        )
-        out.append(
-            Sweep(
-                name=sweep.name,
-                parameters=parameters,
-                entity=ParametricEntity(tuple(stratum.point)),
-                motions=stage.motions,
-                constants=sweep.constants,
-                source=sweep.source,
-            )
-        )
+    for box in boxes:
+        cuts = covered(stratum, box, earlier)
+        pieces = [box]
+        for axis in (0, 1):
+            along = [(lo, hi) for k, lo, hi in cuts if k == axis]
+            pieces = [
+                (part, piece[1]) if axis == 0 else (piece[0], part)
+                for piece in pieces
+                for part in _minus(piece[axis], along)
+            ]
+        out += pieces
     return out
+
+
+def _minus(interval: tuple[sp.Expr, sp.Expr], cuts: list[tuple[sp.Expr, sp.Expr]]):
+    """The parts of ``interval`` outside every cut, those of negligible width dropped."""
+    pieces = [interval]
+    for c0, c1 in cuts:
+        pieces = [
+            part
+            for p0, p1 in pieces
+            for part in (
+                [(p0, p1)]
+                if float(c1) <= float(p0) or float(c0) >= float(p1)
+                else [(p0, c0)] * (float(c0) > float(p0)) + [(c1, p1)] * (float(c1) < float(p1))
+            )
+        ]
+    width = max(float(interval[1] - interval[0]), 1.0)
+    return [(p0, p1) for p0, p1 in pieces if float(p1 - p0) > 1e-9 * width]
 
 
 def _exact(stratum: Stratum, symbol: sp.Symbol, lo: float, hi: float) -> tuple[sp.Expr, sp.Expr]:
