@@ -231,15 +231,16 @@ def _minus(interval: tuple[sp.Expr, sp.Expr], cuts: list[tuple[sp.Expr, sp.Expr]
     """The parts of ``interval`` outside every cut, those of negligible width dropped."""
     pieces = [interval]
     for c0, c1 in cuts:
-        pieces = [
-            part
-            for p0, p1 in pieces
-            for part in (
-                [(p0, p1)]
-                if float(c1) <= float(p0) or float(c0) >= float(p1)
-                else [(p0, c0)] * (float(c0) > float(p0)) + [(c1, p1)] * (float(c1) < float(p1))
-            )
-        ]
+        left = []
+        for p0, p1 in pieces:
+            if float(c1) <= float(p0) or float(c0) >= float(p1):
+                left.append((p0, p1))
+                continue
+            if float(c0) > float(p0):
+                left.append((p0, c0))
+            if float(c1) < float(p1):
+                left.append((c1, p1))
+        pieces = left
     width = max(float(interval[1] - interval[0]), 1.0)
     return [(p0, p1) for p0, p1 in pieces if float(p1 - p0) > 1e-9 * width]
 
