@@ -223,7 +223,8 @@ SHORT = Cutter("flat", 6.0, 8.0)
 HELIX = "G0 X10 Y0 Z0\nG3 X0 Y10 Z-2 I-10 J0 B30\n"  # a quarter helix, tilting by B 30
 
 
-def test_a_full_turning_circle_is_its_solid_of_revolution():
+@pytest.mark.parametrize("tolerance", [5e-3, 2e-3])  # 2e-3 was once not certified
+def test_a_full_turning_circle_is_its_solid_of_revolution(tolerance):
     """At A = 90 the flat mill lies along -y from its tip at (r0, 0, 0); a full G3 circle
     about the origin with C turning 360 with it is the rotation of that pose about z, so
     its region is a solid of revolution. The section at height z is the rectangle
@@ -233,7 +234,7 @@ def test_a_full_turning_circle_is_its_solid_of_revolution():
     r0, R, L = 10.0, SHORT.R, SHORT.length
     truth = 2 * math.pi**2 * r0 * R**2 + 2 * math.pi * R * L**2  # 2982.900 mm^3
     text = f"G0 X{r0} Y0 Z0 A90 C0\nG3 X{r0} Y0 I{-r0} J0 C360\n"
-    removal = machine(Machining("circle", SHORT, parse_gcode(text)), tolerance=5e-3)
+    removal = machine(Machining("circle", SHORT, parse_gcode(text)), tolerance=tolerance)
     assert removal.certified and removal.swept.is_watertight
     rotary = removal.report["rotary"]
     assert rotary["moves"] == 1 and rotary["bound"] <= rotary["budget"]
