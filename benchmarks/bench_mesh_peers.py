@@ -6,8 +6,10 @@ bracket (a box with an upright, two holes: mesh-bracket.stl) along a keyframed s
 keyframes (positions by cubic spline, turns by scipy's RotationSpline). swept builds (a)
 from one exact rotation, (b) from the screws between its keyframes, (c) by sampling the
 spline into screws within a quarter of the tolerance (swept.polyhedral.sampled); (b) and
-(c) have no closed form, so the truth is swept's certified value at a fine tolerance, its
-bound printed. swept runs at two tolerances (the finer first). The peers (libigl,
+(c) have no closed form, so the truth is swept's certified value at a fine tolerance,
+checked at many more random points than the timed runs (the bound of its membership
+check shrinks as their square root: 8000 points left (b)'s truth +- 0.38 %), its bound
+printed. swept runs at two tolerances (the finer first). The peers (libigl,
 gpytoolbox, Warp on the CPU: ``pip install -e ".[bench]"``) get the same mesh and the true
 poses at their own counts. Printed per run: seconds, relative volume error, and for the
 peers their time and error over swept's at each of its tolerances, "fine / coarse" (for
@@ -35,6 +37,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 import peers  # noqa: E402
 
+from swept.mesh.certify import POINTS  # noqa: E402
 from swept.polyhedral.job import MeshSweep  # noqa: E402
 from swept.polyhedral.sampled import sweep_motion  # noqa: E402
 from swept.polyhedral.screw import ScrewSegment, screw_between  # noqa: E402
@@ -49,10 +52,11 @@ class Case:
     name: str
     mesh: trimesh.Trimesh
     motion: Poses
-    swept: Callable[[float], tuple[float, float]]  # tolerance -> (volume, bound)
+    swept: Callable[[float, int], tuple[float, float]]  # tolerance, points -> volume, bound
     exact: float | None = None
     tolerances: tuple[float, ...] = (1e-3, 1e-2)  # swept's, timed
     truth_tolerance: float = 2e-4  # swept's finer run, the truth where there is no exact one
+    truth_points: int = 512_000  # that run's check points
 
     def transforms(self, count: int) -> np.ndarray:
         rotation, shift = self.motion(np.linspace(0.0, 1.0, count))
@@ -83,9 +87,9 @@ def cube_case() -> Case:
     cube = trimesh.creation.box(bounds=[[0, 0, 0], [1, 1, 1]])
     turn = ScrewSegment(np.eye(3), np.zeros(3), np.array([0.0, 0.0, 1.0]), np.zeros(3))
 
-    def ours(tolerance: float) -> tuple[float, float]:
+    def ours(tolerance: float, points: int = POINTS) -> tuple[float, float]:
         job = MeshSweep.of_mesh("cube-edge", cube, "<bench>", [turn], "rotation")
-        result = sweep_mesh(job, tolerance)
+        result = sweep_mesh(job, tolerance, points=points)
         return result.volume, float(result.solid.volume_bound)
 
     return Case("cube about an edge, 1 rad", cube, screw_poses([0, 0, 0], 1.0, 0.0), ours, 2.0)
@@ -96,13 +100,13 @@ def bracket_case() -> Case:
     motion = screw_poses([-10.0, 15.0, 0.0], 3 * math.pi, 60.0)
     rotation, shift = motion(np.linspace(0.0, 1.0, 13))  # every 45 degrees: keyframes
 
-    def ours(tolerance: float) -> tuple[float, float]:
+    def ours(tolerance: float, points: int = POINTS) -> tuple[float, float]:
         screws = [
             screw_between(rotation[k], shift[k], rotation[k + 1], shift[k + 1])
             for k in range(len(shift) - 1)
         ]
         job = MeshSweep.of_mesh("bracket", bracket, BRACKET.name, screws, "keyframes")
-        result = sweep_mesh(job, tolerance)
+        result = sweep_mesh(job, tolerance, points=points)
         return result.volume, float(result.solid.volume_bound)
 
     return Case("bracket, keyframed screw 1.5 turns", bracket, motion, ours, None, (1e-3, 3e-3))
@@ -120,11 +124,13 @@ def bar_case() -> Case:
         u = np.clip(np.asarray(u, dtype=float), 0.0, 1.0)
         return spin(u).as_matrix(), path(u)
 
-    def ours(tolerance: float) -> tuple[float, float]:
-        result = sweep_motion(bar, motion, tolerance)
+    def ours(tolerance: float, points: int = POINTS) -> tuple[float, float]:
+        result = sweep_motion(bar, motion, tolerance, points=points)
         return result.volume, float(result.solid.volume_bound)
 
-    return Case("ball-ended bar, 20-keyframe spline", bar, motion, ours, None, (3e-3, 1e-2), 1e-3)
+    return Case(
+        "ball-ended bar, 20-keyframe spline", bar, motion, ours, None, (3e-3, 1e-2), 5e-4, 256_000
+    )
 
 
 SETTINGS = (
@@ -174,10 +180,12 @@ def main() -> None:
     for case in (cube_case(), bracket_case(), bar_case()):
         truth, bound = case.exact, 0.0
         if truth is None:
-            truth, bound = case.swept(case.truth_tolerance)
+            start = time.perf_counter()
+            truth, bound = case.swept(case.truth_tolerance, case.truth_points)
             print(
-                f"# {case.name}: truth swept at tolerance {case.truth_tolerance:g}, "
-                f"{truth:.6g} +- {bound:.2g}"
+                f"# {case.name}: truth swept at tolerance {case.truth_tolerance:g}, checked at "
+                f"{case.truth_points} points, {truth:.6g} +- {bound:.2g} "
+                f"({bound / truth:.3%}; {time.perf_counter() - start:.0f} s)"
             )
         ours = []  # (seconds, error) per tolerance
         for tolerance in case.tolerances:

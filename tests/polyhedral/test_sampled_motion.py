@@ -25,8 +25,8 @@ def test_a_turn_at_uneven_speed_is_the_turn() -> None:
     def motion(u):
         return about_z(np.pi / 2 * u**2), np.zeros((len(u), 3))
 
-    result = sweep_motion(CUBE, motion, tolerance=1e-3)
-    assert result.certified
+    result = sweep_motion(CUBE, motion, tolerance=1e-3, points=4096)
+    assert result.certified and result.solid.check.points == 4096
     assert result.volume == pytest.approx(1 + np.pi / 2, rel=1e-3)
     assert abs(result.volume - (1 + np.pi / 2)) <= result.solid.volume_bound
     assert any("sampled into" in note for note in result.notes)

@@ -25,6 +25,7 @@ import numpy as np
 import trimesh
 
 from swept.errors import ArgumentError, BuildError
+from swept.mesh.certify import POINTS
 from swept.model.solid_file import closure_problem, shape_problem
 from swept.polyhedral.job import MeshSweep
 from swept.polyhedral.sampling import FRACTION, PoseFunction, sampled_screws
@@ -39,6 +40,7 @@ def sweep_motion(
     tolerance: float = 1e-3,
     name: str = "motion",
     progress: Progress | None = None,
+    points: int = POINTS,
 ) -> MeshResult:
     """The solid the closed, outward ``mesh`` sweeps under ``motion``.
 
@@ -51,6 +53,8 @@ def sweep_motion(
         differences) -> ``(R, x)``, (n, 3, 3) rotations and (n, 3) translations.
     tolerance : float
         Chordal, relative to the diagonal of the swept box.
+    points : int
+        Random points of the membership check (its bound shrinks as their square root).
 
     Returns
     -------
@@ -79,7 +83,7 @@ def sweep_motion(
     job = MeshSweep.of_mesh(
         name, mesh, "<python>", [s for _, s, _ in found], "sampled", notes=(note,)
     )
-    return sweep_mesh(job, tolerance, progress=progress)
+    return sweep_mesh(job, tolerance, progress=progress, points=points)
 
 
 def _closed(mesh: trimesh.Trimesh) -> trimesh.Trimesh:
