@@ -49,7 +49,7 @@ def covered(
     lo = np.array([float(a) for a, _ in box])
     hi = np.array([float(b) for _, b in box])
     uv = lo + (hi - lo) * rng.random((SAMPLES, 2))
-    here = _points(stratum, uv)
+    here = stratum.evaluate(uv)[0]  # constant fixed values: x anywhere, in the box or not
     if not np.isfinite(here).all():
         return []
     scale = max(float(np.abs(here).max()), 1.0)
@@ -78,7 +78,7 @@ def _maps(
         for shift in SHIFTS:
             moved = uv.copy()
             moved[:, axis] = sign * uv[:, axis] + float(shift)
-            there = _points(other, moved)
+            there = other.evaluate(moved)[0]
             if np.isfinite(there).all() and np.abs(there - here).max() <= 1e-9 * scale:
                 found.append((sign, shift))
     return found
@@ -91,16 +91,3 @@ def _inside(inner: tuple[sp.Expr, sp.Expr], outer: tuple[sp.Expr, sp.Expr]) -> b
 
 def _constant(stratum: Stratum) -> bool:
     return stratum.closed_form and not any(v.free_symbols for v in stratum.fixed.values())
-
-
-def _points(stratum: Stratum, uv: np.ndarray) -> np.ndarray:
-    """x at free values ``uv``, inside the stratum's domain or not (its fixed values are
-    constants, so x is the sweep's map there)."""
-    symbols = stratum.sweep.symbols
-    q = np.empty((len(uv), len(symbols)))
-    for symbol, value in stratum.fixed.items():
-        q[:, symbols.index(symbol)] = float(value)
-    for k, symbol in enumerate(stratum.free):
-        q[:, symbols.index(symbol)] = uv[:, k]
-    with np.errstate(all="ignore"):
-        return stratum.sweep.evaluate(q)
