@@ -1,5 +1,6 @@
 """Wall-clock limits: they fire, nest, survive ``except Exception`` and SIGALRM budgets."""
 
+import sys
 import time
 
 import pytest
@@ -107,9 +108,12 @@ def test_an_inner_symbolic_budget_leaves_the_outer_one_running():
     assert time.monotonic() - started < 3
 
 
-def test_a_limit_swallowed_by_a_finalizer_fires_again():
+def test_a_limit_swallowed_by_a_finalizer_fires_again(monkeypatch):
     """The interrupt that lands in a ``__del__`` is printed and dropped by Python; the
-    watchdog interrupts again (a slow spec load went on past its limit in CI)."""
+    watchdog interrupts again (a slow spec load went on past its limit in CI). Dropped
+    ones go to a plain hook: a repeat landing inside pytest's own hook made it fail with
+    'Failed to process unraisable exception' (a CI flake)."""
+    monkeypatch.setattr(sys, "unraisablehook", lambda unraisable: None)
 
     class Slow:
         def __del__(self):
