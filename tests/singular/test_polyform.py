@@ -267,3 +267,7 @@ def test_on_constant_circles_is_exact():
         assert at(reduced, {d: value}) == pytest.approx(at(expr, {d: value}), abs=1e-12)
     # cos alone (no sin of the same angle in the expression) is left as it is
     assert on_constant_circles(sp.cos(x) ** 2 * d) == sp.cos(x) ** 2 * d
+    # cos of the angle under a root is no polynomial in it: left as it is, no error (a
+    # stage of the KUKA iiwa put sqrt(... cos(pi/18)**2 ...) into a stratum's point)
+    rooted = sp.expand(sp.sqrt(sp.cos(x) ** 2 * d**2 + 1) + sp.sin(x) * d)
+    assert on_constant_circles(rooted) == rooted

@@ -184,7 +184,10 @@ def on_constant_circles(expr: sp.Expr) -> sp.Expr:
     angles &= {a.args[0] for a in expr.atoms(sp.sin) if not a.free_symbols}
     for angle in angles:
         c, s = sp.Dummy("c"), sp.Dummy("s")
-        poly = sp.Poly(expr.xreplace({sp.cos(angle): c}), c)
+        try:
+            poly = sp.Poly(expr.xreplace({sp.cos(angle): c}), c)
+        except sp.PolynomialError:
+            continue  # cos(a) under a root: not a polynomial in it, left as it is
         expr = sp.expand(
             sum(k * c ** (n % 2) * (1 - s**2) ** (n // 2) for (n,), k in poly.terms())
             .xreplace({s: sp.sin(angle)})
