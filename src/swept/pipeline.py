@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 import time
 from collections.abc import Callable
 from dataclasses import dataclass, replace
@@ -35,6 +36,9 @@ if TYPE_CHECKING:
 Progress = Callable[[str, int, int], None]
 STAGED = 5  # parameters from which a serial sweep's solid is built stage by stage first
 # (with four, stage by stage where the union of the 3-face regions is refused)
+ALL_FACES = 5  # most parameters whose 3-faces are analysed one by one where stages fail
+# (six give 160 of them, seven 560: past any time limit, and a union of their regions
+# would be refused for its size anyway)
 
 
 @dataclass(frozen=True, eq=False, repr=False)
@@ -252,6 +256,9 @@ def solve(
         ``method`` is not one of :data:`BUILDERS`.
     SpecError
         x(Q) has no finite point, or reaches beyond the floating-point range.
+    BuildError
+        A serial sweep of more than :data:`ALL_FACES` parameters whose stages cannot be
+        built (the message says why): its 3-faces are too many to analyse instead.
 
     Examples
     --------
@@ -299,6 +306,13 @@ def solve(
         try:
             return _staged(sweep, stages, absolute, refinement, budget, resolution, progress)
         except BuildError as exc:
+            n = len(sweep.parameters)
+            if n > ALL_FACES:
+                faces = math.comb(n, 3) * 2 ** (n - 3)
+                raise BuildError(
+                    f"{exc}; the {faces} 3-faces of Q ({n} parameters) are too many to "
+                    "analyse instead: no solid built"
+                ) from None
             period_notes += (f"{exc}; the solid is built from all of Q's faces instead",)
             staged = False
     analysis = analyze(

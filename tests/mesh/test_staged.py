@@ -1,7 +1,11 @@
 """The solid built stage by stage (swept.mesh.staged): what a user watches while it runs."""
 
+import pytest
+
 import swept
 from cases import steiner_zonotope
+from swept import pipeline
+from swept.errors import BuildError
 
 BALL_OVER_A_PARALLELOGRAM = """
 name = "ball-parallelogram"
@@ -40,3 +44,23 @@ def test_each_stage_has_a_bar_that_fills_in_turn():
     exact = steiner_zonotope([(1.0, 0.0, 0.0), (0.3, 0.9, 0.0)], 0.3)[0]
     assert result.certified
     assert abs(result.volume - exact) <= result.solid.volume_bound
+
+
+def test_six_parameters_whose_stages_fail_are_refused_at_once(monkeypatch):
+    """Where the stages of a sweep of 6 parameters cannot be built, the 160 3-faces of Q
+    are not analysed one by one instead (minutes each batch, then a union refused for its
+    size): solve refuses in one line, with the stage's reason, before any analysis."""
+
+    def failing(*args, **kwargs):
+        raise BuildError("the sweep of S3 has folds with no closed form")
+
+    def never(*args, **kwargs):
+        raise AssertionError("the faces of Q were analysed")
+
+    monkeypatch.setattr(pipeline, "staged_solid", failing)
+    monkeypatch.setattr(pipeline, "analyze", never)
+    spec = BALL_OVER_A_PARALLELOGRAM + '\n[[motions]]\ntype = "translation"\noffset = [0, 0, "w"]\n'
+    sweep = swept.loads(spec.replace("t = [0, 1]\n", "t = [0, 1]\nw = [0, 1]\n"))
+    assert len(sweep.parameters) == 6
+    with pytest.raises(BuildError, match=r"folds with no closed form; the 160 3-faces of Q "):
+        swept.solve(sweep)

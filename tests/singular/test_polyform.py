@@ -172,6 +172,16 @@ def test_reduction_of_a_multiple_of_the_circle_is_zero_and_drops_denominators():
     assert form.reduce(s**2 / d + c**2 / d) == 1  # numerator s^2 + c^2 on the circle
 
 
+def test_reduction_sees_the_circle_outside_a_root():
+    """c^2 + s^2 = 1 where it multiplies a root of the generators (a stage's stratum
+    through atan2 has cos q = X / sqrt(X^2 + Y^2)): the root is a generator of its own."""
+    form = PolyForm.of([sp.cos(a) * sp.sqrt(2 + sp.cos(b))], (a, b))
+    ca, sa = form.angle_of[a].c, form.angle_of[a].s
+    root = sp.sqrt(2 + form.angle_of[b].c)
+    assert form.reduce(root * (ca**2 + sa**2) - root) == 0
+    assert form.reduce(sp.expand(root * (ca**2 + sa**2) * ca + d)) == sp.expand(root * ca + d)
+
+
 def zero_angles(expr: sp.Expr, c: sp.Symbol, s: sp.Symbol) -> np.ndarray:
     """The angles in [-pi, pi) where a polynomial in (c, s) vanishes, from a fine scan."""
     theta = np.linspace(-np.pi, np.pi, 20001)[:-1]

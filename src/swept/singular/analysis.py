@@ -166,8 +166,7 @@ class _Analyzer:
                 whole = any(not a for a, _ in branches)  # det vanishes on all of the face
                 if not self.unresolved and not whole and self.minor(face.free) is not None:
                     self.complete(face, mine)
-                if self.unresolved:
-                    unfolded.append(face)
+            uncut = False  # a zero set left to numbers on this face, not cut along
             for assignment, free, factor, reason in self.unresolved:
                 if len(free) == 3 and (factor is not None or not assignment):
                     stratum = self.numeric_stratum(face, kind, factor, assignment, free)
@@ -182,7 +181,10 @@ class _Analyzer:
                         "it is not meshed (numeric zero sets take three free parameters, "
                         f"not {len(free)}): strata may be missing there"
                     )
+                uncut = True
                 self.notes.append(_unresolved_note(face, assignment, reason, outcome))
+            if uncut and len(face.free) == 3:
+                unfolded.append(face)
             for assignment, free in branches:
                 condition = _condition_text(face, assignment)
                 fixed = {**face.fixed, **assignment}

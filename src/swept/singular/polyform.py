@@ -127,8 +127,17 @@ class PolyForm:
         """The numerator of ``poly_expr``, reduced modulo c^2 + s^2 - 1 (0 if it vanishes)."""
         numerator, _ = sp.fraction(sp.together(sp.expand(poly_expr)))
         numerator = on_constant_circles(sp.expand(numerator))
-        if numerator != 0 and self.ideal and numerator.is_polynomial(*self.generators):
-            numerator = sp.reduced(numerator, self.ideal, *self.generators)[1]
+        if numerator == 0 or not self.ideal:
+            return numerator
+        # a root of the generators (a stage's stratum through atan2: cos q = X / sqrt(X^2 +
+        # Y^2)) is an opaque generator of its own, so that c^2 + s^2 outside it still
+        # reduces to 1 (left alone, c3^2 + s3^2 kept a factor in q6 alone from looking so)
+        opaque = {a: sp.Dummy() for a in numerator.atoms(sp.Pow) if not a.exp.is_Integer}
+        hidden = numerator.xreplace(opaque)
+        generators = (*self.generators, *opaque.values())
+        if hidden.is_polynomial(*generators):
+            reduced = sp.reduced(hidden, self.ideal, *generators)[1]
+            numerator = sp.expand(reduced.xreplace({d: a for a, d in opaque.items()}))
         return numerator
 
     @lru_cache(maxsize=4096)  # noqa: B019 (forms live as long as their analysis)
