@@ -221,11 +221,13 @@ def test_constant_folds_cut_the_box_where_they_lie_inside_it():
 
 
 def test_regions_say_what_they_could_not_cut_along():
-    """A face whose det has no closed form, and folds that curve along two parameters of one
-    face (the graphs are then dropped: the face is left whole)."""
+    """A face whose det has no closed form and changes along all three of its parameters
+    (3 t^2 + 2 d q t), and folds that curve along two parameters of one face (the graphs
+    are then dropped: the face is left whole). Where det is a function of two of them
+    (the plain slab's: 1), the face is cut by numbers instead and nothing is said."""
     from swept.mesh.regions import regions
 
-    sweep = load(SLAB)
+    sweep = load(SLAB.replace('"t"]', '"t**3 + d*q*t**2"]'))
     d, q, t = sweep.symbols
     (face,) = faces(sweep.parameters, 3)
     two = (Fold(face, d, sp.Rational(4, 5) + t / 10), Fold(face, t, sp.Rational(1, 2) + q / 10))
@@ -235,11 +237,14 @@ def test_regions_say_what_they_could_not_cut_along():
         "the folds on the interior of Q curve along several parameters",
     )
     (whole,) = cover.regions
-    assert whole.graphs == ()
-    (on_face,) = faces(load(BOX4).parameters, 3)[:1]
-    assert regions(load(BOX4), (), unfolded=(on_face,)).uncut == (
+    assert whole.graphs == () and not whole.slab
+    box4 = load(BOX4.replace('"c + w"]', '"c**3 + a*b*c**2 + w"]'))
+    (on_face,) = faces(box4.parameters, 3)[:1]
+    assert regions(box4, (), unfolded=(on_face,)).uncut == (
         "det x_q = 0 has no closed form on the face w = 0",
     )
+    plain = regions(load(SLAB), (), unfolded=faces(load(SLAB).parameters, 3))
+    assert plain.uncut == () and len(plain.regions) == 1
 
 
 def test_a_graph_that_never_enters_the_box_is_no_cut():

@@ -69,7 +69,7 @@ def graded(
         over = False
         for box, lattice, first_counts in zip(boxes, lattices, counts):
             for k, axis in enumerate(box.axes):
-                if box.graphs and k == box.slab_axis:
+                if box.slab and k == box.slab_axis:
                     continue
                 errors = interval_errors(evaluate, box, lattice, k)
                 t = box.lower[k] + lattice[k] * (box.upper[k] - box.lower[k])
@@ -140,7 +140,7 @@ def _lattice(box: Region, lattice: Lattice, grids: dict[int, np.ndarray]) -> Lat
     by midpoints."""
     out = list(lattice)
     for k, axis in enumerate(box.axes):
-        if (box.graphs and k == box.slab_axis) or axis not in grids:
+        if (box.slab and k == box.slab_axis) or axis not in grids:
             continue
         lo, hi = box.lower[k], box.upper[k]
         if hi <= lo:

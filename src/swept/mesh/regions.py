@@ -42,9 +42,10 @@ def triple(values: Iterable[T]) -> tuple[T, T, T]:
 class Region:
     """A box in three parameters (``axes``, indices into q) with the others at ``base``.
 
-    With ``graphs`` the region is a slab along ``axes[slab_axis]``: at each value of the
-    other two it spans from the ``layer``-th to the next of the sorted values
-    lower, upper and clip(g, lower, upper) for each graph g.
+    With walls (``functions``: the ``graphs`` vectorised, or numeric roots of a fold
+    that has no closed form) the region is a slab along ``axes[slab_axis]``: at each value
+    of the other two it spans from the ``layer``-th to the next of the sorted values
+    lower, upper and clip(g, lower, upper) for each wall g.
     """
 
     axes: tuple[int, int, int]
@@ -55,6 +56,12 @@ class Region:
     slab_axis: int = 2
     layer: int = 0
     functions: tuple[Callable, ...] = field(default=(), repr=False)  # the graphs, vectorise'd
+    # (or numeric walls with no closed form: swept.mesh.numeric_folds)
+
+    @property
+    def slab(self) -> bool:
+        """Whether the region lies between walls along ``slab_axis`` (not a plain box)."""
+        return bool(self.functions)
 
     def points(self, unit: np.ndarray) -> np.ndarray:
         """Full q for points of the unit cube (one row per point) mapped onto the region."""
@@ -69,7 +76,7 @@ class Region:
         local = lo + unit * (hi - lo)
         k = self.slab_axis
         thickness = np.full(len(unit), hi[k] - lo[k])
-        if self.graphs:
+        if self.slab:
             # the box is cut where a graph's atan2 has no value (its two arguments
             # vanish): there its faces take the one-sided limit, extrapolated linearly
             # from two points a little inside (a hair inside, cos q - 1 rounds to 0 and
@@ -125,13 +132,27 @@ class Cover:
 
 
 def regions(sweep: Sweep, folds: tuple[Fold, ...], unfolded=()) -> Cover:
-    """Regions on the 3-faces of Q, cut along their folds."""
+    """Regions on the 3-faces of Q, cut along their folds (on an ``unfolded`` face, whose
+    det x_q = 0 has no closed form, along its numeric zero set where that is a curve in
+    two of its parameters: swept.mesh.numeric_folds)."""
+    from swept.mesh.numeric_folds import numeric_regions  # it builds on Region
+
     symbols = sweep.symbols
     mid = (sweep.lower + sweep.upper) / 2
     out: list[Region] = []
-    uncut = [f"det x_q = 0 has no closed form on {face_name(face.fixed)}" for face in unfolded]
+    uncut = []
     for face in faces(sweep.parameters, 3):
         axes = triple(symbols.index(s) for s in face.free)  # a 3-face: three free
+        if face in unfolded:
+            base = mid.copy()
+            for s, value in face.fixed.items():
+                base[symbols.index(s)] = float(value)
+            cut = numeric_regions(sweep, axes, base)
+            if cut is None:
+                uncut.append(f"det x_q = 0 has no closed form on {face_name(face.fixed)}")
+            else:
+                out += cut
+                continue
         mine = [f for f in folds if f.face == face]
         cuts: list[set[float]] = [set(), set(), set()]
         graphs: dict[int, list[sp.Expr]] = {}

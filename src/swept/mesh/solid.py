@@ -399,7 +399,7 @@ def _lifted(sweep: Sweep, boxes: list[Region], points: np.ndarray, properties: n
     local = np.take_along_axis(q, axes, axis=1)
     span = np.maximum(upper - lower, 1e-300)
     at = (np.abs(local - lower) <= 1e-9 * span) | (np.abs(local - upper) <= 1e-9 * span)
-    graphs = np.array([bool(b.graphs) for b in boxes])[index]
+    graphs = np.array([b.slab for b in boxes])[index]
     slab = np.array([b.slab_axis for b in boxes])[index]
     at[graphs, slab[graphs]] = False  # a slab's ends along its axis are its graph walls
     moved = points.copy()
@@ -474,7 +474,7 @@ def _thick(region: Region, unit: np.ndarray) -> np.ndarray:
 def _is_empty(region: Region, count: int = 4096) -> bool:
     """A slab of no thickness anywhere: a layer between graphs that all lie clipped to the
     same face of its box (its det x_q, on that face, can take both signs)."""
-    if not region.graphs:
+    if not region.slab:
         return False
     return not _thick(region, np.random.default_rng(4).uniform(0, 1, (count, 3))).any()
 
@@ -524,7 +524,7 @@ def _halves(sweep: Sweep, region: Region) -> list[Region]:
     parts = [region]
     q = _probe(sweep, region, 16, seed=1)
     for k, axis in enumerate(region.axes):
-        if region.graphs and k == region.slab_axis:
+        if region.slab and k == region.slab_axis:
             continue  # the slab's walls are graphs, not the box's faces
         low, high = q.copy(), q.copy()
         low[:, axis], high[:, axis] = region.lower[k], region.upper[k]
@@ -570,7 +570,7 @@ def _bisect(sweep: Sweep, region: Region) -> list[Region]:
     t = np.linspace(0, 1, 9)
     lengths = []
     for k in range(3):
-        if region.graphs and k == region.slab_axis:
+        if region.slab and k == region.slab_axis:
             lengths.append(-1.0)
             continue
         unit = np.full((len(t), 3), 0.5)
