@@ -64,3 +64,24 @@ def test_six_parameters_whose_stages_fail_are_refused_at_once(monkeypatch):
     assert len(sweep.parameters) == 6
     with pytest.raises(BuildError, match=r"folds with no closed form; the 160 3-faces of Q "):
         swept.solve(sweep)
+
+
+def test_the_last_stage_takes_folds_known_only_by_numbers(monkeypatch):
+    """With no time for symbols in the last stage (t), its sweeps' folds are numeric zero
+    sets: their regions are cut by numbers (swept.mesh.numeric_folds), their strata are
+    numeric ones of the whole map, and the volume is still Steiner's."""
+    from swept.mesh import staged
+
+    analyze = staged.analyze
+
+    def hurried(sub, budget, diagonal=None):
+        last = sub.parameters[-1].name == "t"
+        return analyze(sub, 1e-3 if last else budget, diagonal=diagonal)
+
+    monkeypatch.setattr(staged, "analyze", hurried)
+    result = swept.solve(swept.load(BALL_OVER_A_PARALLELOGRAM))
+    numeric = [s for s in result.strata if not s.closed_form]
+    assert numeric and all(s.samples[0].shape[1] == 5 for s in numeric)
+    exact = steiner_zonotope([(1.0, 0.0, 0.0), (0.3, 0.9, 0.0)], 0.3)[0]
+    assert result.certified
+    assert abs(result.volume - exact) <= result.solid.volume_bound

@@ -81,6 +81,7 @@ def staged_solid(
     notes = list(analysis.notes) + list(pair.notes)
     for k, stage in enumerate(stages.outer):
         after = stages.sweep_after(k + 1)
+        last = k + 1 == len(stages.outer)  # its folds need no closed form: not swept again
         fine, coarse = [], []
         if solid is None:
             kept = strata
@@ -91,6 +92,7 @@ def staged_solid(
                 fine.append(_moved(pair.fine, stage, value))
                 coarse.append(_moved(pair.coarse, stage, value))
         swept: list[Stratum] = []
+        numeric: list[Stratum] = []
         plans, shared = [], 0
         earlier: list[tuple[Stratum, list[Box]]] = []
         for stratum in kept:
@@ -115,26 +117,36 @@ def staged_solid(
                 swept.append(_extended(stratum, {stage.parameter.symbol: limit}, after))
             for sub in subs:
                 sub_analysis = analyze(sub, budget, diagonal=sweep.diagonal)
-                _closed(sub_analysis, f"the sweep of {stratum.condition}")
+                if not last:
+                    _closed(sub_analysis, f"the sweep of {stratum.condition}")
                 sub_patches = [tessellate(s, tolerance, resolution) for s in sub_analysis.strata]
                 jobs.append((sub, sub_analysis, sub_patches))
                 swept += [
                     _joined(stratum, s, after)
                     for s in sub_analysis.strata
-                    if stage.parameter.symbol not in s.fixed  # M(lo) s, M(hi) s: above
+                    if s.closed_form and stage.parameter.symbol not in s.fixed  # M(lo) s,
+                ]  # M(hi) s: above
+                numeric += [
+                    _numeric_joined(stratum, s, after)
+                    for s in sub_analysis.strata
+                    if not s.closed_form
                 ]
         sub_pairs = each(
             lambda job: union_pair(*job, tolerance, refinement),
             jobs,
             done=_ended(progress, label, total) if progress else None,
         )
+        uncut = [note for p in sub_pairs for note in p.notes if "not cut along" in note]
+        if uncut:  # regions that may fold: their union is no solid to stand on
+            raise BuildError(f"stage {k + 2}: {uncut[0]}; not swept stage by stage")
         fine += [p.fine for p in sub_pairs]
         coarse += [p.coarse for p in sub_pairs]
         fine_union, coarse_union = each(union_meshes, [fine, coarse])
         pair = Pair(fine_union, coarse_union, pair.notes)
         if progress:
             progress(label, total - 1, total)
-        strata = [replace(s, id=f"S{i + 1}") for i, s in enumerate(distinct(swept, sweep.diagonal))]
+        found = distinct(swept, sweep.diagonal) + numeric
+        strata = [replace(s, id=f"S{i + 1}") for i, s in enumerate(found)]
         if k + 1 < len(stages.outer):
             patches = [tessellate(s, tolerance, resolution) for s in strata]
             solid = _solid_of(pair, thin, strata)
@@ -142,7 +154,7 @@ def staged_solid(
         f"built in stages: {first} of {', '.join(p.name for p in stages.inner.parameters)}, "
         f"then swept by {', '.join(s.parameter.name for s in stages.outer)} in turn"
     )
-    final = [replace(s, sweep=sweep) for s in strata]
+    final = [_in(sweep, s) for s in strata]
     return Staged(
         tuple(final),
         tuple(tessellate(s, tolerance, resolution) for s in final),
@@ -349,6 +361,38 @@ def _joined(stratum: Stratum, sub: Stratum, after: Sweep) -> Stratum:
     values.update(sub.fixed)
     condition = f"{stratum.condition}; swept: {sub.condition}"
     return _stratum(after, values, sub.free, sub.domain, condition, stratum, sub)
+
+
+def _numeric_joined(stratum: Stratum, sub: Stratum, after: Sweep) -> Stratum:
+    """A numeric stratum of the sweep of ``stratum`` (a fold with no closed form: the last
+    stage's, cut by swept.mesh.numeric_folds) as a stratum of ``after``: its samples'
+    parameters completed with the stratum's fixed values."""
+    assert sub.samples is not None  # a numeric stratum has its samples
+    params, triangles = sub.samples
+    columns = sub.sweep.symbols  # the stratum's two free parameters and the stage's
+    q = np.empty((len(params), len(after.symbols)))
+    for j, symbol in enumerate(columns):
+        q[:, after.symbols.index(symbol)] = params[:, j]
+    free = params[:, [columns.index(p) for p in stratum.free]]
+    for symbol, value in stratum.fixed.items():
+        with np.errstate(all="ignore"):
+            at = vectorise([value], stratum.free)(free)[:, 0] if value.free_symbols else value
+        q[:, after.symbols.index(symbol)] = at
+    values = {p: v.xreplace(sub.fixed) for p, v in stratum.fixed.items()}
+    values.update(sub.fixed)
+    joined = _stratum(after, values, sub.free, sub.domain, "", stratum, sub)
+    condition = f"{stratum.condition}; swept: {sub.condition}"
+    return replace(joined, condition=condition, closed_form=False, samples=(q, triangles))
+
+
+def _in(sweep: Sweep, stratum: Stratum) -> Stratum:
+    """The last stage's stratum as one of ``sweep`` (the same parameters, maybe in another
+    order: a numeric stratum's samples are reordered)."""
+    if stratum.samples is None:
+        return replace(stratum, sweep=sweep)
+    q, triangles = stratum.samples
+    order = [stratum.sweep.symbols.index(symbol) for symbol in sweep.symbols]
+    return replace(stratum, sweep=sweep, samples=(q[:, order], triangles))
 
 
 def _stratum(after: Sweep, fixed: dict, free, domain, condition: str, *sources) -> Stratum:
