@@ -81,7 +81,30 @@ def test_the_last_stage_takes_folds_known_only_by_numbers(monkeypatch):
     monkeypatch.setattr(staged, "analyze", hurried)
     result = swept.solve(swept.load(BALL_OVER_A_PARALLELOGRAM))
     numeric = [s for s in result.strata if not s.closed_form]
-    assert numeric and all(s.samples[0].shape[1] == 5 for s in numeric)
+    assert numeric and all(s.samples[0].shape[1] == 5 and s.kind == "mixed" for s in numeric)
+    exact = steiner_zonotope([(1.0, 0.0, 0.0), (0.3, 0.9, 0.0)], 0.3)[0]
+    assert result.certified
+    assert abs(result.volume - exact) <= result.solid.volume_bound
+
+
+def test_a_stage_before_the_last_tries_again_with_more_time(monkeypatch):
+    """A sweep of a stage before the last whose folds did not come out in closed form in
+    the budget is analysed once more with ten times the budget (its strata are swept
+    again, as surfaces): here the first try of every sweep by s is given no time."""
+    from swept.mesh import staged
+
+    analyze, budgets = staged.analyze, []
+
+    def slow_first(sub, budget, diagonal=None):
+        if sub.parameters[-1].name == "s":
+            budgets.append(budget)
+            if budget < staged.RETRY * 3.0:
+                return analyze(sub, 1e-3, diagonal=diagonal)
+        return analyze(sub, budget, diagonal=diagonal)
+
+    monkeypatch.setattr(staged, "analyze", slow_first)
+    result = swept.solve(swept.load(BALL_OVER_A_PARALLELOGRAM), budget=3.0)
+    assert budgets and set(budgets) == {3.0, staged.RETRY * 3.0}
     exact = steiner_zonotope([(1.0, 0.0, 0.0), (0.3, 0.9, 0.0)], 0.3)[0]
     assert result.certified
     assert abs(result.volume - exact) <= result.solid.volume_bound

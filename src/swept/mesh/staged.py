@@ -37,6 +37,7 @@ from swept.singular.stratum import Kind, Stratum
 from swept.singular.twins import Box, covered
 
 GRID = 2001  # samples of a solved value along its parameter, to find where it is in bounds
+RETRY = 10  # times the symbolic budget for a sweep of a stage before the last, once more
 
 
 @dataclass(frozen=True, eq=False)
@@ -117,7 +118,11 @@ def staged_solid(
                 swept.append(_extended(stratum, {stage.parameter.symbol: limit}, after))
             for sub in subs:
                 sub_analysis = analyze(sub, budget, diagonal=sweep.diagonal)
-                if not last:
+                if not last and not _is_closed(sub_analysis):
+                    # its strata are swept again as surfaces of two parameters: worth
+                    # more time than one face of a single sweep (a KUKA iiwa's wrist
+                    # strata took 5 to 9 s against 3, on a loaded machine)
+                    sub_analysis = analyze(sub, RETRY * budget, diagonal=sweep.diagonal)
                     _closed(sub_analysis, f"the sweep of {stratum.condition}")
                 sub_patches = [tessellate(s, tolerance, resolution) for s in sub_analysis.strata]
                 jobs.append((sub, sub_analysis, sub_patches))
@@ -340,11 +345,15 @@ def _intersect(a: list[tuple[float, float]], b: list[tuple[float, float]]):
     return out
 
 
+def _is_closed(analysis: Analysis) -> bool:
+    return not analysis.unfolded and all(s.closed_form for s in analysis.strata)
+
+
 def _closed(analysis: Analysis, what: str) -> None:
-    """A stage needs closed-form folds: regions are cut along them, and the next stage
-    sweeps each stratum as a surface of two parameters (a fold known only as a numeric
-    zero set inside a box has three)."""
-    if analysis.unfolded or any(not s.closed_form for s in analysis.strata):
+    """A stage before the last needs closed-form folds: the next stage sweeps each stratum
+    as a surface of two parameters (a fold known only as a numeric zero set inside a box
+    has three)."""
+    if not _is_closed(analysis):
         raise BuildError(f"{what} has folds with no closed form; not swept stage by stage")
 
 
@@ -382,7 +391,10 @@ def _numeric_joined(stratum: Stratum, sub: Stratum, after: Sweep) -> Stratum:
     values.update(sub.fixed)
     joined = _stratum(after, values, sub.free, sub.domain, "", stratum, sub)
     condition = f"{stratum.condition}; swept: {sub.condition}"
-    return replace(joined, condition=condition, closed_form=False, samples=(q, triangles))
+    kind: Kind = "interior" if joined.kind == "interior" else "mixed"  # a fold: not a face
+    return replace(
+        joined, kind=kind, condition=condition, closed_form=False, samples=(q, triangles)
+    )
 
 
 def _in(sweep: Sweep, stratum: Stratum) -> Stratum:
