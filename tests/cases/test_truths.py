@@ -50,14 +50,14 @@ def describe(got: dict) -> str:
 
 # Sweeps swept cannot build a solid for yet, and says so ("no solid" and a note): the
 # accuracy test fails for them until it can (strict: it then says to drop the entry).
-GAPS: dict[str, str] = {
-    "iiwa7_arm": "7 joints (6 after dropping q7): stage by stage, a sweep of stage 3 or 4 "
-    "(q2, q1) 'has folds with no closed form' within the symbolic budget, and its 160 "
-    "3-faces are too many to analyse instead: refused",
-}
+GAPS: dict[str, str] = {}
 # Sweeps swept does not finish within the time limit: no answer at all, which the trust
 # test counts as a failure too (strict: either test passing says to drop the entry).
-UNFINISHED: dict[str, str] = {}
+UNFINISHED: dict[str, str] = {
+    "iiwa7_arm": "7 joints (6 after dropping q7): stage by stage, its third stage (q2) "
+    "alone takes 4 to 5 min (36 sweeps, some analysed again with ten times the budget), "
+    "the fourth (q1, 90 sweeps, numeric folds cut by numbers) longer",
+}
 
 
 def known(names, *gaps):
