@@ -59,6 +59,7 @@ from cases.truths.models import (
     PaperSurface,
     PlanarArm,
     RevolvedDisk,
+    RootSurfaceTurned,
     RotatedBox,
     ScaraArm,
     ScrewBall,
@@ -514,6 +515,18 @@ ENTRIES: tuple[Entry, ...] = (
         "covered angle exact (union of the arcs from the two surface points on the circle)",
         bbox=((-sqrt(24.25), -2, sqrt(15.875)), (sqrt(24.25), sqrt(24.25), sqrt(30))),
         voids=0,
+    ),
+    # ---- a fold with no closed form --------------------------------------------------
+    Entry(
+        RootSurfaceTurned(
+            "root_surface_turned",
+            names=("u", "v", "t"),
+            bounds=((0, 1), (-1, 1), (0, pi / 2)),
+        ),
+        "estimate",
+        "Monte Carlo over the meridian (x, rho) about the turning axis: the surface's "
+        "angles on each circle by bisection, the length of the union of their arcs exact",
+        points=40_000_000,
     ),
     # ---- implicit entities under motions ---------------------------------------------
     Entry(

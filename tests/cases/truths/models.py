@@ -1643,3 +1643,73 @@ class Framed(Model):
 
     def estimate(self, count, rng):
         return self.inner.estimate(count, rng)
+
+
+@dataclass(frozen=True)
+class RootSurfaceTurned(Model):
+    """The surface (r(v) cos u, r(v) sin u, v), r = sqrt(2 + cos(pi/18) cos v), u in
+    [0, 1], |v| <= 1, turned about the x axis by t in [0, turn]: a fold with no closed form
+    (swept cuts it by numbers, swept.mesh.numeric_folds).
+
+    In cylindrical coordinates about x, (x, rho, phi), the turn adds t to phi. A surface
+    point has x = r cos u, rho^2 = r^2 sin^2 u + v^2, so on the circle (x, rho) its v solves
+    h(v) = 2 + c cos v + v^2 - x^2 - rho^2 = 0, even in v and increasing in |v| (2v > c sin
+    v): v = +-w, by bisection; it is on the surface where |w| <= 1 and u = acos(x / r(w))
+    is in [0, 1], at the angles phi0 = atan2(+-w, r sin u). A point is covered iff phi -
+    phi0 is in [0, turn] mod 2 pi for one of them; the volume is the integral over (x, rho)
+    of rho times the length of the union of the two arcs [phi0, phi0 + turn]."""
+
+    turn: float = pi / 2
+
+    def point(self, q):
+        u, v, t = q.T
+        r = np.sqrt(2 + np.cos(pi / 18) * np.cos(v))
+        return rotate(np.column_stack([r * np.cos(u), r * np.sin(u), v]), X, t)
+
+    def _angles(self, x: np.ndarray, rho: np.ndarray) -> np.ndarray:
+        """(n, 2) angles phi0 of the surface's points on the circles (x, rho), NaN where
+        there is none."""
+        c = math.cos(pi / 18)
+        target = x**2 + rho**2 - 2
+        lo, hi = np.zeros_like(x), np.full_like(x, 1.0)
+        for _ in range(60):  # h(w) = c cos w + w^2 - target, increasing on [0, 1]
+            mid = (lo + hi) / 2
+            below = c * np.cos(mid) + mid**2 < target
+            lo, hi = np.where(below, mid, lo), np.where(below, hi, mid)
+        w = (lo + hi) / 2
+        r = np.sqrt(2 + c * np.cos(w))
+        found = np.abs(c * np.cos(w) + w**2 - target) <= 1e-9
+        with np.errstate(invalid="ignore"):
+            u = np.arccos(np.clip(x / r, -1, 1))
+            found &= (np.abs(x) <= r) & (u <= 1)
+        side = r * np.sin(u)
+        angles = np.column_stack([np.arctan2(w, side), np.arctan2(-w, side)])
+        return np.where(found[:, None], angles, np.nan)
+
+    def contains(self, points):
+        x, y, z = points.T
+        rho, phi = np.hypot(y, z), np.arctan2(z, y)
+        angles = self._angles(x, rho)
+        with np.errstate(invalid="ignore"):
+            return (np.mod(phi[:, None] - angles, TAU) <= self.turn + 1e-12).any(1)
+
+    @property
+    def box(self):
+        near = sqrt(2 + math.cos(pi / 18) * math.cos(1.0)) * math.cos(1.0)  # v = +-1, u = 1
+        far = sqrt(2 + math.cos(pi / 18))  # v = 0, u = 0
+        reach = 1.7  # |(y, z)| <= r(1) sin 1 and 1 in quadrature: 1.671
+        return (near - 0.01, -1.01, -1.01), (far + 0.01, reach, reach)
+
+    def estimate(self, count, rng):
+        (x0, _, _), (x1, reach, _) = self.box
+
+        def sampler(n):
+            x, rho = rng.uniform(x0, x1, n), rng.uniform(0, reach, n)
+            a, b = self._angles(x, rho).T
+            one = np.where(np.isnan(a), 0.0, self.turn)
+            gap = np.mod(a - b, TAU)  # the arcs [b, b + turn] and [a, a + turn] overlap
+            both = np.minimum(2 * self.turn, self.turn + np.minimum(gap, TAU - gap))
+            length = np.where(np.isnan(a) | np.isnan(b), one, both)
+            return (x1 - x0) * reach * rho * length
+
+        return weighted_mean(sampler, count)
