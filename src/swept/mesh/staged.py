@@ -121,7 +121,7 @@ def staged_solid(
                 if not last and not _is_closed(sub_analysis):
                     # its strata are swept again as surfaces of two parameters: worth
                     # more time than one face of a single sweep (a KUKA iiwa's wrist
-                    # strata took 5 to 9 s against 3, on a loaded machine)
+                    # strata needed 5 to 9 s, against a budget of 3)
                     sub_analysis = analyze(sub, RETRY * budget, diagonal=sweep.diagonal)
                     _closed(sub_analysis, f"the sweep of {stratum.condition}")
                 sub_patches = [tessellate(s, tolerance, resolution) for s in sub_analysis.strata]
