@@ -6,6 +6,7 @@ import swept
 from cases import steiner_zonotope
 from swept import pipeline
 from swept.errors import BuildError
+from swept.singular.analysis import faces
 
 BALL_OVER_A_PARALLELOGRAM = """
 name = "ball-parallelogram"
@@ -90,17 +91,22 @@ def test_the_last_stage_takes_folds_known_only_by_numbers(monkeypatch):
 def test_a_stage_before_the_last_tries_again_with_more_time(monkeypatch):
     """A sweep of a stage before the last whose folds did not come out in closed form in
     the budget is analysed once more with ten times the budget (its strata are swept
-    again, as surfaces): here the first try of every sweep by s is given no time."""
+    again, as surfaces): here the first try of the first stage (the ball, by phi) and of
+    every sweep by s comes back with a face left to numbers."""
+    from dataclasses import replace
+
     from swept.mesh import staged
 
     analyze, budgets = staged.analyze, []
 
     def slow_first(sub, budget, diagonal=None):
-        if sub.parameters[-1].name == "s":
+        analysis = analyze(sub, budget, diagonal=diagonal)
+        if sub.parameters[-1].name in ("phi", "s"):
             budgets.append(budget)
             if budget < staged.RETRY * 3.0:
-                return analyze(sub, 1e-3, diagonal=diagonal)
-        return analyze(sub, budget, diagonal=diagonal)
+                (face,) = faces(sub.parameters, 3)
+                return replace(analysis, unfolded=(face,))
+        return analysis
 
     monkeypatch.setattr(staged, "analyze", slow_first)
     result = swept.solve(swept.load(BALL_OVER_A_PARALLELOGRAM), budget=3.0)

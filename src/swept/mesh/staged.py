@@ -70,7 +70,9 @@ def staged_solid(
     if progress:
         progress(first_label, -1, 1)
     analysis = analyze(stages.inner, budget, diagonal=sweep.diagonal)
-    _closed(analysis, "the first stage")
+    if not _is_closed(analysis):  # its strata are swept on: worth more time (see below)
+        analysis = analyze(stages.inner, RETRY * budget, diagonal=sweep.diagonal)
+        _closed(analysis, "the first stage")
     strata = list(analysis.strata)
     patches = [tessellate(s, tolerance, resolution) for s in strata]
     pair = union_pair(stages.inner, analysis, patches, tolerance, refinement)
