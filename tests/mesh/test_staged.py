@@ -70,19 +70,36 @@ def test_six_parameters_whose_stages_fail_are_refused_at_once(monkeypatch):
 def test_the_last_stage_takes_folds_known_only_by_numbers(monkeypatch):
     """With no time for symbols in the last stage (t), its sweeps' folds are numeric zero
     sets: their regions are cut by numbers (swept.mesh.numeric_folds), their strata are
-    numeric ones of the whole map, and the volume is still Steiner's."""
+    numeric ones of the whole map, and the volume is still Steiner's. A stratum with a
+    root found by numbers (closed_form false, no samples) is a surface like the others."""
+    from dataclasses import replace
+
     from swept.mesh import staged
+    from swept.singular import analysis
+    from swept.singular.budget import OutOfTime
 
-    analyze = staged.analyze
+    solve_face, analyze = analysis._Analyzer.solve_face, staged.analyze
 
-    def hurried(sub, budget, diagonal=None):
-        last = sub.parameters[-1].name == "t"
-        return analyze(sub, 1e-3 if last else budget, diagonal=diagonal)
+    def out_of_time(self, face):
+        if self.sweep.parameters[-1].name == "t" and len(face.free) == 3:
+            raise OutOfTime
+        return solve_face(self, face)
 
-    monkeypatch.setattr(staged, "analyze", hurried)
+    def numeric_root(sub, budget, diagonal=None):
+        found = analyze(sub, budget, diagonal=diagonal)
+        if sub.parameters[-1].name != "t":
+            return found
+        strata = list(found.strata)
+        kept = next(i for i, s in enumerate(strata) if "t" not in map(str, s.fixed))
+        strata[kept] = replace(strata[kept], closed_form=False)  # as if its root were numeric
+        return replace(found, strata=tuple(strata))
+
+    monkeypatch.setattr(analysis._Analyzer, "solve_face", out_of_time)
+    monkeypatch.setattr(staged, "analyze", numeric_root)
     result = swept.solve(swept.load(BALL_OVER_A_PARALLELOGRAM))
-    numeric = [s for s in result.strata if not s.closed_form]
+    numeric = [s for s in result.strata if s.samples is not None]
     assert numeric and all(s.samples[0].shape[1] == 5 and s.kind == "mixed" for s in numeric)
+    assert any(not s.closed_form and s.samples is None for s in result.strata)
     exact = steiner_zonotope([(1.0, 0.0, 0.0), (0.3, 0.9, 0.0)], 0.3)[0]
     assert result.certified
     assert abs(result.volume - exact) <= result.solid.volume_bound

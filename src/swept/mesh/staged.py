@@ -131,12 +131,12 @@ def staged_solid(
                 swept += [
                     _joined(stratum, s, after)
                     for s in sub_analysis.strata
-                    if s.closed_form and stage.parameter.symbol not in s.fixed  # M(lo) s,
+                    if s.samples is None and stage.parameter.symbol not in s.fixed  # M(lo) s,
                 ]  # M(hi) s: above
-                numeric += [
+                numeric += [  # zero sets (a root found by numbers is a surface as above)
                     _numeric_joined(stratum, s, after)
                     for s in sub_analysis.strata
-                    if not s.closed_form
+                    if s.samples is not None
                 ]
         sub_pairs = each(
             lambda job: union_pair(*job, tolerance, refinement),
