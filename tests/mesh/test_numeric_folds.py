@@ -8,17 +8,28 @@ from swept.examples import path as example_path
 from swept.mesh.numeric_folds import numeric_regions
 from swept.model import Parameter, ParametricEntity, Sweep
 from swept.model.motions import Rotation, Translation
+from swept.singular import analysis
+from swept.singular.budget import OutOfTime
 
 a, b, v = sp.symbols("a b v", real=True)
 
 
-def test_a_fold_left_to_numbers_is_cut_along_its_zero_curve():
-    """The paper's rotated surface with no time for symbols: its fold is a numeric zero set,
-    the regions are cut along it, and the solid is certified with the volume of the
-    closed-form folds' solid (measured 13.3767 against 13.3807: 3e-4)."""
+def test_a_fold_left_to_numbers_is_cut_along_its_zero_curve(monkeypatch):
+    """The paper's rotated surface with no time for symbols (its 3-face runs out of time at
+    once): its fold is a numeric zero set, the regions are cut along it, and the solid is
+    certified with the volume of the closed-form folds' solid (13.3767 against 13.3807
+    measured with --budget 0.001: 3e-4)."""
     sweep = swept.load(example_path("paper-rotated-surface"))
     exact = swept.solve(sweep)
-    numeric = swept.solve(sweep, budget=1e-3)
+    solve_face = analysis._Analyzer.solve_face
+
+    def out_of_time(self, face):
+        if len(face.free) == 3:
+            raise OutOfTime
+        return solve_face(self, face)
+
+    monkeypatch.setattr(analysis._Analyzer, "solve_face", out_of_time)
+    numeric = swept.solve(sweep)
     assert any("numeric zero set" in note for note in numeric.notes)
     assert not any("not cut along" in note for note in numeric.notes), numeric.notes
     assert numeric.certified
