@@ -386,7 +386,8 @@ def _staged(
 ) -> Result:
     """The solid built stage by stage (swept.mesh.staged), classified and certified."""
     start = time.perf_counter()
-    built = staged_solid(sweep, stages, absolute, refinement, budget, resolution, progress)
+    persist = len(sweep.parameters) > ALL_FACES  # no other way to the solid then
+    built = staged_solid(sweep, stages, absolute, refinement, budget, resolution, progress, persist)
     timings = {**(timings or {}), "stages": time.perf_counter() - start}
     return _finished(
         sweep,

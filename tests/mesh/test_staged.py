@@ -68,10 +68,12 @@ def test_six_parameters_whose_stages_fail_are_refused_at_once(monkeypatch):
 
 
 def test_the_last_stage_takes_folds_known_only_by_numbers(monkeypatch):
-    """With no time for symbols in the last stage (t), its sweeps' folds are numeric zero
-    sets: their regions are cut by numbers (swept.mesh.numeric_folds), their strata are
-    numeric ones of the whole map, and the volume is still Steiner's. A stratum with a
-    root found by numbers (closed_form false, no samples) is a surface like the others."""
+    """Where no other way leads to the solid (here: as if five parameters had too many
+    3-faces) and there is no time for symbols in the last stage (t), its sweeps' folds are
+    numeric zero sets: their regions are cut by numbers (swept.mesh.numeric_folds), their
+    strata are numeric ones of the whole map, and the volume is still Steiner's. A
+    stratum with a root found by numbers (closed_form false, no samples) is a surface
+    like the others."""
     from dataclasses import replace
 
     from swept.mesh import staged
@@ -96,6 +98,7 @@ def test_the_last_stage_takes_folds_known_only_by_numbers(monkeypatch):
 
     monkeypatch.setattr(analysis._Analyzer, "solve_face", out_of_time)
     monkeypatch.setattr(staged, "analyze", numeric_root)
+    monkeypatch.setattr(pipeline, "ALL_FACES", 4)  # five parameters: no fallback, persist
     result = swept.solve(swept.load(BALL_OVER_A_PARALLELOGRAM))
     numeric = [s for s in result.strata if s.samples is not None]
     assert numeric and all(s.samples[0].shape[1] == 5 and s.kind == "mixed" for s in numeric)
@@ -106,10 +109,11 @@ def test_the_last_stage_takes_folds_known_only_by_numbers(monkeypatch):
 
 
 def test_a_stage_before_the_last_tries_again_with_more_time(monkeypatch):
-    """A sweep of a stage before the last whose folds did not come out in closed form in
-    the budget is analysed once more with ten times the budget (its strata are swept
-    again, as surfaces): here the first try of the first stage (the ball, by phi) and of
-    every sweep by s comes back with a face left to numbers."""
+    """Where no other way leads to the solid, a sweep of a stage before the last whose
+    folds did not come out in closed form in the budget is analysed once more with ten
+    times the budget (its strata are swept again, as surfaces): here the first try of the
+    first stage (the ball, by phi) and of every sweep by s comes back with a face left to
+    numbers."""
     from dataclasses import replace
 
     from swept.mesh import staged
@@ -126,6 +130,7 @@ def test_a_stage_before_the_last_tries_again_with_more_time(monkeypatch):
         return analysis
 
     monkeypatch.setattr(staged, "analyze", slow_first)
+    monkeypatch.setattr(pipeline, "ALL_FACES", 4)  # five parameters: no fallback, persist
     result = swept.solve(swept.load(BALL_OVER_A_PARALLELOGRAM), budget=3.0)
     assert budgets and set(budgets) == {3.0, staged.RETRY * 3.0}
     exact = steiner_zonotope([(1.0, 0.0, 0.0), (0.3, 0.9, 0.0)], 0.3)[0]

@@ -58,9 +58,13 @@ def staged_solid(
     budget: float = 3.0,
     resolution: int | None = None,
     progress: Callable[[str, int, int], None] | None = None,
+    persist: bool = False,
 ) -> Staged:
     """The solid of ``sweep`` by its ``stages``; ``tolerance`` is absolute (chordal).
     ``progress(label, i, n)`` is told of each stage's three-parameter sweeps as they end.
+    With ``persist`` (where nothing else can build the solid) a sweep whose folds have no
+    closed form is analysed again with ``RETRY`` times the budget before the last stage,
+    and cut by numbers in the last.
 
     Raises :class:`BuildError` where a stage cannot be built this way (a stratum solved as
     a function of both its free parameters, folds with no closed form).
@@ -70,9 +74,9 @@ def staged_solid(
     if progress:
         progress(first_label, -1, 1)
     analysis = analyze(stages.inner, budget, diagonal=sweep.diagonal)
-    if not _is_closed(analysis):  # its strata are swept on: worth more time (see below)
+    if persist and not _is_closed(analysis):  # its strata are swept on: worth more time
         analysis = analyze(stages.inner, RETRY * budget, diagonal=sweep.diagonal)
-        _closed(analysis, "the first stage")
+    _closed(analysis, "the first stage")
     strata = list(analysis.strata)
     patches = [tessellate(s, tolerance, resolution) for s in strata]
     pair = union_pair(stages.inner, analysis, patches, tolerance, refinement)
@@ -84,7 +88,8 @@ def staged_solid(
     notes = list(analysis.notes) + list(pair.notes)
     for k, stage in enumerate(stages.outer):
         after = stages.sweep_after(k + 1)
-        last = k + 1 == len(stages.outer)  # its folds need no closed form: not swept again
+        # the last stage's folds need no closed form (its strata are not swept again)
+        last = persist and k + 1 == len(stages.outer)
         fine, coarse = [], []
         if solid is None:
             kept = strata
@@ -120,11 +125,12 @@ def staged_solid(
                 swept.append(_extended(stratum, {stage.parameter.symbol: limit}, after))
             for sub in subs:
                 sub_analysis = analyze(sub, budget, diagonal=sweep.diagonal)
-                if not last and not _is_closed(sub_analysis):
+                if persist and not last and not _is_closed(sub_analysis):
                     # its strata are swept again as surfaces of two parameters: worth
                     # more time than one face of a single sweep (a KUKA iiwa's wrist
                     # strata needed 5 to 9 s, against a budget of 3)
                     sub_analysis = analyze(sub, RETRY * budget, diagonal=sweep.diagonal)
+                if not last:
                     _closed(sub_analysis, f"the sweep of {stratum.condition}")
                 sub_patches = [tessellate(s, tolerance, resolution) for s in sub_analysis.strata]
                 jobs.append((sub, sub_analysis, sub_patches))
@@ -144,7 +150,7 @@ def staged_solid(
             done=_ended(progress, label, total) if progress else None,
         )
         uncut = [note for p in sub_pairs for note in p.notes if "not cut along" in note]
-        if uncut:  # regions that may fold: their union is no solid to stand on
+        if last and uncut:  # numeric folds not cut: their union is no solid to stand on
             raise BuildError(f"stage {k + 2}: {uncut[0]}; not swept stage by stage")
         fine += [p.fine for p in sub_pairs]
         coarse += [p.coarse for p in sub_pairs]
