@@ -143,10 +143,10 @@ def regions(sweep: Sweep, folds: tuple[Fold, ...], unfolded=()) -> Cover:
     uncut = []
     for face in faces(sweep.parameters, 3):
         axes = triple(symbols.index(s) for s in face.free)  # a 3-face: three free
+        base = mid.copy()
+        for s, value in face.fixed.items():
+            base[symbols.index(s)] = float(value)
         if face in unfolded:
-            base = mid.copy()
-            for s, value in face.fixed.items():
-                base[symbols.index(s)] = float(value)
             cut = numeric_regions(sweep, axes, base)
             if cut is None:
                 uncut.append(f"det x_q = 0 has no closed form on {face_name(face.fixed)}")
@@ -167,9 +167,6 @@ def regions(sweep: Sweep, folds: tuple[Fold, ...], unfolded=()) -> Cover:
         if len(graphs) > 1:
             uncut.append(f"the folds on {face_name(face.fixed)} curve along several parameters")
             graphs = {}
-        base = mid.copy()
-        for s, value in face.fixed.items():
-            base[symbols.index(s)] = float(value)
         lo = [sweep.lower[i] for i in axes]
         hi = [sweep.upper[i] for i in axes]
         breaks = [
