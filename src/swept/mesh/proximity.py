@@ -6,12 +6,19 @@ the few triangles of its own cell; their exact closest points (trimesh.triangles
 work follows the mesh and the points, not their distance apart: trimesh's closest_point
 sizes each point's search by its nearest vertex and exceeded its memory limit on points
 deep inside a robot's workspace.
+
+A KD-tree of the vertices decides most points first: a point within ``distance`` of a
+vertex is near, and one farther than ``distance + L`` from every vertex is not (L the
+longest edge: every point of a triangle lies within it of a vertex). Only the band left
+goes to the grid, whose cells at a coarse distance hold thousands of triangles each (the
+classification of an arm's coarse solid at a tenth of its diagonal ran past 600 s there).
 """
 
 from __future__ import annotations
 
 import numpy as np
 import trimesh
+from scipy.spatial import cKDTree
 
 PAIRS = 2_000_000  # (point, triangle) candidates handled at once
 CELLS = 1 << 22  # (triangle, cell) pairs allowed, or 8 per triangle: the side grows to fit
@@ -23,7 +30,22 @@ def within(mesh: trimesh.Trimesh, points: np.ndarray, distance: float) -> np.nda
     near = np.zeros(len(points), dtype=bool)
     if not len(mesh.faces) or not len(points) or not distance > 0:
         return near
-    triangles = np.asarray(mesh.triangles, dtype=float)
+    faces = np.asarray(mesh.faces, dtype=np.int64)
+    vertices = np.asarray(mesh.vertices, dtype=float)
+    triangles = vertices[faces]
+    edges = np.linalg.norm(triangles - np.roll(triangles, 1, axis=1), axis=2)
+    reach = distance + float(edges.max())
+    gap, _ = cKDTree(vertices[np.unique(faces)]).query(points, distance_upper_bound=reach)
+    near[:] = gap <= distance
+    band = np.flatnonzero(~near & (gap <= reach))
+    if len(band):
+        near[band] = _grid_within(triangles, points[band], distance)
+    return near
+
+
+def _grid_within(triangles: np.ndarray, points: np.ndarray, distance: float) -> np.ndarray:
+    """(M,) bool, as :func:`within`, for the (T, 3, 3) triangles by the grid of cells."""
+    near = np.zeros(len(points), dtype=bool)
     lo, hi = triangles.min(1) - distance, triangles.max(1) + distance
     origin = lo.min(0)
     side = float(np.median((hi - lo).max(1)))  # about 8 cells a triangle, a few per cell
