@@ -37,6 +37,7 @@ def timed_unions():
 
     staged.union_meshes = counted(staged.union_meshes)
     staged.union_pair = counted(staged.union_pair)
+    staged.union_leaving_out = counted(staged.union_leaving_out)
     return spent
 
 

@@ -27,3 +27,21 @@ def test_an_open_mesh_is_a_build_error_naming_it():
     box = trimesh.creation.box()
     with pytest.raises(BuildError, match="the lid is not a closed manifold mesh"):
         solid_of(box.vertices, box.faces[:-1], "the lid")
+
+
+def test_a_piece_on_the_union_but_for_a_sliver_is_left_out_within_the_budget():
+    """A unit box, the same box shifted by 1e-3 (it adds 1e-3 of volume: 0.1 % of its
+    own) and a box apart: the shifted one is left out while the budget holds its sliver,
+    the one apart never (it adds all of itself)."""
+    from swept.mesh.solid import union_leaving_out
+
+    box = trimesh.creation.box()
+    shifted = box.copy().apply_translation([1e-3, 0, 0])
+    apart = box.copy().apply_translation([3, 0, 0])
+    empty = trimesh.Trimesh()
+    union, kept, left = union_leaving_out([box, empty, shifted, apart], budget=2e-3)
+    assert kept == [0, 3] and left == pytest.approx(1e-3)
+    assert union.volume == pytest.approx(2.0)
+    union, kept, left = union_leaving_out([box, shifted, apart], budget=5e-4)
+    assert kept == [0, 1, 2] and left == 0.0
+    assert union.volume == pytest.approx(2.001)

@@ -1,5 +1,7 @@
 """The solid built stage by stage (swept.mesh.staged): what a user watches while it runs."""
 
+import math
+
 import pytest
 
 import swept
@@ -136,3 +138,57 @@ def test_a_stage_before_the_last_tries_again_with_more_time(monkeypatch):
     exact = steiner_zonotope([(1.0, 0.0, 0.0), (0.3, 0.9, 0.0)], 0.3)[0]
     assert result.certified
     assert abs(result.volume - exact) <= result.solid.volume_bound
+
+
+BALL_ALONG_A_TURNING_ARM = (
+    BALL_OVER_A_PARALLELOGRAM.replace("ball-parallelogram", "ball-arm")
+    .replace("t = [0, 1]", 't = [0, "pi/2"]')
+    .replace(
+        'type = "translation"\noffset = ["3/10*t", "9/10*t", 0]',
+        'type = "rotation"\naxis = [0, 0, 1]\nangle = "t"',
+    )
+)
+
+
+def test_the_last_stage_leaves_out_a_sweep_of_no_volume():
+    """The ball slides out along x, then turns a quarter about z: the ball's sphere at s = 0
+    is centred on the turning axis, so its sweep by t is a surface (|det x_q| = 0), left
+    out before any analysis, and the volume is still Steiner's for the quarter disk of
+    radius 1 grown by 0.3: 2 r A + (pi / 2) L r^2 + (4 / 3) pi r^3."""
+    r, area, perimeter = 0.3, math.pi / 4, 2 + math.pi / 2
+    exact = 2 * r * area + math.pi / 2 * perimeter * r**2 + 4 / 3 * math.pi * r**3
+    result = swept.solve(swept.loads(BALL_ALONG_A_TURNING_ARM))
+    (note,) = [n for n in result.notes if "sweeps left out" in n]
+    assert note.startswith("stage 3: 1 of 4 sweeps left out")
+    assert result.certified
+    assert abs(result.volume - exact) <= result.solid.volume_bound
+    assert float(note.split("at most ")[1].split()[0]) < 1e-12  # nothing of volume
+
+
+def test_sweeps_are_left_out_smallest_first_within_the_budget(monkeypatch):
+    """Their bounds add up to at most the budget; one that is not finite never is."""
+    from swept.mesh import staged
+
+    bounds = {"a": 0.3, "b": 0.1, "c": math.inf, "d": 0.15, "e": 0.0}
+    monkeypatch.setattr(staged, "image_volume", bounds.__getitem__)
+    chosen, held = staged._negligible(list(bounds), 0.3)
+    assert chosen == {1, 3, 4} and held == pytest.approx(0.25)
+    assert staged._negligible(list(bounds), 0.0) == (set(), 0.0)
+
+
+def test_a_volume_bound_is_infinite_where_the_map_is_not_finite():
+    """sqrt(u - 1/2) has no value on half of the box (a stratum's point may hold such a
+    root): no bound, so never left out."""
+    import sympy as sp
+
+    from swept.mesh.staged import image_volume
+    from swept.model import Parameter, ParametricEntity, Sweep
+
+    u, v, w = sp.symbols("u v w", real=True)
+    sweep = Sweep(
+        name="root",
+        parameters=tuple(Parameter(p.name, 0, 1) for p in (u, v, w)),
+        entity=ParametricEntity((u, v, w * sp.sqrt(u - sp.Rational(1, 2)))),
+        motions=(),
+    )
+    assert math.isinf(image_volume(sweep))

@@ -49,6 +49,31 @@ def unite_in_turn(solids: list[manifold3d.Manifold]) -> manifold3d.Manifold:
     return union
 
 
+def unite_in_turn_leaving_out(
+    solids: list[manifold3d.Manifold], budget: float, share: float
+) -> tuple[manifold3d.Manifold, list[int], float]:
+    """As :func:`unite_in_turn`, but a solid after the first that adds at most ``share``
+    of its own volume to the union so far is left out (the union taken without it) while
+    the volumes such solids add stay within ``budget`` in all.
+
+    Returns the union, the indices of the solids in it, and the volume the others added.
+    Pieces on the same surfaces as the union (a wrist's mirror strata swept alike) add
+    slivers only, yet each such union cost seconds and multiplied the triangles: the
+    RRPRR's last fine union went from 1.3 to 6.5 million triangles for 0.006 of volume.
+    """
+    union, kept, left = solids[0], [0], 0.0
+    for i, solid in enumerate(solids[1:], start=1):
+        before = union.volume()
+        trial = union + solid
+        added = trial.volume() - before
+        if added <= share * solid.volume() and left + max(added, 0.0) <= budget:
+            left += max(added, 0.0)
+            continue
+        union = trial
+        kept.append(i)
+    return union, kept, left
+
+
 def arrays_of(solid: manifold3d.Manifold) -> tuple[np.ndarray, np.ndarray]:
     """(n, 3 + k) vertices with their properties, (m, 3) int64 faces. Where properties
     differ across an edge manifold3d splits the vertex; the faces use the first copy (its

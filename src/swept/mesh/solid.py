@@ -22,7 +22,14 @@ import trimesh
 from swept.errors import BuildError
 from swept.mesh.certify import Check
 from swept.mesh.lattice import Lattice, every_other, graded, lattice_triangles
-from swept.mesh.manifold import arrays_of, solid_of, trimesh_of, unite, unite_in_turn
+from swept.mesh.manifold import (
+    arrays_of,
+    solid_of,
+    trimesh_of,
+    unite,
+    unite_in_turn,
+    unite_in_turn_leaving_out,
+)
 from swept.mesh.regions import (
     Region,
     box_surface,
@@ -43,6 +50,7 @@ SNAP = 1e-10  # relative to the bounding-box diagonal
 FLAT = 1e-9  # |det| / (|x_a| |x_b| |x_c|) below this everywhere: a region of no volume
 MAX_SPLITS = 6  # bisections of a region towards one-to-one parts (up to 64 parts)
 COVER = 0.01  # share of sampled points of x(Q) allowed outside the union (its chordal band)
+DUPLICATE = 0.02  # a piece adding under this share of its volume lies on the union but slivers
 
 
 @dataclass(frozen=True, eq=False)
@@ -313,6 +321,23 @@ def union_meshes(meshes: list[trimesh.Trimesh]) -> trimesh.Trimesh:
     _snap(points)
     solids = [solid_of(x, m.faces, "a piece of the solid") for x, m in zip(points, pieces)]
     return trimesh_of(unite_in_turn(solids))
+
+
+def union_leaving_out(
+    meshes: list[trimesh.Trimesh], budget: float, share: float = DUPLICATE
+) -> tuple[trimesh.Trimesh, list[int], float]:
+    """As :func:`union_meshes`, leaving out the pieces that add at most ``share`` of their
+    own volume, within ``budget`` of volume in all
+    (:func:`swept.mesh.manifold.unite_in_turn_leaving_out`): the union, the indices into
+    ``meshes`` of the pieces in it, and the volume left out."""
+    indices = [i for i, m in enumerate(meshes) if len(m.faces)]
+    if not indices:
+        return trimesh.Trimesh(), [], 0.0
+    points = [np.array(meshes[i].vertices, dtype=np.float64) for i in indices]
+    _snap(points)
+    solids = [solid_of(x, meshes[i].faces, "a piece of the solid") for x, i in zip(points, indices)]
+    union, kept, left = unite_in_turn_leaving_out(solids, budget, share)
+    return trimesh_of(union), [indices[k] for k in kept], left
 
 
 def _check_cover(sweep: Sweep, mesh: trimesh.Trimesh, count: int = 400) -> None:

@@ -11,6 +11,17 @@ of rank conditions), so the boundary stays closed form where each stage's is.
 
 Every stage is built on two grids (h and 2h), so the final volume is extrapolated like a
 single union's.
+
+The last stage leaves out, within a layer ``thin`` thick over the previous boundary (the
+volume the chordal tolerance leaves uncertain anyway), what costs most and adds least,
+and adds it to the volume's error: sweeps whose image holds almost no volume (a strip of
+a surface nearly of revolution about the last axis: the RRPRR's held 0.0098 of 13.36 in
+half of its last fine union's triangles, and the union without it had the same volume),
+judged by the integral of |det x_q| before any analysis; then pieces that add under 2 %
+of their own volume to the union (mirror strata of a wrist on the same shells), judged on
+the coarse grid, which took the fine union from 1.3 to 6.5 million triangles. Only the
+last stage leaves any out: a thin fin left out earlier would be swept on into a volume
+of its area times the motion.
 """
 
 from __future__ import annotations
@@ -27,7 +38,15 @@ from swept.errors import BuildError
 from swept.lambdified import vectorise
 from swept.mesh.classify import boundary_shares
 from swept.mesh.patch import Patch
-from swept.mesh.solid import Pair, Solid, extrapolated, union_meshes, union_pair
+from swept.mesh.solid import (
+    DUPLICATE,
+    Pair,
+    Solid,
+    extrapolated,
+    union_leaving_out,
+    union_meshes,
+    union_pair,
+)
 from swept.mesh.tessellate import tessellate
 from swept.mesh.threads import each
 from swept.model import Parameter, ParametricEntity, Sweep
@@ -38,6 +57,8 @@ from swept.singular.twins import Box, covered
 
 GRID = 2001  # samples of a solved value along its parameter, to find where it is in bounds
 RETRY = 10  # times the symbolic budget for a sweep of a stage before the last, once more
+NEGLIGIBLE = 1.0  # last-stage sweeps left out hold at most a layer `thin` thick over the boundary
+QUADRATURE = 16  # cells per axis of the coarser midpoint rule for a sweep's volume bound
 
 
 @dataclass(frozen=True, eq=False)
@@ -86,6 +107,7 @@ def staged_solid(
     if progress:
         progress(first_label, 0, 1)
     notes = list(analysis.notes) + list(pair.notes)
+    skipped = 0.0  # volume bound of the sweeps left out
     for k, stage in enumerate(stages.outer):
         after = stages.sweep_after(k + 1)
         # the last stage's folds need no closed form (its strata are not swept again)
@@ -115,15 +137,32 @@ def staged_solid(
                 "with a free angle shifted (a wrist's flip); only what those do not cover "
                 "is swept"
             )
+        left_out: set[int] = set()
+        layer = 0.0  # the volume the last stage may leave out: a layer over the boundary
+        if k + 1 == len(stages.outer) and solid is not None:
+            layer = NEGLIGIBLE * thin * float(solid.mesh.area)
+            subs = [sub for _, subs in plans for sub in subs]
+            left_out, held = _negligible(subs, layer)
+            if left_out:
+                skipped += held
+                notes.append(
+                    f"stage {k + 2}: {len(left_out)} of {len(subs)} sweeps left out, their "
+                    f"images holding at most {held:.3g} (the integral of |det x_q|), which "
+                    "the volume's error includes"
+                )
         label = f"stage {k + 2} of {count} ({stage.parameter.name})"
-        total = sum(len(subs) for _, subs in plans)
+        total = sum(len(subs) for _, subs in plans) - len(left_out)
         if progress:
             progress(label, -1, total)
         jobs = []  # every analysis first: the unions' threads would spend its CPU budget
+        index = -1
         for stratum, subs in plans:
             for limit in (stage.parameter.lower, stage.parameter.upper):
                 swept.append(_extended(stratum, {stage.parameter.symbol: limit}, after))
             for sub in subs:
+                index += 1
+                if index in left_out:
+                    continue
                 sub_analysis = analyze(sub, budget, diagonal=sweep.diagonal)
                 if persist and not last and not _is_closed(sub_analysis):
                     # its strata are swept again as surfaces of two parameters: worth
@@ -154,7 +193,19 @@ def staged_solid(
             raise BuildError(f"stage {k + 2}: {uncut[0]}; not swept stage by stage")
         fine += [p.fine for p in sub_pairs]
         coarse += [p.coarse for p in sub_pairs]
-        fine_union, coarse_union = each(union_meshes, [fine, coarse])
+        if layer:  # pieces on the union's surfaces but for slivers, judged on the coarse grid
+            coarse_union, united, near = union_leaving_out(coarse, layer - skipped)
+            fine_union = union_meshes([fine[i] for i in united])
+            pieces = sum(1 for m in coarse if len(m.faces))
+            if len(united) < pieces:
+                skipped += near
+                notes.append(
+                    f"stage {k + 2}: {pieces - len(united)} of {pieces} pieces left out of the "
+                    f"union, each adding under {DUPLICATE:.0%} of its own volume on the coarse "
+                    f"grid ({near:.3g} in all, which the volume's error includes)"
+                )
+        else:
+            fine_union, coarse_union = each(union_meshes, [fine, coarse])
         pair = Pair(fine_union, coarse_union, pair.notes)
         if progress:
             progress(label, total - 1, total)
@@ -168,12 +219,68 @@ def staged_solid(
         f"then swept by {', '.join(s.parameter.name for s in stages.outer)} in turn"
     )
     final = [_in(sweep, s) for s in strata]
+    body = extrapolated(Pair(pair.fine, pair.coarse), thin)
+    if skipped:
+        body = replace(body, volume_error=(body.volume_error or 0.0) + skipped)
     return Staged(
         tuple(final),
         tuple(tessellate(s, tolerance, resolution) for s in final),
-        extrapolated(Pair(pair.fine, pair.coarse), thin),
+        body,
         tuple(notes),
     )
+
+
+def _negligible(sweeps: list[Sweep], budget: float) -> tuple[set[int], float]:
+    """The indices of the sweeps to leave out, smallest image first while their volume
+    bounds (:func:`image_volume`) add up to at most ``budget``; and that sum."""
+    bounds = [image_volume(s) for s in sweeps] if budget > 0 else []
+    chosen, held = set(), 0.0
+    for i in np.argsort(bounds, kind="stable"):
+        if held + bounds[i] > budget:
+            break
+        chosen.add(int(i))
+        held += bounds[i]
+    return chosen, held
+
+
+def image_volume(sweep: Sweep) -> float:
+    """A bound on the volume of the image of a three-parameter sweep: the integral of
+    |det x_q| over its box, which counts points reached twice twice (the area formula).
+
+    The midpoint rule on QUADRATURE^3 and (2 QUADRATURE)^3 cells; the larger value plus
+    their difference is returned, inf where x_q is not finite at every node.
+
+    >>> import swept
+    >>> from swept.mesh.staged import image_volume
+    >>> turned = swept.loads('''
+    ... name = "quarter-ring"
+    ... [parameters]
+    ... r = [1, 2]
+    ... z = [0, 1]
+    ... t = [0, "pi/2"]
+    ... [entity]
+    ... type = "parametric"
+    ... point = ["r", 0, "z"]
+    ... [[motions]]
+    ... type = "rotation"
+    ... axis = [0, 0, 1]
+    ... angle = "t"
+    ... ''')
+    >>> round(image_volume(turned), 6)  # (pi / 4) (2^2 - 1^2)
+    2.356194
+    """
+    jacobian = sweep.evaluate_jacobian
+    size = sweep.upper - sweep.lower
+    estimates = []
+    for n in (QUADRATURE, 2 * QUADRATURE):
+        t = (np.arange(n) + 0.5) / n
+        unit = np.stack(np.meshgrid(t, t, t, indexing="ij"), -1).reshape(-1, 3)
+        with np.errstate(all="ignore"):
+            det = np.linalg.det(jacobian(sweep.lower + unit * size))
+        if not np.isfinite(det).all():
+            return np.inf
+        estimates.append(float(np.abs(det).mean() * np.prod(size)))
+    return max(estimates) + abs(estimates[1] - estimates[0])
 
 
 def _ended(
