@@ -386,8 +386,7 @@ def _staged(
 ) -> Result:
     """The solid built stage by stage (swept.mesh.staged), classified and certified."""
     start = time.perf_counter()
-    persist = len(sweep.parameters) > ALL_FACES  # no other way to the solid then
-    built = staged_solid(sweep, stages, absolute, refinement, budget, resolution, progress, persist)
+    built = staged_solid(sweep, stages, absolute, refinement, budget, resolution, progress)
     timings = {**(timings or {}), "stages": time.perf_counter() - start}
     return _finished(
         sweep,

@@ -100,7 +100,7 @@ def test_the_last_stage_takes_folds_known_only_by_numbers(monkeypatch):
 
     monkeypatch.setattr(analysis._Analyzer, "solve_face", out_of_time)
     monkeypatch.setattr(staged, "analyze", numeric_root)
-    monkeypatch.setattr(pipeline, "ALL_FACES", 4)  # five parameters: no fallback, persist
+    monkeypatch.setattr(pipeline, "ALL_FACES", 4)  # five parameters: no fallback to all faces
     result = swept.solve(swept.load(BALL_OVER_A_PARALLELOGRAM))
     numeric = [s for s in result.strata if s.samples is not None]
     assert numeric and all(s.samples[0].shape[1] == 5 and s.kind == "mixed" for s in numeric)
@@ -132,7 +132,7 @@ def test_a_stage_before_the_last_tries_again_with_more_time(monkeypatch):
         return analysis
 
     monkeypatch.setattr(staged, "analyze", slow_first)
-    monkeypatch.setattr(pipeline, "ALL_FACES", 4)  # five parameters: no fallback, persist
+    monkeypatch.setattr(pipeline, "ALL_FACES", 4)  # five parameters: no fallback to all faces
     result = swept.solve(swept.load(BALL_OVER_A_PARALLELOGRAM), budget=3.0)
     assert budgets and set(budgets) == {3.0, staged.RETRY * 3.0}
     exact = steiner_zonotope([(1.0, 0.0, 0.0), (0.3, 0.9, 0.0)], 0.3)[0]

@@ -79,13 +79,12 @@ def staged_solid(
     budget: float = 3.0,
     resolution: int | None = None,
     progress: Callable[[str, int, int], None] | None = None,
-    persist: bool = False,
 ) -> Staged:
     """The solid of ``sweep`` by its ``stages``; ``tolerance`` is absolute (chordal).
     ``progress(label, i, n)`` is told of each stage's three-parameter sweeps as they end.
-    With ``persist`` (where nothing else can build the solid) a sweep whose folds have no
-    closed form is analysed again with ``RETRY`` times the budget before the last stage,
-    and cut by numbers in the last.
+    A sweep whose folds have no closed form is analysed again with ``RETRY`` times the
+    budget before the last stage (its strata are swept on), and cut by numbers in the
+    last.
 
     Raises :class:`BuildError` where a stage cannot be built this way (a stratum solved as
     a function of both its free parameters, folds with no closed form).
@@ -95,7 +94,7 @@ def staged_solid(
     if progress:
         progress(first_label, -1, 1)
     analysis = analyze(stages.inner, budget, diagonal=sweep.diagonal)
-    if persist and not _is_closed(analysis):  # its strata are swept on: worth more time
+    if not _is_closed(analysis):  # its strata are swept on: worth more time
         analysis = analyze(stages.inner, RETRY * budget, diagonal=sweep.diagonal)
     _closed(analysis, "the first stage")
     strata = list(analysis.strata)
@@ -111,7 +110,7 @@ def staged_solid(
     for k, stage in enumerate(stages.outer):
         after = stages.sweep_after(k + 1)
         # the last stage's folds need no closed form (its strata are not swept again)
-        last = persist and k + 1 == len(stages.outer)
+        last = k + 1 == len(stages.outer)
         fine, coarse = [], []
         if solid is None:
             kept = strata
@@ -139,7 +138,7 @@ def staged_solid(
             )
         left_out: set[int] = set()
         layer = 0.0  # the volume the last stage may leave out: a layer over the boundary
-        if k + 1 == len(stages.outer) and solid is not None:
+        if last and solid is not None:
             layer = NEGLIGIBLE * thin * float(solid.mesh.area)
             subs = [sub for _, subs in plans for sub in subs]
             left_out, held = _negligible(subs, layer)
@@ -164,7 +163,7 @@ def staged_solid(
                 if index in left_out:
                     continue
                 sub_analysis = analyze(sub, budget, diagonal=sweep.diagonal)
-                if persist and not last and not _is_closed(sub_analysis):
+                if not last and not _is_closed(sub_analysis):
                     # its strata are swept again as surfaces of two parameters: worth
                     # more time than one face of a single sweep (a KUKA iiwa's wrist
                     # strata needed 5 to 9 s, against a budget of 3)
