@@ -314,13 +314,8 @@ def richardson(fine: float, coarse: float) -> float:
 def union_meshes(meshes: list[trimesh.Trimesh]) -> trimesh.Trimesh:
     """The union of closed, outward meshes (manifold3d), as one mesh, united in the order
     given (:func:`swept.mesh.manifold.unite_in_turn`)."""
-    pieces = [m for m in meshes if len(m.faces)]
-    if not pieces:
-        return trimesh.Trimesh()
-    points = [np.array(m.vertices, dtype=np.float64) for m in pieces]
-    _snap(points)
-    solids = [solid_of(x, m.faces, "a piece of the solid") for x, m in zip(points, pieces)]
-    return trimesh_of(unite_in_turn(solids))
+    _, solids = _solids(meshes)
+    return trimesh_of(unite_in_turn(solids)) if solids else trimesh.Trimesh()
 
 
 def union_leaving_out(
@@ -330,14 +325,22 @@ def union_leaving_out(
     own volume, within ``budget`` of volume in all
     (:func:`swept.mesh.manifold.unite_in_turn_leaving_out`): the union, the indices into
     ``meshes`` of the pieces in it, and the volume left out."""
-    indices = [i for i, m in enumerate(meshes) if len(m.faces)]
-    if not indices:
+    indices, solids = _solids(meshes)
+    if not solids:
         return trimesh.Trimesh(), [], 0.0
-    points = [np.array(meshes[i].vertices, dtype=np.float64) for i in indices]
-    _snap(points)
-    solids = [solid_of(x, meshes[i].faces, "a piece of the solid") for x, i in zip(points, indices)]
     union, kept, left = unite_in_turn_leaving_out(solids, budget, share)
     return trimesh_of(union), [indices[k] for k in kept], left
+
+
+def _solids(meshes: list[trimesh.Trimesh]) -> tuple[list[int], list]:
+    """The non-empty meshes' indices and their manifold3d solids, vertices that agree to
+    rounding made identical across all of them (:func:`_snap`)."""
+    indices = [i for i, m in enumerate(meshes) if len(m.faces)]
+    points = [np.array(meshes[i].vertices, dtype=np.float64) for i in indices]
+    if points:
+        _snap(points)
+    solids = [solid_of(x, meshes[i].faces, "a piece of the solid") for x, i in zip(points, indices)]
+    return indices, solids
 
 
 def _check_cover(sweep: Sweep, mesh: trimesh.Trimesh, count: int = 400) -> None:

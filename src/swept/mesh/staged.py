@@ -56,7 +56,7 @@ from swept.singular.stratum import Kind, Stratum
 from swept.singular.twins import Box, covered
 
 GRID = 2001  # samples of a solved value along its parameter, to find where it is in bounds
-RETRY = 10  # times the symbolic budget for a sweep of a stage before the last, once more
+RETRY = 10  # times the budget for a sweep whose strata are swept on (any stage but the last)
 NEGLIGIBLE = 1.0  # last-stage sweeps left out hold at most a layer `thin` thick over the boundary
 QUADRATURE = 16  # cells per axis of the coarser midpoint rule for a sweep's volume bound
 
