@@ -22,7 +22,8 @@ from swept.mesh import staged
 
 
 def timed_unions():
-    """Wrap the union calls so that their total time is counted."""
+    """Wrap the union calls so that their total time is counted (wall time summed over
+    the threads, whose calls overlap: the share can pass 100 %)."""
     spent = {"unions": 0.0}
 
     def counted(function):
@@ -36,8 +37,9 @@ def timed_unions():
         return wrapper
 
     staged.union_meshes = counted(staged.union_meshes)
-    staged.union_pair = counted(staged.union_pair)
     staged.union_leaving_out = counted(staged.union_leaving_out)
+    solid_module.Plan.union = counted(solid_module.Plan.union)
+    solid_module.Plan.coarse_leaving_out = counted(solid_module.Plan.coarse_leaving_out)
     return spent
 
 

@@ -155,3 +155,47 @@ def test_uncovered_five_parameter_sweep_is_the_hull_of_its_strata():
     p = result.contains(points).mean()
     box = np.prod(hi - lo)
     assert abs(p * box - exact) < 4 * box * np.sqrt(p * (1 - p) / len(points))
+
+
+BALL_ALONG_A_RAIL = """
+name = "sphere-along-a-rail"
+[parameters]
+theta = [0, "pi"]
+phi = [0, "2*pi"]
+s = [0, 100]
+[entity]
+type = "parametric"
+point = ["sin(theta)*cos(phi)", "sin(theta)*sin(phi)", "cos(theta)"]
+[[motions]]
+type = "translation"
+offset = ["s", 0, 0]
+"""
+
+
+def test_regions_that_add_a_sliver_of_their_volume_are_left_out_within_the_budget():
+    """A unit sphere along 100 of x: its folds phi = pi/2, 3 pi/2 cut three regions, the
+    back half (its image the sheared cylinder x + sqrt(1 - r^2) in [0, 100], of volume
+    100 pi) and the two quarters of the front, each of which adds only a quarter of the
+    front cap and of its dent (2 pi / 3, under 2 % of the half cylinder it sweeps). They
+    are left out while the budget holds them; the fine union of the region kept is the
+    back half's image."""
+    from swept.mesh.solid import union_plan
+    from swept.mesh.tessellate import tessellate
+    from swept.singular.analysis import analyze
+
+    sweep = swept.loads(BALL_ALONG_A_RAIL)
+    analysis = analyze(sweep, 3.0)
+    tolerance = 0.01
+    patches = [tessellate(s, tolerance, None) for s in analysis.strata]
+    plan = union_plan(sweep, analysis, patches, tolerance)
+    assert len(plan.boxes) == 3
+    quarter = 2 * np.pi / 3
+    whole, kept, left = plan.coarse_leaving_out(budget=0.0)
+    assert kept == [0, 1, 2] and left == 0.0
+    _, kept, one = plan.coarse_leaving_out(budget=1.5 * quarter)
+    assert len(kept) == 2 and 1 in kept and one == pytest.approx(quarter, rel=0.05)
+    back, kept, both = plan.coarse_leaving_out(budget=3 * quarter)
+    assert kept == [1] and both == pytest.approx(2 * quarter, rel=0.05)
+    assert whole.volume - back.volume == pytest.approx(both, rel=1e-6)
+    assert plan.union(False, kept).volume == pytest.approx(100 * np.pi, rel=5e-3)
+    assert plan.union(False).volume == pytest.approx(100 * np.pi + 2 * quarter, rel=5e-3)

@@ -165,15 +165,14 @@ def test_the_last_stage_leaves_out_a_sweep_of_no_volume():
     assert float(note.split("at most ")[1].split()[0]) < 1e-12  # nothing of volume
 
 
-def test_sweeps_are_left_out_smallest_first_within_the_budget(monkeypatch):
+def test_sweeps_are_left_out_smallest_first_within_the_budget():
     """Their bounds add up to at most the budget; one that is not finite never is."""
     from swept.mesh import staged
 
-    bounds = {"a": 0.3, "b": 0.1, "c": math.inf, "d": 0.15, "e": 0.0}
-    monkeypatch.setattr(staged, "image_volume", bounds.__getitem__)
-    chosen, held = staged._negligible(list(bounds), 0.3)
+    bounds = [0.3, 0.1, math.inf, 0.15, 0.0]
+    chosen, held = staged._negligible(bounds, 0.3)
     assert chosen == {1, 3, 4} and held == pytest.approx(0.25)
-    assert staged._negligible(list(bounds), 0.0) == (set(), 0.0)
+    assert staged._negligible(bounds, 0.0) == ({4}, 0.0)
 
 
 def test_a_volume_bound_is_infinite_where_the_map_is_not_finite():

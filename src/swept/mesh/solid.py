@@ -196,8 +196,110 @@ def union_pair(
     max_triangles: int = MAX_TRIANGLES,
 ) -> Pair:
     """The unions of the images of the regions at the strata's spacing / ``refinement``
-    and at twice that. A union of more than ``max_triangles`` input triangles is not
-    attempted (its time grows faster than its size): :class:`BuildError` says so."""
+    and at twice that (:func:`union_plan`, then :meth:`Plan.pair`)."""
+    return union_plan(sweep, analysis, patches, tolerance, refinement, max_triangles).pair()
+
+
+@dataclass(frozen=True, eq=False)
+class Plan:
+    """A sweep's regions ready to be meshed and united, on either grid: the boxes, which
+    of them det x_q < 0 turns inward, their fine lattices (the coarse one is every other
+    line), and the chordal ``tolerance`` a lifted vertex may move."""
+
+    sweep: Sweep
+    boxes: tuple[Region, ...]
+    inward: tuple[bool, ...]
+    lattices: tuple[Lattice, ...]
+    tolerance: float
+    notes: tuple[str, ...] = ()
+
+    def pair(self) -> Pair:
+        """The union of every region on both grids (in threads)."""
+        if not self.boxes:
+            return Pair(trimesh.Trimesh(), trimesh.Trimesh(), self.notes)
+        fine, coarse = each(self.union, [False, True])
+        return Pair(fine, coarse, self.notes)
+
+    def union(self, coarse: bool, keep: list[int] | None = None) -> trimesh.Trimesh:
+        """The union of the regions ``keep`` (all by default) on the fine or coarse grid,
+        the vertices it adds on box edges lifted onto their crease (:func:`_lifted`)."""
+        keep = list(range(len(self.boxes))) if keep is None else keep
+        solids, inputs = self._solids(coarse, keep)
+        return self._lifted_mesh(unite(solids), inputs, coarse)
+
+    def coarse_leaving_out(
+        self, budget: float, share: float = DUPLICATE
+    ) -> tuple[trimesh.Trimesh, list[int], float]:
+        """The coarse union, united in turn from the largest region, leaving out regions
+        that add at most ``share`` of their own volume, within ``budget`` in all
+        (:func:`swept.mesh.manifold.unite_in_turn_leaving_out`): the union, the indices
+        of the regions in it, the volume left out.
+
+        The regions of one sweep overlap most where the last motion is a turn: the front
+        and back of a surface swept round cover the same shell (four regions of 0.8 each
+        of the RRPRR united to 0.86), and each such union cut the shell's walls into
+        slivers (71 000 triangles in, 207 000 out).
+        """
+        if not self.boxes:
+            return trimesh.Trimesh(), [], 0.0
+        solids, inputs = self._solids(True, list(range(len(self.boxes))))
+        order = [int(i) for i in np.argsort([-s.volume() for s in solids], kind="stable")]
+        union, kept, left = unite_in_turn_leaving_out([solids[i] for i in order], budget, share)
+        return self._lifted_mesh(union, inputs, True), sorted(order[k] for k in kept), left
+
+    def _solids(self, coarse: bool, keep: list[int]) -> tuple[list, np.ndarray]:
+        """manifold3d solids of the regions ``keep``, oriented out, each vertex carrying
+        its parameters q and its box's index as properties (:func:`_lifted`); and all
+        their vertices (exact points x(q), after snapping)."""
+        pieces = []
+        for i in keep:
+            lattice = every_other(self.lattices[i]) if coarse else self.lattices[i]
+            q, triangles = box_surface(self.boxes[i], lattice)
+            if self.inward[i]:
+                triangles = triangles[:, ::-1]
+            pieces.append((self.sweep.evaluate(q), q, triangles, i))
+        _snap([x for x, _, _, _ in pieces])
+        solids = [
+            solid_of(np.hstack([x, q, np.full((len(q), 1), float(i))]), t, f"region {i}")
+            for x, q, t, i in pieces
+        ]
+        return solids, np.concatenate([x for x, _, _, _ in pieces])
+
+    def _lifted_mesh(self, union, inputs: np.ndarray, coarse: bool) -> trimesh.Trimesh:
+        """The union as a trimesh, the vertices it added on box edges lifted onto their
+        exact crease.
+
+        manifold3d interpolates each vertex's parameters q where it cuts a triangle
+        (:func:`_lifted`). Two pieces with grids out of phase whose edges cross (a swept
+        square's two halves) otherwise leave the union of two chord polygons, whose
+        error depends on the phase and does not fall as h^2 (Richardson then fails). A
+        point moves by the grid's chordal tolerance at most: where manifold3d cut a
+        degenerate triangle (a collapsed face of the box) the interpolated q means
+        nothing.
+        """
+        reach = 4 * self.tolerance if coarse else self.tolerance
+        properties, faces = arrays_of(union)
+        vertices = properties[:, :3].copy()
+        added = np.flatnonzero(~_known(vertices, inputs))
+        if len(added):
+            lifted = _lifted(self.sweep, list(self.boxes), vertices[added], properties[added, 3:])
+            near = np.linalg.norm(lifted - vertices[added], axis=1) <= reach
+            vertices[added[near]] = lifted[near]
+        return trimesh.Trimesh(vertices, faces, process=False)
+
+
+def union_plan(
+    sweep: Sweep,
+    analysis,
+    patches,
+    tolerance: float,
+    refinement: float = 1.5,
+    max_triangles: int = MAX_TRIANGLES,
+) -> Plan:
+    """The regions of the sweep and their lattices, for unions at the strata's spacing /
+    ``refinement`` and at twice that. A union of more than ``max_triangles`` input
+    triangles is not attempted (its time grows faster than its size): :class:`BuildError`
+    says so."""
     cover = regions(sweep, analysis.folds, analysis.unfolded)
     spacing = parameter_spacing(sweep, analysis.strata, patches) / refinement
     notes = [
@@ -213,7 +315,7 @@ def union_pair(
     ]
     if not boxes:
         notes.append("the image has no interior (every region is flat): zero volume")
-        return Pair(trimesh.Trimesh(), trimesh.Trimesh(), tuple(notes))
+        return Plan(sweep, (), (), (), tolerance, tuple(notes))
     if len(boxes) > MAX_PIECES:  # one C++ call for minutes, which no time limit stops
         raise BuildError(
             f"the union would take {len(boxes)} pieces, over the limit of {MAX_PIECES}; "
@@ -239,12 +341,8 @@ def union_pair(
             f"{len(folded)} of {len(boxes)} parameter regions fold (det x_q changes sign "
             "along a curved rank-deficiency set they are not cut along); no solid built"
         )
-    inward = [np.median(d) < 0 for d in dets]
-    fine, coarse = each(
-        lambda grid: _union(sweep, boxes, inward, *grid),
-        [(lattices, tolerance), ([every_other(lattice) for lattice in lattices], 4 * tolerance)],
-    )
-    return Pair(fine, coarse, tuple(notes))
+    inward = tuple(bool(np.median(d) < 0) for d in dets)
+    return Plan(sweep, tuple(boxes), inward, tuple(lattices), tolerance, tuple(notes))
 
 
 def _chordal_spacing(
@@ -367,46 +465,6 @@ def _even(counts: tuple[int, int, int]) -> tuple[int, int, int]:
     the extrapolation is exactly every other line (a step ratio of 2 on every axis, which
     Richardson's (4 V_h - V_2h) / 3 assumes)."""
     return triple(n + (n - 1) % 2 for n in counts)
-
-
-def _union(
-    sweep: Sweep,
-    boxes: list[Region],
-    inward: list[bool],
-    lattices: list[Lattice],
-    reach: float,
-) -> trimesh.Trimesh:
-    """The union of the images of the boxes, each meshed on its ``lattices`` entry and
-    oriented out (flipped where ``inward``: det x_q < 0 there), with the vertices it adds
-    on box edges lifted onto their exact crease.
-
-    Each vertex carries its parameters q as properties, which manifold3d interpolates
-    where it cuts a triangle (:func:`_lifted`). Two pieces with grids out of phase whose
-    edges cross (a swept square's two halves) otherwise leave the union of two chord
-    polygons, whose error depends on the phase and does not fall as h^2 (Richardson then
-    fails). A point moves by ``reach`` (the chordal tolerance) at most: where manifold3d
-    cut a degenerate triangle (a collapsed face of the box) the interpolated q means
-    nothing.
-    """
-    pieces = []
-    for box, flip, lattice in zip(boxes, inward, lattices):
-        q, triangles = box_surface(box, lattice)
-        if flip:
-            triangles = triangles[:, ::-1]
-        pieces.append((sweep.evaluate(q), q, triangles))
-    _snap([x for x, _, _ in pieces])
-    solids = [
-        solid_of(np.hstack([x, q, np.full((len(q), 1), float(i))]), t, f"region {i}")
-        for i, (x, q, t) in enumerate(pieces)
-    ]
-    properties, faces = arrays_of(unite(solids))
-    vertices = properties[:, :3].copy()
-    added = np.flatnonzero(~_known(vertices, np.concatenate([x for x, _, _ in pieces])))
-    if len(added):
-        lifted = _lifted(sweep, boxes, vertices[added], properties[added, 3:])
-        near = np.linalg.norm(lifted - vertices[added], axis=1) <= reach
-        vertices[added[near]] = lifted[near]
-    return trimesh.Trimesh(vertices, faces, process=False)
 
 
 def _lifted(sweep: Sweep, boxes: list[Region], points: np.ndarray, properties: np.ndarray):

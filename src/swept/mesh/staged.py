@@ -46,6 +46,7 @@ from swept.mesh.solid import (
     union_leaving_out,
     union_meshes,
     union_pair,
+    union_plan,
 )
 from swept.mesh.tessellate import tessellate
 from swept.mesh.threads import each
@@ -137,11 +138,13 @@ def staged_solid(
                 "is swept"
             )
         left_out: set[int] = set()
+        bounds: list[float] = []  # of the volumes of the images of the last stage's sweeps
         layer = 0.0  # the volume the last stage may leave out: a layer over the boundary
         if last and solid is not None:
             layer = NEGLIGIBLE * thin * float(solid.mesh.area)
             subs = [sub for _, subs in plans for sub in subs]
-            left_out, held = _negligible(subs, layer)
+            bounds = [image_volume(s) for s in subs]
+            left_out, held = _negligible(bounds, layer)
             if left_out:
                 skipped += held
                 notes.append(
@@ -182,28 +185,21 @@ def staged_solid(
                     for s in sub_analysis.strata
                     if s.samples is not None
                 ]
-        sub_pairs = each(
-            lambda job: union_pair(*job, tolerance, refinement),
-            jobs,
-            done=_ended(progress, label, total) if progress else None,
-        )
-        uncut = [note for p in sub_pairs for note in p.notes if "not cut along" in note]
-        if last and uncut:  # numeric folds not cut: their union is no solid to stand on
-            raise BuildError(f"stage {k + 2}: {uncut[0]}; not swept stage by stage")
-        fine += [p.fine for p in sub_pairs]
-        coarse += [p.coarse for p in sub_pairs]
-        if layer:  # pieces on the union's surfaces but for slivers, judged on the coarse grid
-            coarse_union, united, near = union_leaving_out(coarse, layer - skipped)
-            fine_union = union_meshes([fine[i] for i in united])
-            pieces = sum(1 for m in coarse if len(m.faces))
-            if len(united) < pieces:
-                skipped += near
-                notes.append(
-                    f"stage {k + 2}: {pieces - len(united)} of {pieces} pieces left out of the "
-                    f"union, each adding under {DUPLICATE:.0%} of its own volume on the coarse "
-                    f"grid ({near:.3g} in all, which the volume's error includes)"
-                )
+        done = _ended(progress, label, total) if progress else None
+        if layer:  # regions, then pieces, on the union's surfaces but for slivers
+            jobs_bounds = [bounds[i] for i in range(len(bounds)) if i not in left_out]
+            portions = np.array(jobs_bounds) / max(sum(jobs_bounds), 1e-300)
+            fine_union, coarse_union, held, more = _leaving_out(
+                jobs, fine, coarse, (layer - skipped) * portions, tolerance, refinement, done
+            )
+            skipped += held
+            notes += [f"stage {k + 2}: {note}" for note in more]
         else:
+            sub_pairs = each(lambda job: union_pair(*job, tolerance, refinement), jobs, done)
+            if last:
+                _cut(sub_pairs, f"stage {k + 2}")
+            fine += [p.fine for p in sub_pairs]
+            coarse += [p.coarse for p in sub_pairs]
             fine_union, coarse_union = each(union_meshes, [fine, coarse])
         pair = Pair(fine_union, coarse_union, pair.notes)
         if progress:
@@ -229,10 +225,70 @@ def staged_solid(
     )
 
 
-def _negligible(sweeps: list[Sweep], budget: float) -> tuple[set[int], float]:
+def _leaving_out(
+    jobs: list[tuple[Sweep, Analysis, list[Patch]]],
+    fine: list[trimesh.Trimesh],
+    coarse: list[trimesh.Trimesh],
+    budgets: np.ndarray,
+    tolerance: float,
+    refinement: float,
+    done: Callable[[int], None] | None,
+) -> tuple[trimesh.Trimesh, trimesh.Trimesh, float, list[str]]:
+    """The last stage's fine and coarse unions of the moved solids ``fine``, ``coarse``
+    and the sweeps of ``jobs``, leaving out what adds under ``DUPLICATE`` of its own volume
+    on the coarse grid: first the regions of each sweep (within its entry of ``budgets``),
+    then whole pieces (within what the regions left of the budget). Only what is kept is
+    built on the fine grid, which costs four times the coarse one.
+
+    Returns the two unions, the volume left out (coarse), and notes saying so.
+    """
+    plans = each(lambda job: union_plan(*job, tolerance, refinement), jobs)
+    _cut(plans, "the last stage")
+    firsts = each(
+        lambda planned: planned[0].coarse_leaving_out(planned[1]),
+        list(zip(plans, budgets)),
+        done,
+    )
+    regions = sum(len(p.boxes) for p in plans)
+    kept_regions = [kept for _, kept, _ in firsts]
+    held = sum(left for _, _, left in firsts)
+    notes = []
+    if sum(map(len, kept_regions)) < regions:
+        notes.append(
+            f"{regions - sum(map(len, kept_regions))} of {regions} regions of its sweeps "
+            f"left out, each adding under {DUPLICATE:.0%} of its own volume on the coarse "
+            f"grid ({held:.3g} in all, which the volume's error includes)"
+        )
+    moved = len(coarse)
+    coarse_union, united, near = union_leaving_out(
+        coarse + [mesh for mesh, _, _ in firsts], float(sum(budgets)) - held
+    )
+    pieces = moved + sum(1 for mesh, _, _ in firsts if len(mesh.faces))
+    if len(united) < pieces:
+        held += near
+        notes.append(
+            f"{pieces - len(united)} of {pieces} pieces left out of the union, each adding "
+            f"under {DUPLICATE:.0%} of its own volume on the coarse grid ({near:.3g} in "
+            "all, which the volume's error includes)"
+        )
+    built = each(
+        lambda i: fine[i] if i < moved else plans[i - moved].union(False, kept_regions[i - moved]),
+        united,
+    )
+    return union_meshes(built), coarse_union, held, notes
+
+
+def _cut(pairs: list, stage: str) -> None:
+    """Raise :class:`BuildError` where the last stage's numeric folds were not cut along
+    (``pairs``: its sweeps' pairs or plans): their union is no solid to stand on."""
+    uncut = [note for p in pairs for note in p.notes if "not cut along" in note]
+    if uncut:
+        raise BuildError(f"{stage}: {uncut[0]}; not swept stage by stage")
+
+
+def _negligible(bounds: list[float], budget: float) -> tuple[set[int], float]:
     """The indices of the sweeps to leave out, smallest image first while their volume
-    bounds (:func:`image_volume`) add up to at most ``budget``; and that sum."""
-    bounds = [image_volume(s) for s in sweeps] if budget > 0 else []
+    ``bounds`` (:func:`image_volume`) add up to at most ``budget``; and that sum."""
     chosen, held = set(), 0.0
     for i in np.argsort(bounds, kind="stable"):
         if held + bounds[i] > budget:
