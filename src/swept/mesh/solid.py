@@ -557,12 +557,22 @@ def _thick(region: Region, unit: np.ndarray) -> np.ndarray:
     return region.thickness(unit) > 1e-9 * span
 
 
-def _is_empty(region: Region, count: int = 4096) -> bool:
+def _is_empty(region: Region, count: int = 64) -> bool:
     """A slab of no thickness anywhere: a layer between graphs that all lie clipped to the
-    same face of its box (its det x_q, on that face, can take both signs)."""
+    same face of its box (its det x_q, on that face, can take both signs).
+
+    Judged on a ``count`` x ``count`` grid of the slab's other two axes (its thickness
+    depends on those alone): a numeric wall is solved once per value of its free
+    parameter (swept.mesh.numeric_folds), and 4096 random points asked for 4096 of them,
+    12 of the RRPRR's 56 s.
+    """
     if not region.slab:
         return False
-    return not _thick(region, np.random.default_rng(4).uniform(0, 1, (count, 3))).any()
+    t = (np.arange(count) + 0.5) / count
+    unit = np.full((count * count, 3), 0.5)
+    across = [j for j in range(3) if j != region.slab_axis]
+    unit[:, across] = np.stack(np.meshgrid(t, t, indexing="ij"), -1).reshape(-1, 2)
+    return not _thick(region, unit).any()
 
 
 def _dets(sweep: Sweep, region: Region, count: int = 256, seed: int = 2) -> np.ndarray:

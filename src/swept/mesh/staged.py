@@ -41,6 +41,7 @@ from swept.mesh.patch import Patch
 from swept.mesh.solid import (
     DUPLICATE,
     Pair,
+    Plan,
     Solid,
     extrapolated,
     union_leaving_out,
@@ -187,10 +188,9 @@ def staged_solid(
                 ]
         done = _ended(progress, label, total) if progress else None
         if layer:  # regions, then pieces, on the union's surfaces but for slivers
-            jobs_bounds = [bounds[i] for i in range(len(bounds)) if i not in left_out]
-            portions = np.array(jobs_bounds) / max(sum(jobs_bounds), 1e-300)
+            kept_bounds = [bound for i, bound in enumerate(bounds) if i not in left_out]
             fine_union, coarse_union, held, more = _leaving_out(
-                jobs, fine, coarse, (layer - skipped) * portions, tolerance, refinement, done
+                jobs, kept_bounds, fine, coarse, layer - skipped, tolerance, refinement, done
             )
             skipped += held
             notes += [f"stage {k + 2}: {note}" for note in more]
@@ -227,28 +227,36 @@ def staged_solid(
 
 def _leaving_out(
     jobs: list[tuple[Sweep, Analysis, list[Patch]]],
+    bounds: list[float],
     fine: list[trimesh.Trimesh],
     coarse: list[trimesh.Trimesh],
-    budgets: np.ndarray,
+    budget: float,
     tolerance: float,
     refinement: float,
     done: Callable[[int], None] | None,
 ) -> tuple[trimesh.Trimesh, trimesh.Trimesh, float, list[str]]:
     """The last stage's fine and coarse unions of the moved solids ``fine``, ``coarse``
     and the sweeps of ``jobs``, leaving out what adds under ``DUPLICATE`` of its own volume
-    on the coarse grid: first the regions of each sweep (within its entry of ``budgets``),
-    then whole pieces (within what the regions left of the budget). Only what is kept is
-    built on the fine grid, which costs four times the coarse one.
+    on the coarse grid: first the regions of each sweep, within a share of ``budget`` as
+    its image's volume bound (``bounds``, :func:`image_volume`) is of theirs (the sweeps
+    run side by side, so none can wait for what another used), then whole pieces, within
+    what the regions left. Only what is kept is built on the fine grid, which costs four
+    times the coarse one.
 
     Returns the two unions, the volume left out (coarse), and notes saying so.
     """
-    plans = each(lambda job: union_plan(*job, tolerance, refinement), jobs)
-    _cut(plans, "the last stage")
-    firsts = each(
-        lambda planned: planned[0].coarse_leaving_out(planned[1]),
-        list(zip(plans, budgets)),
-        done,
-    )
+    finite = np.where(np.isfinite(bounds), bounds, 0.0)
+    budgets = budget * finite / max(float(finite.sum()), 1e-300)
+
+    def planned(job_budget: tuple) -> tuple[Plan, tuple[trimesh.Trimesh, list[int], float]]:
+        (sub, sub_analysis, sub_patches), budget = job_budget
+        plan = union_plan(sub, sub_analysis, sub_patches, tolerance, refinement)
+        _cut([plan], "the last stage")
+        return plan, plan.coarse_leaving_out(budget)
+
+    # one pass of planning and coarse union per sweep: its Python beside another's C++
+    results = each(planned, list(zip(jobs, budgets)), done)
+    plans, firsts = [plan for plan, _ in results], [first for _, first in results]
     regions = sum(len(p.boxes) for p in plans)
     kept_regions = [kept for _, kept, _ in firsts]
     held = sum(left for _, _, left in firsts)
@@ -261,7 +269,7 @@ def _leaving_out(
         )
     moved = len(coarse)
     coarse_union, united, near = union_leaving_out(
-        coarse + [mesh for mesh, _, _ in firsts], float(sum(budgets)) - held
+        coarse + [mesh for mesh, _, _ in firsts], budget - held
     )
     pieces = moved + sum(1 for mesh, _, _ in firsts if len(mesh.faces))
     if len(united) < pieces:
