@@ -17,11 +17,12 @@ volume the chordal tolerance leaves uncertain anyway), what costs most and adds 
 and adds it to the volume's error: sweeps whose image holds almost no volume (a strip of
 a surface nearly of revolution about the last axis: the RRPRR's held 0.0098 of 13.36 in
 half of its last fine union's triangles, and the union without it had the same volume),
-judged by the integral of |det x_q| before any analysis; then pieces that add under 2 %
-of their own volume to the union (mirror strata of a wrist on the same shells), judged on
-the coarse grid, which took the fine union from 1.3 to 6.5 million triangles. Only the
-last stage leaves any out: a thin fin left out earlier would be swept on into a volume
-of its area times the motion.
+judged by the integral of |det x_q| before any analysis; then regions of a sweep, and
+pieces, that add under 2 % of their own volume to the union (the front and back of a
+surface turned round, mirror strata of a wrist: on the same shells), judged on the coarse
+grid, which took the fine union from 1.3 to 6.5 million triangles; only what the coarse
+grid kept is built on the fine one. Only the last stage leaves any out: a thin fin left
+out earlier would be swept on into a volume of its area times the motion.
 """
 
 from __future__ import annotations
