@@ -39,9 +39,24 @@ def test_a_piece_on_the_union_but_for_a_sliver_is_left_out_within_the_budget():
     shifted = box.copy().apply_translation([1e-3, 0, 0])
     apart = box.copy().apply_translation([3, 0, 0])
     empty = trimesh.Trimesh()
-    union, kept, left = union_leaving_out([box, empty, shifted, apart], budget=2e-3)
+    union, kept, left = union_leaving_out([box, empty, shifted, apart], budget=2e-3, thin=0.01)
     assert kept == [0, 3] and left == pytest.approx(1e-3)
     assert union.volume == pytest.approx(2.0)
-    union, kept, left = union_leaving_out([box, shifted, apart], budget=5e-4)
+    union, kept, left = union_leaving_out([box, shifted, apart], budget=5e-4, thin=0.01)
     assert kept == [0, 1, 2] and left == 0.0
     assert union.volume == pytest.approx(2.001)
+
+
+def test_a_piece_that_adds_a_small_share_as_a_lump_is_kept():
+    """A bar 100 long and the same bar shifted by 1 along it: the shift adds 1 % of its
+    volume, but as a unit cube (2 V / A = 1/3, not a sliver), so it stays whatever the
+    budget; shifted by 1e-3 it adds a sliver 1e-3 thick, which is left out."""
+    from swept.mesh.solid import union_leaving_out
+
+    bar = trimesh.creation.box(extents=[100, 1, 1])
+    lump = bar.copy().apply_translation([1, 0, 0])
+    union, kept, left = union_leaving_out([bar, lump], budget=10.0, thin=0.01)
+    assert kept == [0, 1] and left == 0.0 and union.volume == pytest.approx(101.0)
+    sliver = bar.copy().apply_translation([1e-3, 0, 0])
+    union, kept, left = union_leaving_out([bar, sliver], budget=10.0, thin=0.01)
+    assert kept == [0] and left == pytest.approx(1e-3)

@@ -176,9 +176,10 @@ def test_regions_that_add_a_sliver_of_their_volume_are_left_out_within_the_budge
     """A unit sphere along 100 of x: its folds phi = pi/2, 3 pi/2 cut three regions, the
     back half (its image the sheared cylinder x + sqrt(1 - r^2) in [0, 100], of volume
     100 pi) and the two quarters of the front, each of which adds only a quarter of the
-    front cap and of its dent (2 pi / 3, under 2 % of the half cylinder it sweeps). They
-    are left out while the budget holds them; the fine union of the region kept is the
-    back half's image."""
+    front cap and of its dent (2 pi / 3, under 2 % of the half cylinder it sweeps), in a
+    part 0.38 thick. They are left out while the budget holds them and ``thin`` is above
+    that thickness, never below it; the fine union of the region kept is the back half's
+    image."""
     from swept.mesh.solid import union_plan
     from swept.mesh.tessellate import tessellate
     from swept.singular.analysis import analyze
@@ -190,11 +191,13 @@ def test_regions_that_add_a_sliver_of_their_volume_are_left_out_within_the_budge
     plan = union_plan(sweep, analysis, patches, tolerance)
     assert len(plan.boxes) == 3
     quarter = 2 * np.pi / 3
-    whole, kept, left = plan.coarse_leaving_out(budget=0.0)
+    whole, kept, left = plan.coarse_leaving_out(budget=0.0, thin=1.0)
     assert kept == [0, 1, 2] and left == 0.0
-    _, kept, one = plan.coarse_leaving_out(budget=1.5 * quarter)
+    _, kept, one = plan.coarse_leaving_out(budget=1.5 * quarter, thin=1.0)
     assert len(kept) == 2 and 1 in kept and one == pytest.approx(quarter, rel=0.05)
-    back, kept, both = plan.coarse_leaving_out(budget=3 * quarter)
+    _, kept, none = plan.coarse_leaving_out(budget=3 * quarter, thin=0.1)  # lumps 0.38 thick
+    assert kept == [0, 1, 2] and none == 0.0
+    back, kept, both = plan.coarse_leaving_out(budget=3 * quarter, thin=1.0)
     assert kept == [1] and both == pytest.approx(2 * quarter, rel=0.05)
     assert whole.volume - back.volume == pytest.approx(both, rel=1e-6)
     assert plan.union(False, kept).volume == pytest.approx(100 * np.pi, rel=5e-3)

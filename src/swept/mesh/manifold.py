@@ -50,28 +50,43 @@ def unite_in_turn(solids: list[manifold3d.Manifold]) -> manifold3d.Manifold:
 
 
 def unite_in_turn_leaving_out(
-    solids: list[manifold3d.Manifold], budget: float, share: float
+    solids: list[manifold3d.Manifold], budget: float, share: float, thin: float | None
 ) -> tuple[manifold3d.Manifold, list[int], float]:
     """As :func:`unite_in_turn`, but a solid after the first that adds at most ``share``
-    of its own volume to the union so far is left out (the union taken without it) while
-    the volumes such solids add stay within ``budget`` in all.
+    of its own volume to the union so far, in parts each thinner than ``thin`` on
+    average (twice its volume over its area; not judged where ``thin`` is None: one
+    more union of the same size), is left out (the union taken without it) while the
+    volumes such solids add stay within ``budget`` in all.
 
     Returns the union, the indices of the solids in it, and the volume the others added.
     Pieces on the same surfaces as the union (a wrist's mirror strata swept alike) add
     slivers only, yet each such union cost seconds and multiplied the triangles: the
-    RRPRR's last fine union went from 1.3 to 6.5 million triangles for 0.006 of volume.
+    RRPRR's last fine union went from 1.3 to 6.5 million triangles for 0.006 of volume
+    (its slivers 0.0016 thick, against a ``thin`` of 0.0034). A small share can still be
+    a lump: a ball's front quarter along a rail of 100 adds its cap, 1.3 % of its volume,
+    in one part 0.38 thick; left out, the membership test found points of x(Q) outside
+    the mesh.
     """
     union, kept, left = solids[0], [0], 0.0
     for i, solid in enumerate(solids[1:], start=1):
         before = union.volume()
         trial = union + solid
         added = trial.volume() - before
-        if added <= share * solid.volume() and left + max(added, 0.0) <= budget:
+        if (
+            added <= share * solid.volume()
+            and left + max(added, 0.0) <= budget
+            and (thin is None or _slivers(solid - union, thin))
+        ):
             left += max(added, 0.0)
             continue
         union = trial
         kept.append(i)
     return union, kept, left
+
+
+def _slivers(solid: manifold3d.Manifold, thin: float) -> bool:
+    """Whether every part of ``solid`` is thinner than ``thin`` on average (2 V / A)."""
+    return all(2 * part.volume() <= thin * part.surface_area() for part in solid.decompose())
 
 
 def arrays_of(solid: manifold3d.Manifold) -> tuple[np.ndarray, np.ndarray]:

@@ -228,10 +228,11 @@ class Plan:
         return self._lifted_mesh(unite(solids), inputs, coarse)
 
     def coarse_leaving_out(
-        self, budget: float, share: float = DUPLICATE
+        self, budget: float, thin: float, share: float = DUPLICATE
     ) -> tuple[trimesh.Trimesh, list[int], float]:
         """The coarse union, united in turn from the largest region, leaving out regions
-        that add at most ``share`` of their own volume, within ``budget`` in all
+        that add at most ``share`` of their own volume in slivers thinner than ``thin``,
+        within ``budget`` in all
         (:func:`swept.mesh.manifold.unite_in_turn_leaving_out`): the union, the indices
         of the regions in it, the volume left out.
 
@@ -244,7 +245,9 @@ class Plan:
             return trimesh.Trimesh(), [], 0.0
         solids, inputs = self._solids(True, list(range(len(self.boxes))))
         order = [int(i) for i in np.argsort([-s.volume() for s in solids], kind="stable")]
-        union, kept, left = unite_in_turn_leaving_out([solids[i] for i in order], budget, share)
+        union, kept, left = unite_in_turn_leaving_out(
+            [solids[i] for i in order], budget, share, thin
+        )
         return self._lifted_mesh(union, inputs, True), sorted(order[k] for k in kept), left
 
     def _solids(self, coarse: bool, keep: list[int]) -> tuple[list, np.ndarray]:
@@ -417,16 +420,20 @@ def union_meshes(meshes: list[trimesh.Trimesh]) -> trimesh.Trimesh:
 
 
 def union_leaving_out(
-    meshes: list[trimesh.Trimesh], budget: float, share: float = DUPLICATE
+    meshes: list[trimesh.Trimesh],
+    budget: float,
+    thin: float | None,
+    share: float = DUPLICATE,
 ) -> tuple[trimesh.Trimesh, list[int], float]:
     """As :func:`union_meshes`, leaving out the pieces that add at most ``share`` of their
-    own volume, within ``budget`` of volume in all
+    own volume in slivers thinner than ``thin`` (where given), within ``budget`` of volume
+    in all
     (:func:`swept.mesh.manifold.unite_in_turn_leaving_out`): the union, the indices into
     ``meshes`` of the pieces in it, and the volume left out."""
     indices, solids = _solids(meshes)
     if not solids:
         return trimesh.Trimesh(), [], 0.0
-    union, kept, left = unite_in_turn_leaving_out(solids, budget, share)
+    union, kept, left = unite_in_turn_leaving_out(solids, budget, share, thin)
     return trimesh_of(union), [indices[k] for k in kept], left
 
 

@@ -238,7 +238,7 @@ def _leaving_out(
 ) -> tuple[trimesh.Trimesh, trimesh.Trimesh, float, list[str]]:
     """The last stage's fine and coarse unions of the moved solids ``fine``, ``coarse``
     and the sweeps of ``jobs``, leaving out what adds under ``DUPLICATE`` of its own volume
-    on the coarse grid: first the regions of each sweep, within a share of ``budget`` as
+    on the coarse grid, in slivers: first the regions of each sweep, within a share of ``budget`` as
     its image's volume bound (``bounds``, :func:`image_volume`) is of theirs (the sweeps
     run side by side, so none can wait for what another used), then whole pieces, within
     what the regions left. Only what is kept is built on the fine grid, which costs four
@@ -248,12 +248,13 @@ def _leaving_out(
     """
     finite = np.where(np.isfinite(bounds), bounds, 0.0)
     budgets = budget * finite / max(float(finite.sum()), 1e-300)
+    thin = tolerance / refinement  # what is left out lies in slivers thinner than this
 
     def planned(job_budget: tuple) -> tuple[Plan, tuple[trimesh.Trimesh, list[int], float]]:
         (sub, sub_analysis, sub_patches), budget = job_budget
         plan = union_plan(sub, sub_analysis, sub_patches, tolerance, refinement)
         _cut([plan], "the last stage")
-        return plan, plan.coarse_leaving_out(budget)
+        return plan, plan.coarse_leaving_out(budget, thin)
 
     # one pass of planning and coarse union per sweep: its Python beside another's C++
     results = each(planned, list(zip(jobs, budgets)), done)
@@ -269,8 +270,10 @@ def _leaving_out(
             f"grid ({held:.3g} in all, which the volume's error includes)"
         )
     moved = len(coarse)
+    # the pieces by their share alone: their thickness would take one more union of the
+    # size of the stage's (the RRPRR at both levels: 55 -> 90 s); the membership test checks
     coarse_union, united, near = union_leaving_out(
-        coarse + [mesh for mesh, _, _ in firsts], budget - held
+        coarse + [mesh for mesh, _, _ in firsts], budget - held, None
     )
     pieces = moved + sum(1 for mesh, _, _ in firsts if len(mesh.faces))
     if len(united) < pieces:
