@@ -68,10 +68,10 @@ def unite_in_turn_leaving_out(
     the mesh.
     """
     union, kept, left = solids[0], [0], 0.0
+    volume = union.volume()
     for i, solid in enumerate(solids[1:], start=1):
-        before = union.volume()
         trial = union + solid
-        added = trial.volume() - before
+        added = trial.volume() - volume
         if (
             added <= share * solid.volume()
             and left + max(added, 0.0) <= budget
@@ -79,7 +79,7 @@ def unite_in_turn_leaving_out(
         ):
             left += max(added, 0.0)
             continue
-        union = trial
+        union, volume = trial, volume + added
         kept.append(i)
     return union, kept, left
 

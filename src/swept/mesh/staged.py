@@ -238,11 +238,12 @@ def _leaving_out(
 ) -> tuple[trimesh.Trimesh, trimesh.Trimesh, float, list[str]]:
     """The last stage's fine and coarse unions of the moved solids ``fine``, ``coarse``
     and the sweeps of ``jobs``, leaving out what adds under ``DUPLICATE`` of its own volume
-    on the coarse grid, in slivers: first the regions of each sweep, within a share of ``budget`` as
-    its image's volume bound (``bounds``, :func:`image_volume`) is of theirs (the sweeps
-    run side by side, so none can wait for what another used), then whole pieces, within
-    what the regions left. Only what is kept is built on the fine grid, which costs four
-    times the coarse one.
+    on the coarse grid: first the regions of each sweep, in slivers thinner than ``thin``
+    only, within a share of ``budget`` as its image's volume bound (``bounds``,
+    :func:`image_volume`) is of theirs (the sweeps run side by side, so none can wait for
+    what another used), then whole pieces by their share alone, within what the regions
+    left. Only what is kept is built on the fine grid, which costs four times the coarse
+    one.
 
     Returns the two unions, the volume left out (coarse), and notes saying so.
     """
@@ -265,9 +266,7 @@ def _leaving_out(
     notes = []
     if sum(map(len, kept_regions)) < regions:
         notes.append(
-            f"{regions - sum(map(len, kept_regions))} of {regions} regions of its sweeps "
-            f"left out, each adding under {DUPLICATE:.0%} of its own volume on the coarse "
-            f"grid ({held:.3g} in all, which the volume's error includes)"
+            _left_out(regions - sum(map(len, kept_regions)), regions, "regions of its sweeps", held)
         )
     moved = len(coarse)
     # the pieces by their share alone: their thickness would take one more union of the
@@ -278,16 +277,21 @@ def _leaving_out(
     pieces = moved + sum(1 for mesh, _, _ in firsts if len(mesh.faces))
     if len(united) < pieces:
         held += near
-        notes.append(
-            f"{pieces - len(united)} of {pieces} pieces left out of the union, each adding "
-            f"under {DUPLICATE:.0%} of its own volume on the coarse grid ({near:.3g} in "
-            "all, which the volume's error includes)"
-        )
+        notes.append(_left_out(pieces - len(united), pieces, "pieces", near, " of the union"))
     built = each(
         lambda i: fine[i] if i < moved else plans[i - moved].union(False, kept_regions[i - moved]),
         united,
     )
     return union_meshes(built), coarse_union, held, notes
+
+
+def _left_out(count: int, total: int, what: str, amount: float, where: str = "") -> str:
+    """The note that ``count`` of ``total`` ``what`` were left out, adding ``amount``."""
+    return (
+        f"{count} of {total} {what} left out{where}, each adding under {DUPLICATE:.0%} of "
+        f"its own volume on the coarse grid ({amount:.3g} in all, which the volume's error "
+        "includes)"
+    )
 
 
 def _cut(pairs: list, stage: str) -> None:
