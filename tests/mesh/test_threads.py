@@ -43,3 +43,32 @@ def test_a_time_limit_interrupts_the_caller_while_a_call_runs_on():
         each(lambda x: release.wait(30), [0, 1])
     assert time.perf_counter() - start < 5
     release.set()
+
+
+def test_items_are_drawn_in_the_calling_thread_while_the_calls_on_earlier_ones_run():
+    """The last stage's analyses (main thread only) feed its unions as they end."""
+    called = threading.Event()
+    drawers = set()
+
+    def drawn():
+        for x in range(3):
+            drawers.add(threading.current_thread())
+            if x == 2:  # the call on an earlier item runs while this one is made
+                assert called.wait(5)
+            yield x
+
+    def call(x):
+        called.set()
+        return -x
+
+    assert each(call, drawn()) == [0, -1, -2]
+    assert drawers == {threading.current_thread()}
+
+
+def test_an_error_while_drawing_stops_the_calls():
+    def drawn():
+        yield 1
+        raise KeyError("drawn")
+
+    with pytest.raises(KeyError, match="drawn"):
+        each(lambda x: time.sleep(0.05), drawn())

@@ -2,8 +2,10 @@
 drops the first signal's exception."""
 
 import contextlib
+import threading
 import time
 
+import numpy as np
 import pytest
 
 from swept.singular.budget import OutOfTime, time_limit
@@ -34,3 +36,25 @@ def test_nothing_fires_after_the_block():
             _spin(1.0)
         _spin(0.3)  # the outer limit still has seconds: no stray OutOfTime
     _spin(0.3)
+
+
+def test_other_threads_do_not_spend_it():
+    """The budget is the main thread's CPU time: mesh threads beside the analysis (NumPy
+    and manifold3d release the GIL) must not run it out."""
+    stop = threading.Event()
+
+    def burn() -> None:
+        values = np.random.default_rng(0).uniform(size=2_000_000)
+        while not stop.is_set():
+            np.sort(values)
+
+    helper = threading.Thread(target=burn, daemon=True)
+    helper.start()
+    try:
+        with time_limit(0.6):
+            start = time.thread_time()
+            while time.thread_time() - start < 0.4:
+                pass
+    finally:
+        stop.set()
+        helper.join()

@@ -1,10 +1,12 @@
 """Time limits for symbolic work, which SymPy cannot bound by itself.
 
-The budget counts this process's CPU time (``ITIMER_PROF``), not the wall clock: on a
+The budget counts the main thread's CPU time, not the wall clock nor the process's: on a
 machine busy with other work a face's factoring gets the same seconds of its own as on an
 idle one, so the same spec gets the same closed forms (with wall-clock seconds a loaded
 2-core machine ran out mid-way through the stages of the 5-joint arm and refused a solid
-an idle one builds). The wall clock is bounded by :mod:`swept.deadline`.
+an idle one builds), and mesh threads running beside it (:mod:`swept.mesh.threads`) do
+not spend it. A watcher thread reads the main thread's CPU clock and signals it once the
+budget is spent. The wall clock is bounded by :mod:`swept.deadline`.
 """
 
 from __future__ import annotations
@@ -15,58 +17,105 @@ import time
 from collections.abc import Iterator
 from contextlib import contextmanager
 
-TIMER = getattr(signal, "ITIMER_PROF", None)  # user and system time of all threads
 SIGNAL = getattr(signal, "SIGPROF", None)
-AGAIN = 0.05  # CPU seconds between repeats of the signal once the budget is spent
+AGAIN = 0.05  # seconds between repeats of the signal once the budget is spent
+LEAST = 0.002  # seconds the watcher sleeps at least between looks at the clock
 
 
 class OutOfTime(Exception):
     """The symbolic budget ran out; the caller falls back to numbers."""
 
 
+class _Watcher:
+    """The deadlines of the open limits (main-thread CPU seconds, innermost last) and the
+    thread that signals the main thread when the innermost is passed."""
+
+    def __init__(self) -> None:
+        self.deadlines: list[float] = []
+        self.changed = threading.Condition()
+        self.thread: threading.Thread | None = None
+
+    def open(self, seconds: float) -> int:
+        """Open a limit of ``seconds`` from now; the depth to :meth:`close` it at."""
+        deadline = time.thread_time() + seconds
+        with self.changed:
+            if self.deadlines:  # an inner limit never outlasts the outer
+                deadline = min(deadline, self.deadlines[-1])
+            depth = len(self.deadlines)
+            self.deadlines.append(deadline)
+            if self.thread is None or not self.thread.is_alive():
+                self.thread = threading.Thread(target=self.watch, name="swept budget", daemon=True)
+                self.thread.start()
+            self.changed.notify_all()
+        return depth
+
+    def close(self, depth: int) -> None:
+        """Close the limit opened at ``depth`` and any inside it (twice is once)."""
+        with self.changed:
+            del self.deadlines[depth:]
+            self.changed.notify_all()
+
+    def watch(self) -> None:
+        main = threading.main_thread()
+        assert main.ident is not None and SIGNAL is not None  # time_limit checked both
+        clock = time.pthread_getcpuclockid(main.ident)
+        with self.changed:
+            while self.deadlines:
+                left = self.deadlines[-1] - time.clock_gettime(clock)
+                if left <= 0:
+                    signal.pthread_kill(main.ident, SIGNAL)
+                    left = AGAIN
+                # the main thread's CPU time grows no faster than the wall clock
+                self.changed.wait(max(left, LEAST))
+            self.thread = None
+
+
+_WATCHER = _Watcher()
+
+
 @contextmanager
 def time_limit(seconds: float) -> Iterator[None]:
-    """Raise :class:`OutOfTime` inside the block after ``seconds`` of the process's CPU
-    time (main thread, POSIX).
+    """Raise :class:`OutOfTime` inside the block after ``seconds`` of the main thread's CPU
+    time (POSIX).
 
-    Limits nest: an inner one never outlasts the outer, and on leaving it the outer's
-    timer runs on with what is left of it (an inner limit that switched the timer off on
-    exit left the rest of a face's analysis unbounded: factoring ran for minutes).
+    Limits nest: an inner one never outlasts the outer, and on leaving it the outer runs on
+    with what is left of it (an inner limit that switched the timer off on exit left the
+    rest of a face's analysis unbounded: factoring ran for minutes).
     Once spent, the signal repeats every ``AGAIN`` seconds until the block is left: an
     exception raised while Python runs a garbage-collector callback or a ``__del__`` is
     printed and dropped, and a single signal landing there left the block unbounded.
-    Elsewhere (other threads, no SIGPROF) the block runs unbounded: the limit is a
-    guard against hangs, not part of the result.
+    Elsewhere (other threads, no per-thread CPU clock) the block runs unbounded: the
+    limit is a guard against hangs, not part of the result.
     """
     usable = (
         seconds > 0
-        and TIMER is not None
-        and hasattr(signal, "setitimer")
+        and SIGNAL is not None
+        and hasattr(time, "pthread_getcpuclockid")
+        and hasattr(signal, "pthread_kill")
         and threading.current_thread() is threading.main_thread()
     )
     if not usable:
         yield
         return
-    # usable, so TIMER is set: SIGPROF comes with ITIMER_PROF on every POSIX system
-    assert TIMER is not None and SIGNAL is not None
+    assert SIGNAL is not None
 
     def expire(signum, frame):
         raise OutOfTime(f"symbolic budget of {seconds:g} s spent")
 
-    outer, _ = signal.getitimer(TIMER)
-    started = time.process_time()
     previous = signal.signal(SIGNAL, expire)
-    signal.setitimer(TIMER, min(seconds, outer) if outer > 0 else seconds, AGAIN)
+    depth = _WATCHER.open(seconds)
     try:
         yield
     finally:
-        for _ in range(1000):  # a repeat landing in here is dropped and the timers reset
+        for _ in range(1000):  # a repeat landing in here is dropped and the state reset
             try:
-                signal.setitimer(TIMER, 0)
+                _WATCHER.close(depth)
+                break
+            except OutOfTime:
+                continue
+        for _ in range(1000):
+            try:
                 signal.signal(SIGNAL, previous)
-                if outer > 0:  # the outer limit's rest; at once if it ran out meanwhile
-                    left = outer - (time.process_time() - started)
-                    signal.setitimer(TIMER, max(left, 1e-6), AGAIN)
                 break
             except OutOfTime:
                 continue
