@@ -38,6 +38,7 @@ def timed_unions():
 
     staged.union_meshes = counted(staged.union_meshes)
     staged.union_leaving_out = counted(staged.union_leaving_out)
+    staged.union_with_regions = counted(staged.union_with_regions)
     solid_module.Plan.union = counted(solid_module.Plan.union)
     solid_module.Plan.coarse_leaving_out = counted(solid_module.Plan.coarse_leaving_out)
     return spent

@@ -202,3 +202,82 @@ def test_regions_that_add_a_sliver_of_their_volume_are_left_out_within_the_budge
     assert whole.volume - back.volume == pytest.approx(both, rel=1e-6)
     assert plan.union(False, kept).volume == pytest.approx(100 * np.pi, rel=5e-3)
     assert plan.union(False).volume == pytest.approx(100 * np.pi + 2 * quarter, rel=5e-3)
+
+
+def test_regions_of_a_sweep_that_overlap_are_left_out_only_where_they_add_slivers():
+    """The rail's regions overlap (their volumes add up to more than their box holds),
+    but the front quarters add lumps 0.38 thick: with a ``thin`` below that all are
+    united. A sphere turned once round an axis 2 from its centre sweeps the torus
+    2 pi^2 R r^2 with its front half and again with its back half: the regions that add
+    only slivers are left out, and the volume keeps its closed form within its error,
+    certified."""
+    from swept.mesh.solid import union_plan
+    from swept.mesh.tessellate import tessellate
+    from swept.singular.analysis import analyze
+
+    sweep = swept.loads(BALL_ALONG_A_RAIL)
+    analysis = analyze(sweep, 3.0)
+    patches = [tessellate(s, 0.01, None) for s in analysis.strata]
+    pair, left = union_plan(sweep, analysis, patches, 0.01).pair_leaving_out(thin=0.1)
+    assert left == 0.0
+    assert pair.fine.volume == pytest.approx(100 * np.pi + 4 * np.pi / 3, rel=5e-3)
+    result = swept.solve(swept.loads(BALL_ROUND_A_RING))
+    assert any("which overlap, left out" in note for note in result.notes)
+    assert abs(result.volume - 4 * np.pi**2) <= result.solid.volume_error
+    assert result.certified
+
+
+BALL_ROUND_A_RING = """
+name = "sphere-round-a-ring"
+[parameters]
+theta = [0, "pi"]
+phi = [0, "2*pi"]
+v = [0, "2*pi"]
+[entity]
+type = "parametric"
+point = ["2 + sin(theta)*cos(phi)", "sin(theta)*sin(phi)", "cos(theta)"]
+[[motions]]
+type = "rotation"
+axis = [0, 0, 1]
+angle = "v"
+"""
+
+SPHERE_SCREWED_TWICE = """
+name = "sphere-screwed-twice"
+[parameters]
+theta = [0, "pi"]
+phi = [0, "2*pi"]
+v = [0, "4*pi"]
+[entity]
+type = "parametric"
+point = ["3/2 + sin(theta)*cos(phi)/2", "sin(theta)*sin(phi)/2", "cos(theta)/2"]
+[[motions]]
+type = "screw"
+axis = [0, 0, 1]
+angle = "v"
+pitch = "1/10"
+"""
+
+
+def test_every_region_covers_its_image_once_even_near_the_ends_of_its_range():
+    """A sphere of radius 1/2 under a screw rising 0.63 a turn: a turn's end overlaps its
+    start, covering points twice only near the ends of the turn's range. Probed from a
+    fifth of the way in, such a region passed as one-to-one, and united without the
+    others that cover those points its mesh overlapped itself (winding number 2). Each
+    region's boundary must wrap the images of a dense lattice of it at most once."""
+    from swept.mesh.solid import box_surface, union_plan
+    from swept.mesh.tessellate import tessellate
+    from swept.mesh.winding import winding_numbers
+    from swept.singular.analysis import analyze
+
+    sweep = swept.loads(SPHERE_SCREWED_TWICE)
+    analysis = analyze(sweep, 3.0)
+    patches = [tessellate(s, 0.01, None) for s in analysis.strata]
+    plan = union_plan(sweep, analysis, patches, 0.01)
+    t = np.linspace(0.01, 0.99, 12)
+    unit = np.stack(np.meshgrid(t, t, t, indexing="ij"), -1).reshape(-1, 3)
+    for box in plan.boxes:
+        q, triangles = box_surface(box, (33, 33, 33))
+        points = sweep.evaluate(box.points(unit))
+        winding = winding_numbers(sweep.evaluate(q), triangles, points)
+        assert np.abs(winding).max() < 1.5, box

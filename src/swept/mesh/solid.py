@@ -180,11 +180,15 @@ def assemble(
     chordal) is the thickness under which a shell is a sliver of the union, not a void or
     a component.
     """
-    pair = union_pair(sweep, analysis, patches, tolerance, refinement, max_triangles)
     thin = tolerance / refinement
+    plan = union_plan(sweep, analysis, patches, tolerance, refinement, max_triangles)
+    pair, left = plan.pair_leaving_out(thin)
     if len(sweep.parameters) >= 5 and len(pair.fine.faces):
         _check_cover(sweep, _without_membranes(pair.fine, thin).mesh)
-    return extrapolated(pair, thin)
+    body = extrapolated(pair, thin)
+    if left:
+        body = replace(body, volume_error=(body.volume_error or 0.0) + left)
+    return body
 
 
 def union_pair(
@@ -227,6 +231,42 @@ class Plan:
         solids, inputs = self._solids(coarse, keep)
         return self._lifted_mesh(unite(solids), inputs, coarse)
 
+    def pair_leaving_out(self, thin: float) -> tuple[Pair, float]:
+        """:meth:`pair`, but where the regions overlap (their volumes add up to more than
+        their bounding box holds) those that add only slivers thinner than ``thin`` are
+        left out (:meth:`coarse_leaving_out`), within a layer ``thin`` thick over the
+        union's boundary (its area bounded below by a ball's of the largest region's
+        volume): the pair and the volume left out (coarse).
+
+        A cylinder tumbled about a diameter has 17 regions, 8 of them on one image;
+        united whole it took 57 s and 1.1 GB, leaving out 12 of them 7 s.
+        """
+        if len(self.boxes) < 2:
+            return self.pair(), 0.0
+        solids, inputs = self._solids(True, list(range(len(self.boxes))))
+        volumes = np.array([s.volume() for s in solids])
+        corners = np.array([s.bounding_box() for s in solids])
+        box = np.prod(corners[:, 3:].max(axis=0) - corners[:, :3].min(axis=0))
+        if volumes.sum() <= box:
+            fine, coarse = each(
+                lambda grid: (
+                    self._lifted_mesh(unite(solids), inputs, True) if grid else self.union(False)
+                ),
+                [False, True],
+            )
+            return Pair(fine, coarse, self.notes), 0.0
+        budget = thin * float((36 * np.pi * volumes.max() ** 2) ** (1 / 3))
+        coarse, kept, left = self._united_leaving_out(solids, inputs, budget, thin)
+        notes = self.notes
+        if len(kept) < len(self.boxes):
+            notes += (
+                f"{len(self.boxes) - len(kept)} of {len(self.boxes)} regions, which overlap, "
+                f"left out, each adding under {DUPLICATE:.0%} of its own volume in slivers "
+                f"thinner than {thin:.3g} on the coarse grid ({left:.3g} in all, which the "
+                "volume's error includes)",
+            )
+        return Pair(self.union(False, kept), coarse, notes), left
+
     def coarse_leaving_out(
         self, budget: float, thin: float, share: float = DUPLICATE
     ) -> tuple[trimesh.Trimesh, list[int], float]:
@@ -244,16 +284,22 @@ class Plan:
         if not self.boxes:
             return trimesh.Trimesh(), [], 0.0
         solids, inputs = self._solids(True, list(range(len(self.boxes))))
+        return self._united_leaving_out(solids, inputs, budget, thin, share)
+
+    def _united_leaving_out(
+        self, solids: list, inputs: np.ndarray, budget: float, thin: float, share: float = DUPLICATE
+    ) -> tuple[trimesh.Trimesh, list[int], float]:
+        """:meth:`coarse_leaving_out` of the coarse ``solids`` (and their ``inputs``) of
+        :meth:`_solids`."""
         order = [int(i) for i in np.argsort([-s.volume() for s in solids], kind="stable")]
         union, kept, left = unite_in_turn_leaving_out(
             [solids[i] for i in order], budget, share, thin
         )
         return self._lifted_mesh(union, inputs, True), sorted(order[k] for k in kept), left
 
-    def _solids(self, coarse: bool, keep: list[int]) -> tuple[list, np.ndarray]:
-        """manifold3d solids of the regions ``keep``, oriented out, each vertex carrying
-        its parameters q and its box's index as properties (:func:`_lifted`); and all
-        their vertices (exact points x(q), after snapping)."""
+    def _pieces(self, coarse: bool, keep: list[int]) -> list[Piece]:
+        """The boundaries of the regions ``keep`` on the fine or coarse grid, oriented out:
+        their points x(q) (not yet snapped), parameters q, triangles and box indices."""
         pieces = []
         for i in keep:
             lattice = every_other(self.lattices[i]) if coarse else self.lattices[i]
@@ -261,34 +307,93 @@ class Plan:
             if self.inward[i]:
                 triangles = triangles[:, ::-1]
             pieces.append((self.sweep.evaluate(q), q, triangles, i))
-        _snap([x for x, _, _, _ in pieces])
-        solids = [
-            solid_of(np.hstack([x, q, np.full((len(q), 1), float(i))]), t, f"region {i}")
-            for x, q, t, i in pieces
-        ]
-        return solids, np.concatenate([x for x, _, _, _ in pieces])
+        return pieces
+
+    def _solids(self, coarse: bool, keep: list[int]) -> tuple[list, np.ndarray]:
+        """manifold3d solids of the regions ``keep`` (:func:`_piece_solids`) and all their
+        vertices (exact points x(q), after snapping)."""
+        pieces = self._pieces(coarse, keep)
+        return _piece_solids(pieces), np.concatenate([x for x, _, _, _ in pieces])
 
     def _lifted_mesh(self, union, inputs: np.ndarray, coarse: bool) -> trimesh.Trimesh:
         """The union as a trimesh, the vertices it added on box edges lifted onto their
-        exact crease.
-
-        manifold3d interpolates each vertex's parameters q where it cuts a triangle
-        (:func:`_lifted`). Two pieces with grids out of phase whose edges cross (a swept
-        square's two halves) otherwise leave the union of two chord polygons, whose
-        error depends on the phase and does not fall as h^2 (Richardson then fails). A
-        point moves by the grid's chordal tolerance at most: where manifold3d cut a
-        degenerate triangle (a collapsed face of the box) the interpolated q means
-        nothing.
-        """
-        reach = 4 * self.tolerance if coarse else self.tolerance
+        exact crease (:meth:`_lift`)."""
         properties, faces = arrays_of(union)
         vertices = properties[:, :3].copy()
         added = np.flatnonzero(~_known(vertices, inputs))
-        if len(added):
-            lifted = _lifted(self.sweep, list(self.boxes), vertices[added], properties[added, 3:])
-            near = np.linalg.norm(lifted - vertices[added], axis=1) <= reach
-            vertices[added[near]] = lifted[near]
+        vertices[added] = self._lift(vertices[added], properties[added, 3:], coarse)
         return trimesh.Trimesh(vertices, faces, process=False)
+
+    def _lift(self, points: np.ndarray, properties: np.ndarray, coarse: bool) -> np.ndarray:
+        """``points`` a union added, those on box edges moved onto their exact crease.
+
+        manifold3d interpolates each vertex's parameters q where it cuts a triangle
+        (``properties``: q, then the box's index; :func:`_lifted`). Two pieces with grids
+        out of phase whose edges cross (a swept square's two halves) otherwise leave the
+        union of two chord polygons, whose error depends on the phase and does not fall
+        as h^2 (Richardson then fails). A point moves by the grid's chordal tolerance at
+        most: where manifold3d cut a degenerate triangle (a collapsed face of the box)
+        the interpolated q means nothing.
+        """
+        if not len(points):
+            return points
+        reach = 4 * self.tolerance if coarse else self.tolerance
+        lifted = _lifted(self.sweep, list(self.boxes), points, properties)
+        near = np.linalg.norm(lifted - points, axis=1) <= reach
+        return np.where(near[:, None], lifted, points)
+
+
+Piece = tuple[np.ndarray, np.ndarray, np.ndarray, int]  # x(q), q, triangles, box index
+
+
+def _piece_solids(pieces: list[Piece]) -> list:
+    """manifold3d solids of ``pieces``, their points snapped across all of them
+    (:func:`_snap`, in place), each vertex carrying q and its box's index as properties
+    (:func:`_lifted`)."""
+    _snap([x for x, _, _, _ in pieces])
+    return [
+        solid_of(np.hstack([x, q, np.full((len(q), 1), float(i))]), t, f"region {i}")
+        for x, q, t, i in pieces
+    ]
+
+
+def union_with_regions(
+    meshes: list[trimesh.Trimesh], plans: list[tuple[Plan, list[int]]]
+) -> trimesh.Trimesh:
+    """The union of closed, outward ``meshes`` and, on the fine grid, of the regions
+    ``keep`` of each ``(plan, keep)``, united in turn in that order
+    (:func:`swept.mesh.manifold.unite_in_turn`: the meshes first, which hold most), the
+    vertices it adds on the regions' box edges lifted onto their creases
+    (:meth:`Plan._lift`).
+
+    One pass: each plan's union (:meth:`Plan.union`) then the union of those with the
+    meshes (:func:`union_meshes`) cut the shells twice; the RRPRR's last stage took
+    22.9 s that way, 15.1 s in one.
+    """
+    width = max((len(plan.sweep.parameters) for plan, _ in plans), default=0)
+    pieces: list[Piece] = [
+        (np.array(m.vertices, dtype=np.float64), np.zeros((len(m.vertices), width)), m.faces, -1)
+        for m in meshes
+        if len(m.faces)
+    ]
+    offsets = np.cumsum([0] + [len(plan.boxes) for plan, _ in plans])
+    built = each(lambda plan_keep: plan_keep[0]._pieces(False, plan_keep[1]), plans)
+    for regions_of, offset in zip(built, offsets):
+        for x, q, t, i in regions_of:
+            pieces.append((x, np.pad(q, ((0, 0), (0, width - q.shape[1]))), t, offset + i))
+    if not pieces:
+        return trimesh.Trimesh()
+    solids = _piece_solids(pieces)
+    properties, faces = arrays_of(unite_in_turn(solids))
+    vertices = properties[:, :3].copy()
+    added = np.flatnonzero(~_known(vertices, np.concatenate([x for x, _, _, _ in pieces])))
+    index = np.rint(np.nan_to_num(properties[added, -1], nan=-1.0))
+    for (plan, _), offset in zip(plans, offsets):
+        mine = added[(index >= offset) & (index < offset + len(plan.boxes))]
+        q = properties[mine, 3 : 3 + len(plan.sweep.parameters)]
+        local = np.hstack([q, properties[mine, -1:] - offset])
+        vertices[mine] = plan._lift(vertices[mine], local, coarse=False)
+    return trimesh.Trimesh(vertices, faces, process=False)
 
 
 def union_plan(
@@ -656,11 +761,13 @@ def _one_to_one(sweep: Sweep, region: Region, depth: int = MAX_SPLITS) -> list[R
     ]
 
 
-def _covers_once(sweep: Sweep, region: Region, counts: int = 17, inner: int = 4) -> bool:
+def _covers_once(sweep: Sweep, region: Region, counts: int = 17, inner: int = 7) -> bool:
     """|winding number| of the region's (coarse) boundary image below 1.5 at the images of
-    an inner lattice (a fifth of the way in from each side)."""
+    an inner lattice, from a twentieth of the way in from each side: a screw's turn whose
+    end overlaps its start covers points twice only near the ends of its range (probed
+    from a fifth of the way in, two turns of a ball were passed as one-to-one)."""
     q, triangles = box_surface(region, (counts,) * 3)
-    t = np.linspace(0.2, 0.8, inner)
+    t = np.linspace(0.05, 0.95, inner)
     unit = np.stack(np.meshgrid(t, t, t, indexing="ij"), -1).reshape(-1, 3)
     points = sweep.evaluate(region.points(unit))
     winding = winding_numbers(sweep.evaluate(q), triangles, points[np.isfinite(points).all(1)])

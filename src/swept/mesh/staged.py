@@ -27,7 +27,7 @@ out earlier would be swept on into a volume of its area times the motion.
 
 from __future__ import annotations
 
-from collections.abc import Callable
+from collections.abc import Callable, Iterable, Iterator
 from dataclasses import dataclass, replace
 
 import numpy as np
@@ -49,6 +49,7 @@ from swept.mesh.solid import (
     union_meshes,
     union_pair,
     union_plan,
+    union_with_regions,
 )
 from swept.mesh.tessellate import tessellate
 from swept.mesh.threads import each
@@ -60,6 +61,7 @@ from swept.singular.twins import Box, covered
 
 GRID = 2001  # samples of a solved value along its parameter, to find where it is in bounds
 RETRY = 10  # times the budget for a sweep whose strata are swept on (any stage but the last)
+Job = tuple[Sweep, Analysis, list[Patch]]  # a sweep, its analysis, its strata's patches
 NEGLIGIBLE = 1.0  # last-stage sweeps left out hold at most a layer `thin` thick over the boundary
 QUADRATURE = 16  # cells per axis of the coarser midpoint rule for a sweep's volume bound
 
@@ -158,25 +160,35 @@ def staged_solid(
         total = sum(len(subs) for _, subs in plans) - len(left_out)
         if progress:
             progress(label, -1, total)
-        jobs = []  # every analysis first: the unions' threads would spend its CPU budget
+        every = [(stratum, sub) for stratum, subs in plans for sub in subs]
+        items = [item for i, item in enumerate(every) if i not in left_out]  # to analyse
+        jobs: list[Job] = []
+        analysed = _analysed(items, last, budget, sweep.diagonal, tolerance, resolution, jobs)
+        done = _ended(progress, label, total) if progress else None
+        if layer:  # regions, then pieces, on the union's surfaces but for slivers
+            kept_bounds = [bound for i, bound in enumerate(bounds) if i not in left_out]
+            fine_union, coarse_union, held, more = _leaving_out(
+                analysed, kept_bounds, fine, coarse, layer - skipped, tolerance, refinement, done
+            )
+            skipped += held
+            notes += [f"stage {k + 2}: {note}" for note in more]
+        else:
+            sub_pairs = each(lambda job: union_pair(*job, tolerance, refinement), analysed, done)
+            if last:
+                _cut(sub_pairs, f"stage {k + 2}")
+            fine += [p.fine for p in sub_pairs]
+            coarse += [p.coarse for p in sub_pairs]
+            fine_union, coarse_union = each(union_meshes, [fine, coarse])
+        analyses = iter(job[1] for job in jobs)
         index = -1
         for stratum, subs in plans:
             for limit in (stage.parameter.lower, stage.parameter.upper):
                 swept.append(_extended(stratum, {stage.parameter.symbol: limit}, after))
-            for sub in subs:
+            for _ in subs:
                 index += 1
                 if index in left_out:
                     continue
-                sub_analysis = analyze(sub, budget, diagonal=sweep.diagonal)
-                if not last and not _is_closed(sub_analysis):
-                    # its strata are swept again as surfaces of two parameters: worth
-                    # more time than one face of a single sweep (a KUKA iiwa's wrist
-                    # strata needed 5 to 9 s, against a budget of 3)
-                    sub_analysis = analyze(sub, RETRY * budget, diagonal=sweep.diagonal)
-                if not last:
-                    _closed(sub_analysis, f"the sweep of {stratum.condition}")
-                sub_patches = [tessellate(s, tolerance, resolution) for s in sub_analysis.strata]
-                jobs.append((sub, sub_analysis, sub_patches))
+                sub_analysis = next(analyses)
                 swept += [
                     _joined(stratum, s, after)
                     for s in sub_analysis.strata
@@ -187,21 +199,6 @@ def staged_solid(
                     for s in sub_analysis.strata
                     if s.samples is not None
                 ]
-        done = _ended(progress, label, total) if progress else None
-        if layer:  # regions, then pieces, on the union's surfaces but for slivers
-            kept_bounds = [bound for i, bound in enumerate(bounds) if i not in left_out]
-            fine_union, coarse_union, held, more = _leaving_out(
-                jobs, kept_bounds, fine, coarse, layer - skipped, tolerance, refinement, done
-            )
-            skipped += held
-            notes += [f"stage {k + 2}: {note}" for note in more]
-        else:
-            sub_pairs = each(lambda job: union_pair(*job, tolerance, refinement), jobs, done)
-            if last:
-                _cut(sub_pairs, f"stage {k + 2}")
-            fine += [p.fine for p in sub_pairs]
-            coarse += [p.coarse for p in sub_pairs]
-            fine_union, coarse_union = each(union_meshes, [fine, coarse])
         pair = Pair(fine_union, coarse_union, pair.notes)
         if progress:
             progress(label, total - 1, total)
@@ -226,8 +223,35 @@ def staged_solid(
     )
 
 
+def _analysed(
+    items: list[tuple[Stratum, Sweep]],
+    last: bool,
+    budget: float,
+    diagonal: float,
+    tolerance: float,
+    resolution: int | None,
+    into: list[Job],
+) -> Iterator[Job]:
+    """Each sweep of ``items`` (with the stratum it sweeps) analysed and its strata
+    tessellated, one at a time in this thread (the symbolic budget is the main thread's)
+    while the threads of :func:`each` unite those before; each job kept in ``into`` too.
+    A sweep before the last stage needs closed forms (its strata are swept again)."""
+    for stratum, sub in items:
+        sub_analysis = analyze(sub, budget, diagonal=diagonal)
+        if not last and not _is_closed(sub_analysis):
+            # its strata are swept again as surfaces of two parameters: worth more time
+            # than one face of a single sweep (a KUKA iiwa's wrist strata needed 5 to 9 s,
+            # against a budget of 3)
+            sub_analysis = analyze(sub, RETRY * budget, diagonal=diagonal)
+        if not last:
+            _closed(sub_analysis, f"the sweep of {stratum.condition}")
+        patches = [tessellate(s, tolerance, resolution) for s in sub_analysis.strata]
+        into.append((sub, sub_analysis, patches))
+        yield into[-1]
+
+
 def _leaving_out(
-    jobs: list[tuple[Sweep, Analysis, list[Patch]]],
+    jobs: Iterable[Job],
     bounds: list[float],
     fine: list[trimesh.Trimesh],
     coarse: list[trimesh.Trimesh],
@@ -258,7 +282,7 @@ def _leaving_out(
         return plan, plan.coarse_leaving_out(budget, thin)
 
     # one pass of planning and coarse union per sweep: its Python beside another's C++
-    results = each(planned, list(zip(jobs, budgets)), done)
+    results = each(planned, zip(jobs, budgets), done)
     plans, firsts = [plan for plan, _ in results], [first for _, first in results]
     regions = sum(len(p.boxes) for p in plans)
     kept_regions = [kept for _, kept, _ in firsts]
@@ -278,11 +302,11 @@ def _leaving_out(
     if len(united) < pieces:
         held += near
         notes.append(_left_out(pieces - len(united), pieces, "pieces", near, " of the union"))
-    built = each(
-        lambda i: fine[i] if i < moved else plans[i - moved].union(False, kept_regions[i - moved]),
-        united,
+    fine_union = union_with_regions(
+        [fine[i] for i in united if i < moved],
+        [(plans[i - moved], kept_regions[i - moved]) for i in united if i >= moved],
     )
-    return union_meshes(built), coarse_union, held, notes
+    return fine_union, coarse_union, held, notes
 
 
 def _left_out(count: int, total: int, what: str, amount: float, where: str = "") -> str:
