@@ -23,6 +23,7 @@ from swept.mesh.patch import Patch
 from swept.mesh.solid import Solid, assemble
 from swept.mesh.staged import staged_solid
 from swept.mesh.tessellate import tessellate
+from swept.mesh.threads import both
 from swept.model import Sweep
 from swept.model.stages import serial_stages
 from swept.polyhedral.job import MeshSweep
@@ -410,20 +411,29 @@ def _finished(
     body: Solid,
     progress: Progress | None,
 ) -> Result:
-    """Classify the strata against the solid, certify it, and gather the result."""
-    start = time.perf_counter()
-    shares = boundary_shares(body, strata, patches, tolerance)
-    timings["classify"] = time.perf_counter() - start
-    start = time.perf_counter()
-    if progress:
-        progress("check", -1, 1)
+    """Classify the strata against the solid and certify it, side by side (neither needs
+    the other), and gather the result."""
     from swept.output.export import concatenate_patches
 
     soup = concatenate_patches(patches) if not len(body.mesh.faces) else None
-    body = certify(sweep, body, tolerance, strata=soup)
+
+    def classify() -> dict[str, float]:
+        start = time.perf_counter()
+        shares = boundary_shares(body, strata, patches, tolerance)
+        timings["classify"] = time.perf_counter() - start
+        return shares
+
+    def check() -> Solid:
+        start = time.perf_counter()
+        checked = certify(sweep, body, tolerance, strata=soup)
+        timings["check"] = time.perf_counter() - start
+        return checked
+
+    if progress:
+        progress("check", -1, 1)
+    shares, body = both(classify, check)
     if progress:
         progress("check", 0, 1)
-    timings["check"] = time.perf_counter() - start
     return Result(sweep, strata, patches, notes + body.notes, timings, tolerance, body, shares)
 
 

@@ -13,10 +13,12 @@ from __future__ import annotations
 import os
 import threading
 from collections.abc import Callable, Iterable, Sized
-from typing import Generic, TypeVar
+from typing import Generic, TypeVar, cast
 
 T = TypeVar("T")
 R = TypeVar("R")
+A = TypeVar("A")
+B = TypeVar("B")
 
 STEP = 0.05  # seconds between the caller's looks at the calls
 NAME = "swept mesh worker"
@@ -71,6 +73,16 @@ def each(
     finally:
         calls.halt()
     return calls.results
+
+
+def both(first: Callable[[], A], second: Callable[[], B]) -> tuple[A, B]:
+    """``(first(), second())``, the two calls side by side (:func:`each`).
+
+    >>> both(lambda: 1, lambda: "two")
+    (1, 'two')
+    """
+    one, two = each(lambda call: call(), [first, second])
+    return cast(A, one), cast(B, two)
 
 
 class _Calls(Generic[T, R]):
