@@ -54,9 +54,9 @@ GAPS: dict[str, str] = {}
 # Sweeps swept does not finish within the time limit: no answer at all, which the trust
 # test counts as a failure too (strict: either test passing says to drop the entry).
 UNFINISHED: dict[str, str] = {
-    "iiwa7_arm": "7 joints (6 after dropping q7): stage by stage, its third stage (q2) "
-    "alone takes 4 to 5 min (36 sweeps, some analysed again with ten times the budget), "
-    "the fourth (q1, 90 sweeps, numeric folds cut by numbers) longer",
+    "iiwa7_arm": "7 joints (6 after dropping q7): stage by stage, its third stage (q2, "
+    "36 sweeps, some analysed again with ten times the budget) ends after 156 s, the "
+    "fourth (q1, 80 sweeps, numeric folds cut by numbers) had 9 of 80 after 471 s",
 }
 
 
