@@ -31,7 +31,7 @@ from swept.mesh.contains import contains
 pytestmark = pytest.mark.truths
 
 TIMEOUT = float(os.environ.get("SWEPT_TRUTH_TIMEOUT", "600"))
-UNFINISHED_TIMEOUT = min(TIMEOUT, 60.0)
+UNFINISHED_TIMEOUT = min(TIMEOUT, 30.0)
 NAMES = sorted(CATALOG)
 MEMBERSHIP_POINTS = 20_000
 

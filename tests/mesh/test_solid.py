@@ -205,12 +205,12 @@ def test_regions_that_add_a_sliver_of_their_volume_are_left_out_within_the_budge
 
 
 def test_regions_of_a_sweep_that_overlap_are_left_out_only_where_they_add_slivers():
-    """The rail's regions overlap (their volumes add up to more than their box holds),
-    but the front quarters add lumps 0.38 thick: with a ``thin`` below that all are
-    united. A sphere turned once round an axis 2 from its centre sweeps the torus
-    2 pi^2 R r^2 with its front half and again with its back half: the regions that add
-    only slivers are left out, and the volume keeps its closed form within its error,
-    certified."""
+    """The rail's regions overlap heavily (their volumes add up to over twice what their
+    box holds), but the front quarters add lumps 0.38 thick: with a ``thin`` below that
+    all are united. A solid cylinder tumbled 1.5 turns across its axis has 17 regions, 8
+    on one image: those that add only slivers are left out, and the volume keeps its
+    closed form (a solid of revolution about x, pi (4 a^3 / 3 + a h^2 / 2)) within its
+    error, certified."""
     from swept.mesh.solid import union_plan
     from swept.mesh.tessellate import tessellate
     from swept.singular.analysis import analyze
@@ -221,26 +221,14 @@ def test_regions_of_a_sweep_that_overlap_are_left_out_only_where_they_add_sliver
     pair, left = union_plan(sweep, analysis, patches, 0.01).pair_leaving_out(thin=0.1)
     assert left == 0.0
     assert pair.fine.volume == pytest.approx(100 * np.pi + 4 * np.pi / 3, rel=5e-3)
-    result = swept.solve(swept.loads(BALL_ROUND_A_RING))
+    tumbled = swept.load(DIRECTORY / "truths" / "implicit_cylinder_tumbled.toml")
+    result = swept.solve(tumbled, tolerance=1e-2)
     assert any("which overlap, left out" in note for note in result.notes)
-    assert abs(result.volume - 4 * np.pi**2) <= result.solid.volume_error
+    a, h = 0.5, 2.0
+    exact = np.pi * (4 * a**3 / 3 + a * h**2 / 2)
+    assert abs(result.volume - exact) <= result.solid.volume_error
     assert result.certified
 
-
-BALL_ROUND_A_RING = """
-name = "sphere-round-a-ring"
-[parameters]
-theta = [0, "pi"]
-phi = [0, "2*pi"]
-v = [0, "2*pi"]
-[entity]
-type = "parametric"
-point = ["2 + sin(theta)*cos(phi)", "sin(theta)*sin(phi)", "cos(theta)"]
-[[motions]]
-type = "rotation"
-axis = [0, 0, 1]
-angle = "v"
-"""
 
 SPHERE_SCREWED_TWICE = """
 name = "sphere-screwed-twice"

@@ -50,6 +50,7 @@ SNAP = 1e-10  # relative to the bounding-box diagonal
 FLAT = 1e-9  # |det| / (|x_a| |x_b| |x_c|) below this everywhere: a region of no volume
 MAX_SPLITS = 6  # bisections of a region towards one-to-one parts (up to 64 parts)
 COVER = 0.01  # share of sampled points of x(Q) allowed outside the union (its chordal band)
+OVERLAP = 2.0  # regions whose volumes pass this many times their box's leave out slivers
 DUPLICATE = 0.02  # a piece adding under this share of its volume lies on the union but slivers
 
 
@@ -232,14 +233,17 @@ class Plan:
         return self._lifted_mesh(unite(solids), inputs, coarse)
 
     def pair_leaving_out(self, thin: float) -> tuple[Pair, float]:
-        """:meth:`pair`, but where the regions overlap (their volumes add up to more than
-        their bounding box holds) those that add only slivers thinner than ``thin`` are
-        left out (:meth:`coarse_leaving_out`), within a layer ``thin`` thick over the
-        union's boundary (its area bounded below by a ball's of the largest region's
-        volume): the pair and the volume left out (coarse).
+        """:meth:`pair`, but where the regions overlap heavily (their volumes add up to
+        more than ``OVERLAP`` times what their bounding box holds) those that add only
+        slivers thinner than ``thin`` are left out (:meth:`coarse_leaving_out`), within a
+        layer ``thin`` thick over the union's boundary (its area bounded below by a
+        ball's of the largest region's volume): the pair and the volume left out (coarse).
 
-        A cylinder tumbled about a diameter has 17 regions, 8 of them on one image;
-        united whole it took 57 s and 1.1 GB, leaving out 12 of them 7 s.
+        A cylinder tumbled about a diameter has 17 regions, 8 of them on one image (3.2
+        times its box): united whole it took 39 to 57 s, leaving out 12 of them 6 to 7 s,
+        the same volume and error. A ball under two screw turns that overlap a little
+        (1.07 times its box) gained 1.2 times, and its error grew 2.6 times with what was
+        left out (the coarse grid's slivers, where its surfaces meet): not worth it.
         """
         if len(self.boxes) < 2:
             return self.pair(), 0.0
@@ -247,7 +251,7 @@ class Plan:
         volumes = np.array([s.volume() for s in solids])
         corners = np.array([s.bounding_box() for s in solids])
         box = np.prod(corners[:, 3:].max(axis=0) - corners[:, :3].min(axis=0))
-        if volumes.sum() <= box:
+        if volumes.sum() <= OVERLAP * box:
             fine, coarse = each(
                 lambda grid: (
                     self._lifted_mesh(unite(solids), inputs, True) if grid else self.union(False)
