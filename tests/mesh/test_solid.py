@@ -205,9 +205,9 @@ def test_regions_that_add_a_sliver_of_their_volume_are_left_out_within_the_budge
 
 
 def test_regions_of_a_sweep_that_overlap_are_left_out_only_where_they_add_slivers():
-    """The rail's regions overlap heavily (their volumes add up to over twice what their
-    box holds), but the front quarters add lumps 0.38 thick: with a ``thin`` below that
-    all are united. A solid cylinder tumbled 1.5 turns across its axis has 17 regions, 8
+    """The rail's regions overlap, but not heavily (their volumes add up to 1.5 times
+    what their box holds, under OVERLAP): all are united, nothing is left out. A solid
+    cylinder tumbled 1.5 turns across its axis has 17 regions, 8
     on one image: those that add only slivers are left out, and the volume keeps its
     closed form (a solid of revolution about x, pi (4 a^3 / 3 + a h^2 / 2)) within its
     error, certified."""
@@ -218,7 +218,7 @@ def test_regions_of_a_sweep_that_overlap_are_left_out_only_where_they_add_sliver
     sweep = swept.loads(BALL_ALONG_A_RAIL)
     analysis = analyze(sweep, 3.0)
     patches = [tessellate(s, 0.01, None) for s in analysis.strata]
-    pair, left = union_plan(sweep, analysis, patches, 0.01).pair_leaving_out(thin=0.1)
+    pair, left = union_plan(sweep, analysis, patches, 0.01).pair_leaving_out(thin=1.0)
     assert left == 0.0
     assert pair.fine.volume == pytest.approx(100 * np.pi + 4 * np.pi / 3, rel=5e-3)
     tumbled = swept.load(DIRECTORY / "truths" / "implicit_cylinder_tumbled.toml")
