@@ -58,3 +58,20 @@ def test_other_threads_do_not_spend_it():
     finally:
         stop.set()
         helper.join()
+
+
+def test_limits_opened_while_an_outer_one_is_spent_leave_nothing_open():
+    """The outer limit's repeated signal can land while an inner one is being opened
+    (its first exception dropped): no deadline may stay open after, or its signal would
+    come for ever."""
+    from swept.singular import budget
+
+    with pytest.raises(OutOfTime), time_limit(0.05):
+        with contextlib.suppress(OutOfTime):
+            _spin(0.2)
+        for _ in range(300):
+            with contextlib.suppress(OutOfTime), time_limit(5.0):
+                _spin(0.002)
+        _spin(1.0)
+    assert budget._WATCHER.depth() == 0
+    _spin(0.3)  # no stray OutOfTime

@@ -35,19 +35,22 @@ class _Watcher:
         self.changed = threading.Condition()
         self.thread: threading.Thread | None = None
 
-    def open(self, seconds: float) -> int:
-        """Open a limit of ``seconds`` from now; the depth to :meth:`close` it at."""
+    def depth(self) -> int:
+        """How many limits are open: where the next opened is closed (:meth:`close`)."""
+        with self.changed:
+            return len(self.deadlines)
+
+    def open(self, seconds: float) -> None:
+        """Open a limit of ``seconds`` from now."""
         deadline = time.thread_time() + seconds
         with self.changed:
             if self.deadlines:  # an inner limit never outlasts the outer
                 deadline = min(deadline, self.deadlines[-1])
-            depth = len(self.deadlines)
             self.deadlines.append(deadline)
             if self.thread is None or not self.thread.is_alive():
                 self.thread = threading.Thread(target=self.watch, name="swept budget", daemon=True)
                 self.thread.start()
             self.changed.notify_all()
-        return depth
 
     def close(self, depth: int) -> None:
         """Close the limit opened at ``depth`` and any inside it (twice is once)."""
@@ -102,9 +105,13 @@ def time_limit(seconds: float) -> Iterator[None]:
     def expire(signum, frame):
         raise OutOfTime(f"symbolic budget of {seconds:g} s spent")
 
-    previous = signal.signal(SIGNAL, expire)
-    depth = _WATCHER.open(seconds)
+    # a repeat of an outer limit's signal can land anywhere: in here, the state set so
+    # far is undone by the finally (a deadline left open would signal for ever)
+    previous = signal.getsignal(SIGNAL)
+    depth = _WATCHER.depth()
     try:
+        signal.signal(SIGNAL, expire)
+        _WATCHER.open(seconds)
         yield
     finally:
         for _ in range(1000):  # a repeat landing in here is dropped and the state reset
