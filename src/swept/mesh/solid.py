@@ -218,19 +218,28 @@ class Plan:
     tolerance: float
     notes: tuple[str, ...] = ()
 
-    def pair(self) -> Pair:
-        """The union of every region on both grids (in threads)."""
+    def pair(self, coarse: tuple[list, np.ndarray] | None = None) -> Pair:
+        """The union of every region on both grids (in threads); ``coarse``: the coarse
+        grid's solids and vertices (:meth:`_solids`) where already built."""
         if not self.boxes:
             return Pair(trimesh.Trimesh(), trimesh.Trimesh(), self.notes)
-        fine, coarse = each(self.union, [False, True])
-        return Pair(fine, coarse, self.notes)
+        fine, rough = each(
+            lambda grid: self.union(grid, built=coarse if grid else None), [False, True]
+        )
+        return Pair(fine, rough, self.notes)
 
-    def union(self, coarse: bool, keep: list[int] | None = None) -> trimesh.Trimesh:
-        """The union of the regions ``keep`` (all by default) on the fine or coarse grid,
-        the vertices it adds on box edges lifted onto their crease (:func:`_lifted`)."""
+    def union(
+        self,
+        coarse: bool,
+        keep: list[int] | None = None,
+        built: tuple[list, np.ndarray] | None = None,
+    ) -> trimesh.Trimesh:
+        """The union of the regions ``keep`` (all by default; ``built``: their solids and
+        vertices, :meth:`_solids`) on the fine or coarse grid, the vertices it adds on
+        box edges lifted onto their crease (:func:`_lifted_union`)."""
         keep = list(range(len(self.boxes))) if keep is None else keep
-        solids, inputs = self._solids(coarse, keep)
-        return self._lifted_mesh(unite(solids), inputs, coarse)
+        solids, inputs = built or self._solids(coarse, keep)
+        return _lifted_union(unite(solids), inputs, [(self, 0)], coarse)
 
     def pair_leaving_out(self, thin: float) -> tuple[Pair, float]:
         """:meth:`pair`, but where the regions overlap heavily (their volumes add up to
@@ -252,23 +261,13 @@ class Plan:
         corners = np.array([s.bounding_box() for s in solids])
         box = np.prod(corners[:, 3:].max(axis=0) - corners[:, :3].min(axis=0))
         if volumes.sum() <= OVERLAP * box:
-            fine, coarse = each(
-                lambda grid: (
-                    self._lifted_mesh(unite(solids), inputs, True) if grid else self.union(False)
-                ),
-                [False, True],
-            )
-            return Pair(fine, coarse, self.notes), 0.0
+            return self.pair(coarse=(solids, inputs)), 0.0
         budget = thin * float((36 * np.pi * volumes.max() ** 2) ** (1 / 3))
         coarse, kept, left = self._united_leaving_out(solids, inputs, budget, thin)
         notes = self.notes
         if len(kept) < len(self.boxes):
-            notes += (
-                f"{len(self.boxes) - len(kept)} of {len(self.boxes)} regions, which overlap, "
-                f"left out, each adding under {DUPLICATE:.0%} of its own volume in slivers "
-                f"thinner than {thin:.3g} on the coarse grid ({left:.3g} in all, which the "
-                "volume's error includes)",
-            )
+            count, total = len(self.boxes) - len(kept), len(self.boxes)
+            notes += (left_out_note(count, total, "regions, which overlap,", left, thin=thin),)
         return Pair(self.union(False, kept), coarse, notes), left
 
     def coarse_leaving_out(
@@ -299,7 +298,8 @@ class Plan:
         union, kept, left = unite_in_turn_leaving_out(
             [solids[i] for i in order], budget, share, thin
         )
-        return self._lifted_mesh(union, inputs, True), sorted(order[k] for k in kept), left
+        lifted = _lifted_union(union, inputs, [(self, 0)], True)
+        return lifted, sorted(order[k] for k in kept), left
 
     def _pieces(self, coarse: bool, keep: list[int]) -> list[Piece]:
         """The boundaries of the regions ``keep`` on the fine or coarse grid, oriented out:
@@ -318,15 +318,6 @@ class Plan:
         vertices (exact points x(q), after snapping)."""
         pieces = self._pieces(coarse, keep)
         return _piece_solids(pieces), np.concatenate([x for x, _, _, _ in pieces])
-
-    def _lifted_mesh(self, union, inputs: np.ndarray, coarse: bool) -> trimesh.Trimesh:
-        """The union as a trimesh, the vertices it added on box edges lifted onto their
-        exact crease (:meth:`_lift`)."""
-        properties, faces = arrays_of(union)
-        vertices = properties[:, :3].copy()
-        added = np.flatnonzero(~_known(vertices, inputs))
-        vertices[added] = self._lift(vertices[added], properties[added, 3:], coarse)
-        return trimesh.Trimesh(vertices, faces, process=False)
 
     def _lift(self, points: np.ndarray, properties: np.ndarray, coarse: bool) -> np.ndarray:
         """``points`` a union added, those on box edges moved onto their exact crease.
@@ -368,7 +359,7 @@ def union_with_regions(
     ``keep`` of each ``(plan, keep)``, united in turn in that order
     (:func:`swept.mesh.manifold.unite_in_turn`: the meshes first, which hold most), the
     vertices it adds on the regions' box edges lifted onto their creases
-    (:meth:`Plan._lift`).
+    (:func:`_lifted_union`).
 
     One pass: each plan's union (:meth:`Plan.union`) then the union of those with the
     meshes (:func:`union_meshes`) cut the shells twice; the RRPRR's last stage took
@@ -387,17 +378,40 @@ def union_with_regions(
             pieces.append((x, np.pad(q, ((0, 0), (0, width - q.shape[1]))), t, offset + i))
     if not pieces:
         return trimesh.Trimesh()
-    solids = _piece_solids(pieces)
-    properties, faces = arrays_of(unite_in_turn(solids))
+    union = unite_in_turn(_piece_solids(pieces))
+    inputs = np.concatenate([x for x, _, _, _ in pieces])
+    return _lifted_union(union, inputs, [(plan, o) for (plan, _), o in zip(plans, offsets)], False)
+
+
+def _lifted_union(
+    union, inputs: np.ndarray, plans: list[tuple[Plan, int]], coarse: bool
+) -> trimesh.Trimesh:
+    """The union as a trimesh, the vertices it added (not among ``inputs``) on a region's
+    box edges lifted onto their exact crease (:meth:`Plan._lift`): each ``(plan, offset)``
+    owns the box indices from ``offset`` on (the last property; q before it)."""
+    properties, faces = arrays_of(union)
     vertices = properties[:, :3].copy()
-    added = np.flatnonzero(~_known(vertices, np.concatenate([x for x, _, _, _ in pieces])))
+    added = np.flatnonzero(~_known(vertices, inputs))
     index = np.rint(np.nan_to_num(properties[added, -1], nan=-1.0))
-    for (plan, _), offset in zip(plans, offsets):
+    for plan, offset in plans:
         mine = added[(index >= offset) & (index < offset + len(plan.boxes))]
         q = properties[mine, 3 : 3 + len(plan.sweep.parameters)]
         local = np.hstack([q, properties[mine, -1:] - offset])
-        vertices[mine] = plan._lift(vertices[mine], local, coarse=False)
+        vertices[mine] = plan._lift(vertices[mine], local, coarse)
     return trimesh.Trimesh(vertices, faces, process=False)
+
+
+def left_out_note(
+    count: int, total: int, what: str, amount: float, where: str = "", thin: float | None = None
+) -> str:
+    """The note that ``count`` of ``total`` ``what`` were left out (``where``), adding
+    ``amount`` in all, in slivers thinner than ``thin`` where that was judged."""
+    slivers = "" if thin is None else f" in slivers thinner than {thin:.3g}"
+    return (
+        f"{count} of {total} {what} left out{where}, each adding under {DUPLICATE:.0%} of "
+        f"its own volume{slivers} on the coarse grid ({amount:.3g} in all, which the "
+        "volume's error includes)"
+    )
 
 
 def union_plan(

@@ -40,11 +40,11 @@ from swept.lambdified import vectorise
 from swept.mesh.classify import boundary_shares
 from swept.mesh.patch import Patch
 from swept.mesh.solid import (
-    DUPLICATE,
     Pair,
     Plan,
     Solid,
     extrapolated,
+    left_out_note,
     union_leaving_out,
     union_meshes,
     union_pair,
@@ -290,7 +290,9 @@ def _leaving_out(
     notes = []
     if sum(map(len, kept_regions)) < regions:
         notes.append(
-            _left_out(regions - sum(map(len, kept_regions)), regions, "regions of its sweeps", held)
+            left_out_note(
+                regions - sum(map(len, kept_regions)), regions, "regions of its sweeps", held
+            )
         )
     moved = len(coarse)
     # the pieces by their share alone: their thickness would take one more union of the
@@ -301,21 +303,12 @@ def _leaving_out(
     pieces = moved + sum(1 for mesh, _, _ in firsts if len(mesh.faces))
     if len(united) < pieces:
         held += near
-        notes.append(_left_out(pieces - len(united), pieces, "pieces", near, " of the union"))
+        notes.append(left_out_note(pieces - len(united), pieces, "pieces", near, " of the union"))
     fine_union = union_with_regions(
         [fine[i] for i in united if i < moved],
         [(plans[i - moved], kept_regions[i - moved]) for i in united if i >= moved],
     )
     return fine_union, coarse_union, held, notes
-
-
-def _left_out(count: int, total: int, what: str, amount: float, where: str = "") -> str:
-    """The note that ``count`` of ``total`` ``what`` were left out, adding ``amount``."""
-    return (
-        f"{count} of {total} {what} left out{where}, each adding under {DUPLICATE:.0%} of "
-        f"its own volume on the coarse grid ({amount:.3g} in all, which the volume's error "
-        "includes)"
-    )
 
 
 def _cut(pairs: list, stage: str) -> None:
