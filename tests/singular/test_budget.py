@@ -75,3 +75,29 @@ def test_limits_opened_while_an_outer_one_is_spent_leave_nothing_open():
         _spin(1.0)
     assert budget._WATCHER.depth() == 0
     _spin(0.3)  # no stray OutOfTime
+
+
+def test_nested_limits_beside_a_python_thread_still_end():
+    """A Python thread beside the main one hands the GIL back and forth at the points
+    where signals are handled: a signal that landed inside a lock's ``__enter__`` (the
+    watcher's condition) left that lock held, the watcher waited on it for ever, and the
+    outer limit never came (1 of 5 runs of this on the code before, 12 of 15 under a
+    loaded machine). Every run must end in OutOfTime."""
+    stop = threading.Event()
+
+    def busy() -> None:
+        while not stop.is_set():
+            sum(range(1000))
+
+    helper = threading.Thread(target=busy, daemon=True)
+    helper.start()
+    try:
+        for _ in range(5):
+            with pytest.raises(OutOfTime), time_limit(0.05):
+                for _ in range(100):
+                    with contextlib.suppress(OutOfTime), time_limit(5.0):
+                        _spin(0.002)
+                _spin(0.5)
+    finally:
+        stop.set()
+        helper.join()

@@ -11,6 +11,8 @@ budget is spent. The wall clock is bounded by :mod:`swept.deadline`.
 
 from __future__ import annotations
 
+import contextlib
+import queue
 import signal
 import threading
 import time
@@ -28,49 +30,58 @@ class OutOfTime(Exception):
 
 class _Watcher:
     """The deadlines of the open limits (main-thread CPU seconds, innermost last) and the
-    thread that signals the main thread when the innermost is passed."""
+    thread that signals the main thread when the innermost is passed.
+
+    The main thread takes no lock here: a signal can land between any two bytecodes, and
+    one that landed inside ``Condition.__enter__`` once the lock was taken left it held
+    for good (the watcher then waited on it for ever, and the limit never came: under a
+    loaded machine, 12 of 15 nested limits ran unbounded). The list is changed in single
+    operations, the watcher is woken through a C queue, and the watcher thread, started
+    before any signal can come, runs for the life of the process.
+    """
 
     def __init__(self) -> None:
         self.deadlines: list[float] = []
-        self.changed = threading.Condition()
+        self.wake: queue.SimpleQueue[None] = queue.SimpleQueue()
         self.thread: threading.Thread | None = None
 
     def depth(self) -> int:
         """How many limits are open: where the next opened is closed (:meth:`close`)."""
-        with self.changed:
-            return len(self.deadlines)
+        return len(self.deadlines)
 
     def open(self, seconds: float) -> None:
-        """Open a limit of ``seconds`` from now."""
+        """Open a limit of ``seconds`` from now (an inner limit never outlasts the outer)."""
         deadline = time.thread_time() + seconds
-        with self.changed:
-            if self.deadlines:  # an inner limit never outlasts the outer
-                deadline = min(deadline, self.deadlines[-1])
-            self.deadlines.append(deadline)
-            if self.thread is None or not self.thread.is_alive():
-                self.thread = threading.Thread(target=self.watch, name="swept budget", daemon=True)
-                self.thread.start()
-            self.changed.notify_all()
+        outer = self.deadlines[-1:]
+        self.deadlines.append(min([deadline, *outer]))
+        if self.thread is None:
+            self.thread = threading.Thread(target=self.watch, name="swept budget", daemon=True)
+            self.thread.start()
+        self.wake.put(None)
 
     def close(self, depth: int) -> None:
         """Close the limit opened at ``depth`` and any inside it (twice is once)."""
-        with self.changed:
-            del self.deadlines[depth:]
-            self.changed.notify_all()
+        del self.deadlines[depth:]
+        self.wake.put(None)
 
     def watch(self) -> None:
         main = threading.main_thread()
         assert main.ident is not None and SIGNAL is not None  # time_limit checked both
         clock = time.pthread_getcpuclockid(main.ident)
-        with self.changed:
-            while self.deadlines:
-                left = self.deadlines[-1] - time.clock_gettime(clock)
-                if left <= 0:
-                    signal.pthread_kill(main.ident, SIGNAL)
-                    left = AGAIN
-                # the main thread's CPU time grows no faster than the wall clock
-                self.changed.wait(max(left, LEAST))
-            self.thread = None
+        wait: float | None = None
+        while True:
+            with contextlib.suppress(queue.Empty):
+                self.wake.get(timeout=wait)
+            innermost = self.deadlines[-1:]
+            if not innermost:
+                wait = None
+                continue
+            left = innermost[0] - time.clock_gettime(clock)
+            if left <= 0:
+                signal.pthread_kill(main.ident, SIGNAL)
+                left = AGAIN
+            # the main thread's CPU time grows no faster than the wall clock
+            wait = max(left, LEAST)
 
 
 _WATCHER = _Watcher()
