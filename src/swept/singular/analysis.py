@@ -25,6 +25,7 @@ from swept.model import Parameter, Sweep
 from swept.singular.budget import OutOfTime, time_limit
 from swept.singular.completeness import rank_drop_points, unexplained
 from swept.singular.equations import stratum_equations
+from swept.singular.group import group_parameter
 from swept.singular.numeric import determinant_zero_set
 from swept.singular.polyform import PolyForm, on_constant_circles
 from swept.singular.roots import Unresolved, solve_factor
@@ -126,6 +127,9 @@ class _Analyzer:
 
     def _factor_minor(self, columns: tuple[sp.Symbol, ...]) -> Minor:
         block = sp.Matrix([self._jacobian[q] for q in columns]).T
+        steady = group_parameter(self.sweep, columns)  # the minor is the same for all of it
+        if steady is not None:
+            block = block.xreplace(self.form.values({steady: sp.Integer(0)}))
         numerator = self.form.reduce(block.det(method="berkowitz"))
         if numerator == 0:
             return None
