@@ -502,12 +502,9 @@ def extrapolated(pair: Pair, thin: float) -> Solid:
     ``thin``. Where the grids still disagree on the shells, nothing is extrapolated: the
     fine mesh's volume is given, with their whole difference as its error.
     """
-    fine = _without_membranes(pair.fine, thin)
+    fine, coarse = without_membranes(pair, thin)
     if not len(fine.mesh.faces):
         return replace(fine, notes=pair.notes)
-    coarse = _without_membranes(pair.coarse, 2 * thin)
-    if (coarse.components, coarse.voids) != (fine.components, fine.voids):
-        coarse = _without_membranes(pair.coarse, thin)
     if (coarse.components, coarse.voids) != (fine.components, fine.voids):
         note = (
             f"the grids of spacing h and 2h give {fine.components} and {coarse.components} "
@@ -527,6 +524,19 @@ def extrapolated(pair: Pair, thin: float) -> Solid:
         volume_error=abs(volume - fine.mesh_volume),  # |V_h - V_2h| / 3
         notes=pair.notes,
     )
+
+
+def without_membranes(pair: Pair, thin: float) -> tuple[Solid, Solid]:
+    """Both unions of ``pair`` as solids, their membranes dropped (:func:`_without_membranes`):
+    the fine grid's under ``thin``, the coarse grid's under ``2 thin`` (its slivers are
+    coarser) unless that leaves other shells than the fine grid's, then under ``thin``."""
+    fine = _without_membranes(pair.fine, thin)
+    if not len(fine.mesh.faces):
+        return fine, fine
+    coarse = _without_membranes(pair.coarse, 2 * thin)
+    if (coarse.components, coarse.voids) != (fine.components, fine.voids):
+        coarse = _without_membranes(pair.coarse, thin)
+    return fine, coarse
 
 
 def richardson(fine: float, coarse: float) -> float:

@@ -50,6 +50,7 @@ from swept.mesh.solid import (
     union_pair,
     union_plan,
     union_with_regions,
+    without_membranes,
 )
 from swept.mesh.tessellate import tessellate
 from swept.mesh.threads import each
@@ -122,9 +123,12 @@ def staged_solid(
         else:
             shares = boundary_shares(solid, strata, patches, tolerance)
             kept = [s for s in strata if shares[s.id] > 0]
+            # moved without their membranes: the RRPRR's third stage left 822 bubbles
+            # in a third of its union's triangles, which every union after cut again
+            bodies = without_membranes(pair, thin)
             for value in (stage.parameter.lower, stage.parameter.upper):
-                fine.append(_moved(pair.fine, stage, value))
-                coarse.append(_moved(pair.coarse, stage, value))
+                fine.append(_moved(bodies[0].mesh, stage, value))
+                coarse.append(_moved(bodies[1].mesh, stage, value))
         swept: list[Stratum] = []
         numeric: list[Stratum] = []
         plans, shared = [], 0
