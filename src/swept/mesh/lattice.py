@@ -27,7 +27,7 @@ from collections.abc import Callable
 
 import numpy as np
 
-from swept.mesh.regions import SAFETY, Region
+from swept.mesh.regions import SAFETY, Region, grid_images
 
 Lattice = tuple[np.ndarray, np.ndarray, np.ndarray]  # unit positions per axis, 0 ... 1
 ROUNDS = 3  # refinements of the graded grids where an interval still exceeds the chord
@@ -94,20 +94,21 @@ def interval_errors(evaluate: Callable, box: Region, lattice: Lattice, k: int) -
     along = lattice[k]
     mids = np.empty(2 * len(along) - 1)
     mids[::2], mids[1::2] = along, (along[:-1] + along[1:]) / 2
-    errors = np.zeros(len(along) - 1)
+    grids = []
     for d in range(3):
         if d == k:
             continue
         (other,) = {0, 1, 2} - {d, k}
+        u, v = np.meshgrid(mids, lattice[other], indexing="ij")
         for side in (0.0, 1.0):
-            u, v = np.meshgrid(mids, lattice[other], indexing="ij")
-            unit = np.empty((u.size, 3))
-            unit[:, d], unit[:, k], unit[:, other] = side, u.ravel(), v.ravel()
-            with np.errstate(all="ignore"):
-                x = np.asarray(evaluate(box.points(unit)), dtype=float).reshape(*u.shape, 3)
-            gap = np.linalg.norm(x[1::2] - 0.5 * (x[:-2:2] + x[2::2]), axis=-1)
-            gap = np.where(np.isfinite(gap), gap, 0.0)
-            errors = np.maximum(errors, gap.max(axis=1))
+            unit = np.empty((*u.shape, 3))
+            unit[..., d], unit[..., k], unit[..., other] = side, u, v
+            grids.append(unit)
+    errors = np.zeros(len(along) - 1)
+    for x in grid_images(evaluate, box, grids):
+        gap = np.linalg.norm(x[1::2] - 0.5 * (x[:-2:2] + x[2::2]), axis=-1)
+        gap = np.where(np.isfinite(gap), gap, 0.0)
+        errors = np.maximum(errors, gap.max(axis=1))
     return errors
 
 

@@ -83,10 +83,8 @@ class Region:
             # atan2 lands on the other branch, 2 pi off); elsewhere the graph at the
             # point itself, so that neighbouring boxes share their walls' vertices
             at = [local[:, j] for j in range(3) if j != k]
-            steps = [
-                [(lo + np.clip(unit, t, 1 - t) * (hi - lo))[:, j] for j in range(3) if j != k]
-                for t in (INSIDE, 2 * INSIDE)
-            ]
+            inside = [lo + np.clip(unit, t, 1 - t) * (hi - lo) for t in (INSIDE, 2 * INSIDE)]
+            steps = [[near[:, j] for j in range(3) if j != k] for near in inside]
             sides = [np.full(len(unit), lo[k]), np.full(len(unit), hi[k])]
             for fn in self.functions:
                 g = _graph(fn, at)
@@ -307,27 +305,39 @@ def chordal_counts(
 
 def _box_chordal_errors(evaluate: Callable, region: Region, counts: list[int]) -> np.ndarray:
     """The largest chordal error along each of the box's three axes, on its six faces."""
-    errors = np.zeros(3)
+    grids, axes = [], []
     for d in range(3):
         e1, e2 = (d + 1) % 3, (d + 2) % 3
         n1, n2 = 2 * counts[e1] - 1, 2 * counts[e2] - 1
         u1, u2 = np.meshgrid(np.linspace(0, 1, n1), np.linspace(0, 1, n2), indexing="ij")
         for side in (0.0, 1.0):
-            unit = np.empty((n1 * n2, 3))
-            unit[:, d], unit[:, e1], unit[:, e2] = side, u1.ravel(), u2.ravel()
-            with np.errstate(all="ignore"):
-                x = np.asarray(evaluate(region.points(unit)), dtype=float).reshape(n1, n2, 3)
-            coarse = x[::2, ::2]
-            along = [
-                x[1::2, ::2] - 0.5 * (coarse[:-1] + coarse[1:]),
-                x[::2, 1::2] - 0.5 * (coarse[:, :-1] + coarse[:, 1:]),
-            ]
-            for axis, gap in zip((e1, e2), along):
-                distances = np.linalg.norm(gap, axis=-1)
-                finite = distances[np.isfinite(distances)]
-                if finite.size:
-                    errors[axis] = max(errors[axis], float(finite.max()))
+            unit = np.empty((n1, n2, 3))
+            unit[..., d], unit[..., e1], unit[..., e2] = side, u1, u2
+            grids.append(unit)
+            axes.append((e1, e2))
+    errors = np.zeros(3)
+    for x, (e1, e2) in zip(grid_images(evaluate, region, grids), axes):
+        coarse = x[::2, ::2]
+        along = [
+            x[1::2, ::2] - 0.5 * (coarse[:-1] + coarse[1:]),
+            x[::2, 1::2] - 0.5 * (coarse[:, :-1] + coarse[:, 1:]),
+        ]
+        for axis, gap in zip((e1, e2), along):
+            distances = np.linalg.norm(gap, axis=-1)
+            finite = distances[np.isfinite(distances)]
+            if finite.size:
+                errors[axis] = max(errors[axis], float(finite.max()))
     return errors
+
+
+def grid_images(evaluate: Callable, region: Region, grids: list[np.ndarray]) -> list[np.ndarray]:
+    """The images x(q) of grids of unit points of the region's box, each (..., 3), in one
+    call: a slab's walls are solved once for all of them, not once per face."""
+    flat = np.concatenate([grid.reshape(-1, 3) for grid in grids])
+    with np.errstate(all="ignore"):
+        x = np.asarray(evaluate(region.points(flat)), dtype=float)
+    ends = np.cumsum([grid.size // 3 for grid in grids])[:-1]
+    return [part.reshape(grid.shape) for part, grid in zip(np.split(x, ends), grids)]
 
 
 def parameter_spacing(sweep: Sweep, strata, patches) -> np.ndarray:

@@ -43,11 +43,11 @@ def rank_drop_points(sweep: Sweep, fixed: dict, free: tuple, seed: int = 0) -> n
         return np.linalg.det(jac), scale
 
     with np.errstate(all="ignore"):
-        for _ in range(STEPS):
-            value, _ = det(unit)
-            grad = np.stack(
-                [(det(unit + FD * e)[0] - det(unit - FD * e)[0]) / (2 * FD) for e in np.eye(3)], -1
-            )
+        for _ in range(STEPS):  # the point and its six neighbours in one evaluation
+            near = [unit] + [unit + sign * FD * e for e in np.eye(3) for sign in (1, -1)]
+            values = det(np.concatenate(near))[0].reshape(7, len(unit))
+            value = values[0]
+            grad = ((values[1::2] - values[2::2]) / (2 * FD)).T
             norm = np.einsum("ij,ij->i", grad, grad)
             step = np.where(norm[:, None] > 0, value[:, None] * grad / norm[:, None], 0.0)
             unit = np.clip(unit - step, 0, 1)
