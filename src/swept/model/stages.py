@@ -48,12 +48,12 @@ def serial_stages(sweep: Sweep) -> Stages | None:
     constrains motion parameters, motions sharing a parameter, or a motion of several
     parameters after the first three (a translation by a sum of one-parameter terms is
     the translations by each in turn: they commute)."""
-    entity = set().union(*(c.free_symbols for c in sweep.entity_point)) & set(sweep.symbols)
+    entity = set(sweep.entity_parameters)
     if sweep.domain is not None and not _of_entity(sweep.domain, entity):
         return None
     motions = tuple(m for motion in sweep.motions for m in _split(motion, sweep.symbols))
     sweep = replace(sweep, motions=motions)
-    owned = [_parameters(sweep, m.rigid()) for m in sweep.motions]
+    owned = [set(symbols) for symbols in sweep.motion_parameters]
     if sum(len(s) for s in owned) + len(entity) != len(sweep.symbols) or any(
         a & b for i, a in enumerate([entity, *owned]) for b in [entity, *owned][i + 1 :]
     ):
@@ -86,11 +86,6 @@ def serial_stages(sweep: Sweep) -> Stages | None:
             return None
         outer[-1] = replace(outer[-1], motions=outer[-1].motions + tuple(pending))
     return Stages(inner, tuple(outer))
-
-
-def _parameters(sweep: Sweep, rigid: tuple[sp.Matrix, sp.Matrix]) -> set[sp.Symbol]:
-    rotation, translation = rigid
-    return (rotation.free_symbols | translation.free_symbols) & set(sweep.symbols)
 
 
 def _split(motion: Motion, symbols: tuple[sp.Symbol, ...]) -> tuple[Motion, ...]:

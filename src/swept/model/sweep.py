@@ -120,6 +120,22 @@ class Sweep:
         return tuple(sp.expand(c) for c in x)
 
     @cached_property
+    def entity_parameters(self) -> frozenset[sp.Symbol]:
+        """The parameters the entity's point depends on."""
+        return frozenset().union(*(c.free_symbols for c in self.entity_point)) & set(self.symbols)
+
+    @cached_property
+    def motion_parameters(self) -> tuple[frozenset[sp.Symbol], ...]:
+        """The parameters each motion's rigid map depends on, motion 1 first."""
+        owned = []
+        for motion in self.motions:
+            rotation, translation = motion.rigid()
+            owned.append(
+                frozenset(rotation.free_symbols | translation.free_symbols) & set(self.symbols)
+            )
+        return tuple(owned)
+
+    @cached_property
     def point(self) -> sp.Matrix:
         """x(q) as a 3x1 SymPy matrix, motions composed in order (then phi, if any),
         expanded (:func:`~swept.model.motions.carried`)."""

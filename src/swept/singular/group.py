@@ -50,25 +50,18 @@ def group_parameter(sweep: Sweep, columns: tuple[sp.Symbol, ...]) -> sp.Symbol |
     """
     if sweep.domain is not None or len(columns) != 3:
         return None
-    entity = set().union(*(sp.sympify(c).free_symbols for c in sweep.entity_point))
+    owned = sweep.motion_parameters
     for v in columns:
-        if v in entity:
+        if v in sweep.entity_parameters:
             continue
-        moving = [i for i, m in enumerate(sweep.motions) if v in _symbols(m)]
+        moving = [i for i, symbols in enumerate(owned) if v in symbols]
         if len(moving) != 1:
             continue
         (j,) = moving
-        others = set(columns) - {v}
-        after = set().union(*(_symbols(m) for m in sweep.motions[j:]))
-        if not after & others and _is_group(sweep.motions[j], v):
+        after = frozenset().union(*owned[j:])
+        if not after & (set(columns) - {v}) and _is_group(sweep.motions[j], v):
             return v
     return None
-
-
-def _symbols(motion) -> set[sp.Symbol]:
-    """Every symbol in a motion's rigid map."""
-    rotation, translation = motion.rigid()
-    return set(rotation.free_symbols) | set(translation.free_symbols)
 
 
 def _is_group(motion, v: sp.Symbol) -> bool:
