@@ -491,7 +491,7 @@ def _chordal_spacing(
     return needed
 
 
-def extrapolated(pair: Pair, thin: float) -> Solid:
+def extrapolated(pair: Pair, thin: float, bodies: tuple[Solid, Solid] | None = None) -> Solid:
     """The fine union as a solid (membranes under ``thin`` dropped), its volume and area
     extrapolated from the two grids (Richardson: (4 V_h - V_2h) / 3).
 
@@ -500,9 +500,10 @@ def extrapolated(pair: Pair, thin: float) -> Solid:
     a cut ball's hull, 0.16 thick at a tolerance of 0.29, was kept fine and dropped
     coarse, and the extrapolation from 0.68 and 0 said 0.91); then both are judged at
     ``thin``. Where the grids still disagree on the shells, nothing is extrapolated: the
-    fine mesh's volume is given, with their whole difference as its error.
+    fine mesh's volume is given, with their whole difference as its error. ``bodies``:
+    :func:`without_membranes` of ``pair``, where already taken.
     """
-    fine, coarse = without_membranes(pair, thin)
+    fine, coarse = bodies or without_membranes(pair, thin)
     if not len(fine.mesh.faces):
         return replace(fine, notes=pair.notes)
     if (coarse.components, coarse.voids) != (fine.components, fine.voids):

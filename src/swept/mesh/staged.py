@@ -107,7 +107,7 @@ def staged_solid(
     patches = [tessellate(s, tolerance, resolution) for s in strata]
     pair = union_pair(stages.inner, analysis, patches, tolerance, refinement)
     thin = tolerance / refinement
-    solid = _solid_of(pair, thin, strata)
+    solid, coarse_body = _solid_of(pair, thin, strata)
     first = "a solid" if solid is not None else "a surface"
     if progress:
         progress(first_label, 0, 1)
@@ -123,12 +123,9 @@ def staged_solid(
         else:
             shares = boundary_shares(solid, strata, patches, tolerance)
             kept = [s for s in strata if shares[s.id] > 0]
-            # moved without their membranes: the RRPRR's third stage left 822 bubbles
-            # in a third of its union's triangles, which every union after cut again
-            bodies = without_membranes(pair, thin)
             for value in (stage.parameter.lower, stage.parameter.upper):
-                fine.append(_moved(bodies[0].mesh, stage, value))
-                coarse.append(_moved(bodies[1].mesh, stage, value))
+                fine.append(_moved(solid.mesh, stage, value))
+                coarse.append(_moved(coarse_body, stage, value))
         swept: list[Stratum] = []
         numeric: list[Stratum] = []
         plans, shared = [], 0
@@ -210,7 +207,7 @@ def staged_solid(
         strata = [replace(s, id=f"S{i + 1}") for i, s in enumerate(found)]
         if k + 1 < len(stages.outer):
             patches = [tessellate(s, tolerance, resolution) for s in strata]
-            solid = _solid_of(pair, thin, strata)
+            solid, coarse_body = _solid_of(pair, thin, strata)
     notes.append(
         f"built in stages: {first} of {', '.join(p.name for p in stages.inner.parameters)}, "
         f"then swept by {', '.join(s.parameter.name for s in stages.outer)} in turn"
@@ -382,15 +379,22 @@ def _ended(
     return lambda ended: progress(label, ended - 1, total)
 
 
-def _solid_of(pair: Pair, thin: float, strata: list[Stratum]) -> Solid | None:
+def _solid_of(
+    pair: Pair, thin: float, strata: list[Stratum]
+) -> tuple[Solid | None, trimesh.Trimesh]:
     """A stage's solid, or None where its image is a surface (a spherical wrist: the tool a
-    fixed distance from its centre), whose strata are then all swept on."""
-    solid = extrapolated(pair, thin)
+    fixed distance from its centre), whose strata are then all swept on; and its coarse
+    union without membranes (the solid's mesh is the fine one's).
+
+    The next stage moves both: the RRPRR's third stage left 822 bubbles in a third of its
+    union's triangles, which every union after cut again."""
+    bodies = without_membranes(pair, thin)
+    solid = extrapolated(pair, thin, bodies)
     if len(solid.mesh.faces):
-        return solid
+        return solid, bodies[1].mesh
     if not strata:
         raise BuildError("a stage's image has neither volume nor a surface")
-    return None
+    return None, bodies[1].mesh
 
 
 def _moved(mesh: trimesh.Trimesh, stage: Stage, value: sp.Expr) -> trimesh.Trimesh:
