@@ -8,7 +8,16 @@ import trimesh
 
 import swept
 from cases import CASES
-from swept.mesh.certify import _poisson_upper, certify, check_solid
+from swept.mesh.certify import (
+    POINTS,
+    SURFACE,
+    _poisson_upper,
+    certify,
+    check_mesh,
+    check_solid,
+    judged,
+)
+from swept.mesh.solid import Solid
 
 
 @pytest.fixture(scope="module")
@@ -25,6 +34,9 @@ def test_a_right_solid_is_certified_and_its_bound_holds(torus):
     assert abs(solid.volume - truth) <= solid.volume_bound
     assert torus.report["boundary"]["certified"] is True
     assert torus.report["boundary"]["volume_error"] == solid.volume_bound
+    assert check.walls == 0 and check.surface_points == POINTS // SURFACE
+    assert abs(solid.area - CASES["torus"].area) <= solid.area_bound
+    assert torus.report["boundary"]["area_error"] == solid.area_bound
 
 
 def test_a_shrunken_solid_is_not_certified(torus):
@@ -83,3 +95,30 @@ def test_the_paired_error_counts_the_disagreements_as_poisson_upper_limits():
     for k in (0, 1, 7, 40):
         assert poisson.cdf(k, _poisson_upper(k)) == pytest.approx(0.025, rel=1e-9)
     assert _poisson_upper(0) == pytest.approx(-np.log(0.025))
+
+
+def test_walls_inside_the_solid_are_found_and_taken_off_its_area():
+    """Two unit cubes stacked as one mesh but not united: watertight, the volume right,
+    their shared face doubled inside (2 of the area 12 is walls). The points just
+    outside that face are in the box: the check estimates the area without it, its error
+    takes the walls in, and a note says so (the volume and every point's side are right)."""
+    lower = trimesh.creation.box(bounds=((0, 0, 0), (1, 1, 1)))
+    upper = trimesh.creation.box(bounds=((0, 0, 1), (1, 1, 2)))
+    stacked = trimesh.util.concatenate([lower, upper])
+    assert stacked.is_watertight and stacked.volume == pytest.approx(2.0)
+
+    def in_the_box(y):
+        return np.all((y >= 0) & (y <= (1, 1, 2)), axis=1)
+
+    box = (np.array([-0.1] * 3), np.array([1.1, 1.1, 2.1]))
+    check = check_mesh(in_the_box, stacked, box, 1e-3)
+    assert check.certified
+    assert check.walls == pytest.approx(check.surface_points / 6, rel=0.2)
+    assert abs(check.area_estimate - 10.0) <= 3 * check.area_stderr
+    solid = judged(Solid(stacked, components=1, voids=0), check)
+    assert solid.certified and solid.area == pytest.approx(12.0)
+    assert solid.area - solid.area_bound <= 10.0 <= solid.area + solid.area_bound
+    assert any("walls inside it" in note for note in solid.notes)
+    united = check_mesh(in_the_box, trimesh.creation.box(bounds=((0, 0, 0), (1, 1, 2))), box, 1e-3)
+    assert united.certified and united.walls == 0
+    assert united.area_bound(10.0) < 0.05

@@ -28,6 +28,7 @@ def test_volume_and_area_within_a_tenth_of_a_percent(solved, name):
     assert solid.volume == pytest.approx(case.volume, rel=1e-3)
     if case.area is not None:
         assert solid.area == pytest.approx(case.area, rel=1e-3)
+        assert abs(solid.area - case.area) <= solid.area_bound
     # the watertight mesh's own volume is within its stated error estimate (times 2)
     assert abs(solid.mesh_volume - case.volume) <= 2 * solid.volume_error + 1e-12
     # certified by the membership test, and the reported bound holds

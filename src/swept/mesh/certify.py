@@ -19,7 +19,16 @@ points y of a box around x(Q):
   for large k); the
   solid's (extrapolated) volume must lie within ``AGREE`` of those errors of it
   (disagreements all inside the band can still add up: a tolerance so coarse that the
-  band covers the solid).
+  band covers the solid);
+- the area: at random points of the mesh's surface (area-weighted), ``BAND`` tolerances
+  out along the face's normal, the membership test must say outside. A point it finds in
+  x(Q) shows a wall inside the solid: a slit where two caps met 1e-16 apart (a disk at
+  both ends of a full screw turn gave 3 % of area that was no boundary), the walls of a
+  crack that a left-out region would have filled. The share of such points estimates the
+  area that is walls, with the same Poisson interval as the volume's, which the area's
+  error takes in; more than ``WALLS`` of the area is said in a note. Walls leave the
+  volume and the membership of every point right, so they do not fail the check. (Area
+  the mesh lacks leaves a volume it lacks too, which the volume's points see.)
 
 A True of the membership test is certified (a q was found); a wrong False, its only
 possible error, counts here as a disagreement, never as agreement.
@@ -46,6 +55,8 @@ POINTS = 8000  # default number of check points
 BAND = 3.0  # chordal band half-width, in tolerances
 SIGMAS = 3.0  # width of the paired estimate's interval in volume_error
 AGREE = 5.0  # the solid's volume must lie within this many standard errors of the estimate
+SURFACE = 4  # one surface point per this many volume points
+WALLS = 0.01  # share of the mesh's area that may be walls inside the solid
 
 
 @dataclass(frozen=True)
@@ -59,6 +70,10 @@ class Check:
     estimate_stderr: float
     disagree: int  # points where mesh and membership differ beyond the chordal band
     band: int  # points where they differ within it (chords of curved surfaces)
+    surface_points: int = 0  # points on the mesh's surface, checked just outside it
+    walls: int = 0  # of those, the ones the membership test found in x(Q)
+    area_estimate: float | None = None  # the mesh's area less the walls' share of it
+    area_stderr: float | None = None
     reason: str = ""  # why the solid is not certified; empty when it is
 
     @property
@@ -68,6 +83,12 @@ class Check:
     def bound(self, volume: float) -> float:
         """How far the true volume can be from ``volume`` at ``SIGMAS`` standard errors."""
         return abs(volume - self.estimate) + SIGMAS * self.estimate_stderr
+
+    def area_bound(self, area: float) -> float | None:
+        """As :meth:`bound`, for the area (None where no surface point was checked)."""
+        if self.area_estimate is None or self.area_stderr is None:
+            return None
+        return abs(area - self.area_estimate) + SIGMAS * self.area_stderr
 
     def describe(self) -> dict:
         """report.json's ``boundary.check``."""
@@ -79,6 +100,10 @@ class Check:
             "estimate_stderr": self.estimate_stderr,
             "disagree": self.disagree,
             "band": self.band,
+            "surface_points": self.surface_points,
+            "walls": self.walls,
+            "area_estimate": self.area_estimate,
+            "area_stderr": self.area_stderr,
             "reason": self.reason or None,
         }
 
@@ -110,6 +135,13 @@ def judged(solid: Solid, check: Check) -> Solid:
         )
         check = replace(check, reason="; ".join(r for r in (check.reason, gap) if r))
     notes = solid.notes
+    if check.walls > WALLS * check.surface_points:
+        notes += (
+            f"{check.walls} of {check.surface_points} points just outside the mesh's surface "
+            f"are in the solid: about {100 * check.walls / check.surface_points:.2g} % of its "
+            "area is walls inside it (slits where pieces met), which the area's error takes "
+            f"in (without them: {check.area_estimate:.6g})",
+        )
     if not check.certified:
         notes += (f"NOT CERTIFIED: {check.reason}",)
     elif not solid.watertight:
@@ -149,13 +181,16 @@ def check_mesh(
 ) -> Check:
     """The check of ``mesh`` against an independent membership ``inside_of`` ((n, 3) points
     -> (n,) bool) of ``region`` at stratified random points of ``box`` (lower, upper
-    corners), which must hold the solid; ``tolerance`` is the mesh's chordal one."""
+    corners), which must hold the solid, and just outside random points of its surface;
+    ``tolerance`` is the mesh's chordal one."""
     band = BAND * tolerance
     lower, upper = (np.asarray(c, dtype=float) for c in box)
     size = float(np.prod(upper - lower))
     y = lower + (upper - lower) * jittered(points, seed)
     n = len(y)
-    inside = np.asarray(inside_of(y), dtype=bool)
+    outside = _just_outside(mesh, points // SURFACE, band, seed)
+    answers = np.asarray(inside_of(np.concatenate([y, outside])), dtype=bool)
+    inside, walls = answers[:n], int(answers[n:].sum())
     winding = winding_numbers(mesh.vertices, mesh.faces, y)
     mesh_inside = winding > 0.5
     reasons = []
@@ -179,6 +214,7 @@ def check_mesh(
     if volume < 0:
         reasons.append(f"the mesh's volume is negative ({volume:.6g})")
     estimate = volume + size * float(np.mean(inside.astype(float) - mesh_inside))
+    m, area = len(outside), float(mesh.area)
     return Check(
         points=n,
         mc_volume=size * p,
@@ -187,8 +223,22 @@ def check_mesh(
         estimate_stderr=size * float(np.sqrt(_poisson_upper(len(differ)))) / n,
         disagree=len(far),
         band=len(differ) - len(far),
+        surface_points=m,
+        walls=walls,
+        area_estimate=area * (1 - walls / m) if m else None,
+        area_stderr=area * float(np.sqrt(_poisson_upper(walls))) / m if m else None,
         reason="; ".join(reasons),
     )
+
+
+def _just_outside(mesh: trimesh.Trimesh, count: int, band: float, seed: int) -> np.ndarray:
+    """(count, 3) random points of ``mesh``'s surface (area-weighted), each moved ``band``
+    out along its face's normal: outside the solid wherever the face is its boundary
+    (none for a mesh without faces)."""
+    if not len(mesh.faces) or count < 1:
+        return np.empty((0, 3))
+    on, face = trimesh.sample.sample_surface(mesh, count, seed=seed)
+    return on + band * mesh.face_normals[face]
 
 
 def jittered(count: int, seed: int) -> np.ndarray:

@@ -75,6 +75,8 @@ class Solid:
         As ``volume``, for the boundary's area.
     volume_error : float or None
         The estimate |V_h - V_2h| / 3 of the mesh volume's tessellation error.
+    area_error : float or None
+        As ``volume_error``, for the area.
     notes : tuple of str
         How it was built, and anything refused on the way.
     check : Check or None
@@ -97,6 +99,7 @@ class Solid:
     volume: float | None = None  # extrapolated; the mesh's own when not given
     area: float | None = None
     volume_error: float | None = None  # estimate of the mesh volume's tessellation error
+    area_error: float | None = None  # estimate of the mesh area's tessellation error
     notes: tuple[str, ...] = ()
     check: Check | None = None  # the membership test's verdict (swept.mesh.certify)
 
@@ -134,6 +137,13 @@ class Solid:
         return max(self.volume_error or 0.0, self.check.bound(self.volume))
 
     @property
+    def area_bound(self) -> float | None:
+        """As :attr:`volume_bound`, for the area: the larger of the grids' difference and
+        the interval of the check's estimate (the mesh's area less its walls)."""
+        bound = None if self.check is None else self.check.area_bound(self.area or 0.0)
+        return None if bound is None else max(self.area_error or 0.0, bound)
+
+    @property
     def watertight(self) -> bool:
         return bool(len(self.mesh.faces) == 0 or self.mesh.is_watertight)
 
@@ -150,6 +160,8 @@ class Solid:
             "mesh_area": self.mesh_area,
             "mesh_volume_error": self.volume_error,
             "volume_error": self.volume_bound,
+            "mesh_area_error": self.area_error,
+            "area_error": self.area_bound,
             "triangles": len(self.mesh.faces),
             "certified": self.certified,
             "check": self.check.describe() if self.check is not None else None,
@@ -515,14 +527,17 @@ def extrapolated(pair: Pair, thin: float, bodies: tuple[Solid, Solid] | None = N
         return replace(
             fine,
             volume_error=abs(fine.mesh_volume - coarse.mesh_volume),
+            area_error=abs(fine.mesh_area - coarse.mesh_area),
             notes=(*pair.notes, note),
         )
     volume = richardson(fine.mesh_volume, coarse.mesh_volume)
+    area = richardson(fine.mesh_area, coarse.mesh_area)
     return replace(
         fine,
         volume=volume,
-        area=richardson(fine.mesh_area, coarse.mesh_area),
+        area=area,
         volume_error=abs(volume - fine.mesh_volume),  # |V_h - V_2h| / 3
+        area_error=abs(area - fine.mesh_area),
         notes=pair.notes,
     )
 

@@ -21,6 +21,7 @@ from swept.output.atomic import write_bytes_atomic, write_text_atomic
 from swept.output.decimate import drawable
 from swept.output.folder import write_folder
 from swept.output.picture import camera_direction, cube_axes, shade
+from swept.output.report import agreement
 from swept.output.viewer import mesh_trace, plotly_page, write_plotly_script
 
 if TYPE_CHECKING:
@@ -118,9 +119,7 @@ def machining_summary(report: dict) -> str:
             lines.append("no rapid move cuts material")
     check = report["check"]
     if report["certified"]:
-        lines.append(
-            f"certified: the exact membership of the moves agrees at {check['points']} points"
-        )
+        lines.append(f"certified: the exact membership of the moves agrees {agreement(check)}")
     else:
         lines.append(f"NOT CERTIFIED: {check['reason']}")
     return "\n".join(lines)

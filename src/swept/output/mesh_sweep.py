@@ -21,7 +21,7 @@ from swept.output.colours import hex_to_rgb
 from swept.output.decimate import drawable
 from swept.output.folder import write_folder
 from swept.output.picture import camera_direction, cube_axes, shade
-from swept.output.report import counted
+from swept.output.report import agreement, counted
 from swept.output.viewer import mesh_trace, plotly_page, write_plotly_script
 from swept.polyhedral.trajectory import FRACTION
 
@@ -169,7 +169,9 @@ def mesh_summary(report: dict) -> str:
         ]
     lines += [
         f"boundary: volume {boundary['volume']:.6g} ± {boundary['volume_error']:.2g}, area "
-        f"{boundary['area']:.6g}, {'watertight' if boundary['watertight'] else 'not watertight'}"
+        f"{boundary['area']:.6g}"
+        + (f" ± {boundary['area_error']:.2g}" if boundary.get("area_error") is not None else "")
+        + f", {'watertight' if boundary['watertight'] else 'not watertight'}"
         f", {counted(boundary['components'], 'component', 'components')}"
         f", {counted(boundary['voids'], 'void', 'voids')}; "
         + (
@@ -180,7 +182,7 @@ def mesh_summary(report: dict) -> str:
     ]
     check = boundary["check"]
     if boundary["certified"]:
-        lines.append(f"certified: the membership test agrees at {check['points']} points")
+        lines.append(f"certified: the membership test agrees {agreement(check)}")
     else:
         lines.append(f"NOT CERTIFIED: {check['reason'] or 'the mesh is not watertight'}")
     timings = report["timings"]

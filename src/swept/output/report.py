@@ -91,6 +91,18 @@ def stratum_entries(
     return entries
 
 
+def agreement(check: dict) -> str:
+    """Where a passed check's membership test agreed with the mesh, in words.
+
+    >>> agreement({"points": 8000, "surface_points": 2000})
+    'at 8000 points, and just outside the surface at 2000'
+    """
+    surface = check.get("surface_points")
+    return f"at {check['points']} points" + (
+        f", and just outside the surface at {surface}" if surface else ""
+    )
+
+
 def counted(n: int, one: str, many: str) -> str:
     """``n`` and the noun for it: "1 void", "2 voids" (the summaries are read, not parsed)."""
     return f"{n} {one if n == 1 else many}"
@@ -127,9 +139,12 @@ def format_summary(report: Mapping[str, Any]) -> str:
         lines.append(_boundary_words(labels))
     boundary = report.get("boundary")
     if boundary:
-        parts = [f"{k} {boundary[k]:.6g}" for k in ("volume", "area") if k in boundary]
-        if parts and boundary.get("volume_error") is not None:
-            parts[0] += f" ± {boundary['volume_error']:.2g}"
+        parts = [
+            f"{k} {boundary[k]:.6g}"
+            + (f" ± {boundary[f'{k}_error']:.2g}" if boundary.get(f"{k}_error") is not None else "")
+            for k in ("volume", "area")
+            if k in boundary
+        ]
         if "watertight" in boundary:
             parts.append("watertight" if boundary["watertight"] else "not watertight")
         if "components" in boundary:
@@ -139,7 +154,7 @@ def format_summary(report: Mapping[str, Any]) -> str:
         lines.append("boundary: " + ", ".join(parts))
         check = boundary.get("check")
         if check and boundary.get("certified"):
-            lines.append(f"certified: the membership test agrees at {check['points']} points")
+            lines.append(f"certified: the membership test agrees {agreement(check)}")
         elif check:
             lines.append(f"NOT CERTIFIED: {check['reason'] or 'the mesh is not watertight'}")
     timings = report.get("timings")

@@ -31,6 +31,10 @@ class Check(_Fields):
     estimate_stderr: float
     disagree: int
     band: int
+    surface_points: int
+    walls: int
+    area_estimate: float | None
+    area_stderr: float | None
     reason: str | None
 
 
@@ -47,6 +51,8 @@ class Boundary(_Fields):
     mesh_area: float
     mesh_volume_error: float | None
     volume_error: float
+    mesh_area_error: float | None = None
+    area_error: float | None = None
     triangles: int
     certified: bool
     check: Check | None = None
