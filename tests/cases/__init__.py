@@ -298,6 +298,52 @@ def ball_zonotope() -> Case:
     )
 
 
+def screw_disk() -> Case:
+    """Disk of radius a, R from the z axis in a plane through it, under one turn of a
+    screw of pitch p: each azimuth holds one disk, so V = 2 pi R pi a^2 (Pappus). The
+    boundary is the tube, int_0^2pi 2 pi sqrt((R + a cos t)^2 + p^2 sin^2 t) a dt (the
+    circle's point times its helix, |tau x w|), and the two end disks less the lens where
+    they meet (2 pi rise: disks 2 pi p apart) on both of them."""
+    from scipy.integrate import quad
+
+    c = constants("screw_disk")
+    big, a, p = c["R"], c["a"], c["p"]
+    rise = 2 * pi * p
+    require(big > a and rise < 2 * a, "screw_disk", "R > a and ends that overlap (2 pi p < 2 a)")
+    tube = quad(
+        lambda t: 2 * pi * a * sqrt((big + a * np.cos(t)) ** 2 + p**2 * np.sin(t) ** 2),
+        0,
+        2 * pi,
+        epsabs=1e-12,
+    )[0]
+    lens = 2 * a**2 * np.arccos(rise / (2 * a)) - rise / 2 * sqrt(4 * a**2 - rise**2)
+    return Case(
+        "screw_disk",
+        volume=2 * pi**2 * big * a**2,
+        area=tube + 2 * (pi * a**2 - lens),
+        bbox=((-big - a, -big - a, -a), (big + a, big + a, a + rise)),
+    )
+
+
+def screw_disk_turns() -> Case:
+    """The disk of :func:`screw_disk` under n turns whose rise d = 2 pi p is below 2 a:
+    each azimuth holds n disks in a column d apart, whose union is n pi a^2 less n - 1
+    lenses (disks i and i + 2 meet inside disk i + 1), and its moment about the axis is R
+    times its area (each disk is symmetric about R): V = 2 pi R (n pi a^2 - (n - 1)
+    lens(d)). No closed-form area."""
+    c = constants("screw_disk_turns")
+    big, a, p, n = c["R"], c["a"], c["p"], c["n"]
+    rise = 2 * pi * p
+    require(big > a and 0 < rise < 2 * a and n >= 1, "screw_disk_turns", "0 < 2 pi p < 2 a < 2 R")
+    lens = 2 * a**2 * np.arccos(rise / (2 * a)) - rise / 2 * sqrt(4 * a**2 - rise**2)
+    return Case(
+        "screw_disk_turns",
+        volume=2 * pi * big * (n * pi * a**2 - (n - 1) * lens),
+        area=None,
+        bbox=((-big - a, -big - a, -a), (big + a, big + a, a + n * rise)),
+    )
+
+
 CASES: dict[str, Case] = {
     case.name: case
     for case in (
@@ -319,5 +365,7 @@ CASES: dict[str, Case] = {
         half_ball_screw(),
         triangle_revolved(),
         ball_zonotope(),
+        screw_disk(),
+        screw_disk_turns(),
     )
 }

@@ -30,6 +30,7 @@ from swept.mesh.manifold import (
     unite_in_turn,
     unite_in_turn_leaving_out,
 )
+from swept.mesh.proximity import within
 from swept.mesh.regions import (
     Region,
     box_surface,
@@ -40,7 +41,7 @@ from swept.mesh.regions import (
     triple,
 )
 from swept.mesh.threads import each
-from swept.mesh.weld import weld
+from swept.mesh.weld import align, weld
 from swept.mesh.winding import winding_numbers
 from swept.model import Sweep
 
@@ -449,7 +450,8 @@ def union_plan(
             sweep, [r for r in cover.regions if not _is_empty(r) and not _is_flat(sweep, r)]
         )
         for part in _halves(sweep, region)
-        for piece in _one_to_one(sweep, part)
+        for whole in _one_to_one(sweep, part)
+        for piece in _halves(sweep, whole)  # a turn that _one_to_one left whole
     ]
     if not boxes:
         notes.append("the image has no interior (every region is flat): zero volume")
@@ -772,7 +774,8 @@ def _box_points(region: Region, n: int = 5) -> np.ndarray:
 
 
 def _halves(sweep: Sweep, region: Region) -> list[Region]:
-    """Split the box in two along every axis whose two end faces map to the same points."""
+    """Split the box in two along every axis whose two end faces map to the same points,
+    or onto each other in part (:func:`_ends_meet`)."""
     parts = [region]
     q = _probe(sweep, region, 16, seed=1)
     for k, axis in enumerate(region.axes):
@@ -782,10 +785,46 @@ def _halves(sweep: Sweep, region: Region) -> list[Region]:
         low[:, axis], high[:, axis] = region.lower[k], region.upper[k]
         a, b = sweep.evaluate(low), sweep.evaluate(high)
         scale = max(np.abs(a).max(), 1.0)
-        if np.abs(a - b).max() > 1e-9 * scale:
+        if np.abs(a - b).max() > 1e-9 * scale and not _ends_meet(sweep, region, k):
             continue
         parts = [half for part in parts for half in _halved(part, k)]
     return parts
+
+
+def _ends_meet(sweep: Sweep, region: Region, k: int, n: int = 9) -> bool:
+    """Whether the images of the box's two faces across its k-th axis lie on each other
+    over an area: at least two points inside the upper face, off its lattice, within
+    rounding of the lower face's chords.
+
+    A screw's full turn puts its end disk on the plane of its start, shifted: the part's
+    mesh then touches itself there, and the union keeps both sides (a slit inside the
+    solid, 3 % of a screwed disk's area; section 9's walls); halves meet other halves,
+    which the union joins.
+    """
+    others = [j for j in range(3) if j != k]
+
+    def face(side: float, t: np.ndarray, u: np.ndarray) -> np.ndarray:
+        a, b = np.meshgrid(t, u, indexing="ij")
+        unit = np.empty((a.size, 3))
+        unit[:, k], unit[:, others[0]], unit[:, others[1]] = side, a.ravel(), b.ravel()
+        return sweep.evaluate(region.points(unit))
+
+    t = np.linspace(0.0, 1.0, n)
+    lower = face(0.0, t, t)
+    corner = np.arange(n * n).reshape(n, n)[:-1, :-1].ravel()
+    triangles = np.concatenate(
+        [
+            np.stack([corner, corner + n, corner + n + 1], 1),
+            np.stack([corner, corner + n + 1, corner + 1], 1),
+        ]
+    )
+    inside = np.array([0.13, 0.29, 0.47, 0.61, 0.78, 0.91])
+    upper = face(1.0, inside, inside[::-1] * 0.97)
+    if not (np.isfinite(lower).all() and np.isfinite(upper).all()):
+        return False
+    scale = max(float(np.abs(lower).max()), 1.0)
+    surface = trimesh.Trimesh(lower, triangles, process=False)
+    return int(within(surface, upper, 1e-9 * scale).sum()) >= 2
 
 
 def _one_to_one(sweep: Sweep, region: Region, depth: int = MAX_SPLITS) -> list[Region]:
@@ -845,10 +884,12 @@ def _halved(region: Region, k: int) -> list[Region]:
 def _snap(points: list[np.ndarray]) -> None:
     """Make coordinates that agree to rounding identical, across all pieces (in place):
     each group :func:`swept.mesh.weld.weld` finds (on a grid of step ``SNAP`` times the
-    diagonal) takes the coordinates of its first point."""
+    diagonal) takes the coordinates of its first point, then each coordinate that agrees
+    with others on its axis takes theirs (:func:`swept.mesh.weld.align`: caps on one plane
+    become coplanar)."""
     stacked = np.concatenate(points)
     label, first = weld(stacked, SNAP)
-    snapped = stacked[first[label]]
+    snapped = align(stacked[first[label]], SNAP)
     start = 0
     for p in points:
         p[:] = snapped[start : start + len(p)]

@@ -36,6 +36,42 @@ def weld(points: np.ndarray, tolerance: float) -> tuple[np.ndarray, np.ndarray]:
     return label, first
 
 
+def align(points: np.ndarray, tolerance: float) -> np.ndarray:
+    """(n, 3) ``points`` with each coordinate that agrees to rounding with others made
+    identical, axis by axis: values of one axis that follow each other in sorted order
+    within ``tolerance`` times the bounding-box diagonal take the value of the group's
+    first point, where the group spans at most four such steps (a long chain of close
+    values is a dense surface, not one value computed twice).
+
+    Surfaces on the same axis-aligned plane computed twice (a disk at the start and at
+    the end of a full turn, sin(2 pi) = -2.4e-16) are then the same plane, which
+    manifold3d unites exactly; 1e-16 apart, it kept both as a slit inside the solid, and
+    the screw of a disk reported 2.46 of area (3 %) that was no boundary.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from swept.mesh.weld import align
+    >>> align(np.array([[1.0, 0.0, 0.0], [2.0, -2.4e-16, 1.0], [0.0, 0.5, 2.0]]), 1e-10)[:, 1]
+    array([0. , 0. , 0.5])
+    """
+    step = tolerance * (np.linalg.norm(points.max(0) - points.min(0)) or 1.0)
+    aligned = np.array(points, dtype=float)
+    for column in aligned.T:  # views: assigning to one changes ``aligned``
+        order = np.argsort(column, kind="stable")
+        ordered = column[order]
+        group = np.concatenate([[0], np.cumsum(np.diff(ordered) > step)])
+        lowest = np.full(group[-1] + 1, np.inf)
+        highest = np.full(group[-1] + 1, -np.inf)
+        np.minimum.at(lowest, group, ordered)
+        np.maximum.at(highest, group, ordered)
+        first = np.full(group[-1] + 1, len(order))
+        np.minimum.at(first, group, order)
+        short = (highest - lowest <= 4 * step)[group]
+        column[order] = np.where(short, column[first[group]], ordered)
+    return aligned
+
+
 def _cell_index(cells: np.ndarray) -> np.ndarray:
     """(n,) the index of each (n, 3) integer cell among the distinct ones: rows sorted by
     np.lexsort, a new index where a row differs from the one before (np.unique's axis=0
