@@ -61,12 +61,17 @@ UNFINISHED: dict[str, str] = {
 
 
 def known(names, *gaps):
-    """``names`` with a strict xfail on each that a gap dict lists."""
+    """``names`` with a strict xfail on each that a gap dict lists, each in the xdist group
+    of its name: the tests of one spec run on one worker, which solves it once
+    (:func:`outcome` is cached per process; spread over two workers, the 32 truths were
+    solved about twice each)."""
     reasons = {name: reason for gap in gaps for name, reason in gap.items()}
     return [
-        pytest.param(n, marks=pytest.mark.xfail(strict=True, reason=reasons[n]))
-        if n in reasons
-        else n
+        pytest.param(
+            n,
+            marks=[pytest.mark.xdist_group(n)]
+            + ([pytest.mark.xfail(strict=True, reason=reasons[n])] if n in reasons else []),
+        )
         for n in names
     ]
 
@@ -120,7 +125,7 @@ def test_where_no_solid_is_built_the_membership_measures_the_truth(name):
     )
 
 
-@pytest.mark.parametrize("name", [n for n in NAMES if CATALOG[n].bbox is not None])
+@pytest.mark.parametrize("name", known(n for n in NAMES if CATALOG[n].bbox is not None))
 def test_the_bbox_is_the_truth(name):
     truth, got = TRUTHS[name], outcome(name)
     if got["status"] != "solid":
@@ -130,7 +135,7 @@ def test_the_bbox_is_the_truth(name):
     np.testing.assert_allclose(np.array(got["bbox"]), [lo, hi], atol=2e-3 * diagonal)
 
 
-@pytest.mark.parametrize("name", [n for n in NAMES if CATALOG[n].voids is not None])
+@pytest.mark.parametrize("name", known(n for n in NAMES if CATALOG[n].voids is not None))
 def test_the_voids_are_the_truth(name):
     truth, got = TRUTHS[name], outcome(name)
     if got["status"] != "solid":

@@ -7,7 +7,10 @@ import swept
 from cases import CASES, DIRECTORY
 from swept import examples
 
-EXACT = sorted(CASES)
+# each case's tests on one worker (pytest-xdist's loadgroup), which solves it once
+EXACT = [
+    pytest.param(name, marks=pytest.mark.xdist_group(f"case-{name}")) for name in sorted(CASES)
+]
 
 
 @pytest.fixture(scope="module")
