@@ -178,19 +178,25 @@ def check_mesh(
     seed: int = 0,
     surface: trimesh.Trimesh | None = None,
     region: str = "x(Q)",
+    walls_of: Callable[[np.ndarray], np.ndarray] | None = None,
 ) -> Check:
     """The check of ``mesh`` against an independent membership ``inside_of`` ((n, 3) points
     -> (n,) bool) of ``region`` at stratified random points of ``box`` (lower, upper
     corners), which must hold the solid, and just outside random points of its surface;
-    ``tolerance`` is the mesh's chordal one."""
+    ``tolerance`` is the mesh's chordal one. ``walls_of`` answers for the points outside
+    the surface instead, where the membership is too costly there."""
     band = BAND * tolerance
     lower, upper = (np.asarray(c, dtype=float) for c in box)
     size = float(np.prod(upper - lower))
     y = lower + (upper - lower) * jittered(points, seed)
     n = len(y)
     outside = _just_outside(mesh, points // SURFACE, band, seed)
-    answers = np.asarray(inside_of(np.concatenate([y, outside])), dtype=bool)
-    inside, walls = answers[:n], int(answers[n:].sum())
+    if walls_of is None:
+        answers = np.asarray(inside_of(np.concatenate([y, outside])), dtype=bool)
+        inside, walls = answers[:n], int(answers[n:].sum())
+    else:
+        inside = np.asarray(inside_of(y), dtype=bool)
+        walls = int(np.sum(walls_of(outside))) if len(outside) else 0
     winding = winding_numbers(mesh.vertices, mesh.faces, y)
     mesh_inside = winding > 0.5
     reasons = []

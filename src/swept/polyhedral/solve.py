@@ -16,6 +16,7 @@ import trimesh
 from swept.errors import ArgumentError
 from swept.mesh.certify import BAND, POINTS, Check, check_mesh, judged
 from swept.mesh.solid import Solid
+from swept.mesh.winding import winding_numbers
 from swept.polyhedral.assembly import Built, build_bodies
 from swept.polyhedral.job import MeshSweep
 
@@ -121,6 +122,9 @@ def sweep_mesh(
     lower = np.minimum(job.bounds[0], mesh.bounds[0]) - band
     upper = np.maximum(job.bounds[1], mesh.bounds[1]) + band
     membership = job.membership()
+    # just outside its surface the membership costs ~ sqrt(speed / distance) steps a point
+    # (a cube about its edge at 1e-5: 1.2 -> 43 s): walls there are the mesh's own, faces
+    # with its inside on both sides (slits where the links' faces meet)
     check = check_mesh(
         lambda y: membership.contains(y, MEMBERSHIP * absolute),
         mesh,
@@ -128,6 +132,7 @@ def sweep_mesh(
         absolute,
         points,
         region="the swept solid",
+        walls_of=lambda y: winding_numbers(mesh.vertices, mesh.faces, y) > 0.5,
     )
     solid = judged(built.solid, check)
     timings["check"] = time.perf_counter() - start
