@@ -139,8 +139,9 @@ def judged(solid: Solid, check: Check) -> Solid:
         notes += (
             f"{check.walls} of {check.surface_points} points just outside the mesh's surface "
             f"are in the solid: about {100 * check.walls / check.surface_points:.2g} % of its "
-            "area is walls inside it (slits where pieces met), which the area's error takes "
-            f"in (without them: {check.area_estimate:.6g})",
+            "area is walls inside it (slits where pieces met, or parts of the solid closer "
+            f"than {BAND:g} tolerances), which the area's error takes in (without them: "
+            f"{check.area_estimate:.6g})",
         )
     if not check.certified:
         notes += (f"NOT CERTIFIED: {check.reason}",)
