@@ -179,26 +179,25 @@ def check_mesh(
     seed: int = 0,
     surface: trimesh.Trimesh | None = None,
     region: str = "x(Q)",
-    walls_of: Callable[[np.ndarray], np.ndarray] | None = None,
+    own_walls: bool = False,
 ) -> Check:
     """The check of ``mesh`` against an independent membership ``inside_of`` ((n, 3) points
     -> (n,) bool) of ``region`` at stratified random points of ``box`` (lower, upper
     corners), which must hold the solid, and just outside random points of its surface;
-    ``tolerance`` is the mesh's chordal one. ``walls_of`` answers for the points outside
-    the surface instead, where the membership is too costly there."""
+    ``tolerance`` is the mesh's chordal one. ``own_walls``: the points outside the surface
+    are judged by the mesh's own winding number instead (walls with its inside on both
+    sides), where the membership is too costly there."""
     band = BAND * tolerance
     lower, upper = (np.asarray(c, dtype=float) for c in box)
     size = float(np.prod(upper - lower))
     y = lower + (upper - lower) * jittered(points, seed)
     n = len(y)
     outside = _just_outside(mesh, points // SURFACE, band, seed)
-    if walls_of is None:
-        answers = np.asarray(inside_of(np.concatenate([y, outside])), dtype=bool)
-        inside, walls = answers[:n], int(answers[n:].sum())
-    else:
-        inside = np.asarray(inside_of(y), dtype=bool)
-        walls = int(np.sum(walls_of(outside))) if len(outside) else 0
-    winding = winding_numbers(mesh.vertices, mesh.faces, y)
+    asked = np.concatenate([y, outside])  # one call each for both kinds of point
+    answers = np.asarray(inside_of(y if own_walls else asked), dtype=bool)
+    windings = winding_numbers(mesh.vertices, mesh.faces, asked if own_walls else y)
+    inside, winding = answers[:n], windings[:n]
+    walls = int(np.sum((windings[n:] > 0.5) if own_walls else answers[n:]))
     mesh_inside = winding > 0.5
     reasons = []
     odd = ~np.isin(winding, (0.0, 1.0))

@@ -141,7 +141,10 @@ class Solid:
     def area_bound(self) -> float | None:
         """As :attr:`volume_bound`, for the area: the larger of the grids' difference and
         the interval of the check's estimate (the mesh's area less its walls)."""
-        bound = None if self.check is None else self.check.area_bound(self.area or 0.0)
+        if self.check is None:
+            return None
+        assert self.area is not None  # __post_init__ sets it (the mesh's) when not given
+        bound = self.check.area_bound(self.area)
         return None if bound is None else max(self.area_error or 0.0, bound)
 
     @property

@@ -16,7 +16,6 @@ import trimesh
 from swept.errors import ArgumentError
 from swept.mesh.certify import BAND, POINTS, Check, check_mesh, judged
 from swept.mesh.solid import Solid
-from swept.mesh.winding import winding_numbers
 from swept.polyhedral.assembly import Built, build_bodies
 from swept.polyhedral.job import MeshSweep
 
@@ -132,7 +131,7 @@ def sweep_mesh(
         absolute,
         points,
         region="the swept solid",
-        walls_of=lambda y: winding_numbers(mesh.vertices, mesh.faces, y) > 0.5,
+        own_walls=True,
     )
     solid = judged(built.solid, check)
     timings["check"] = time.perf_counter() - start
