@@ -173,7 +173,7 @@ def regions(sweep: Sweep, folds: tuple[Fold, ...], unfolded=()) -> Cover:
         ((slab_axis, curves),) = graphs.items() if graphs else ((2, []),)
         others = [face.free[k] for k in range(3) if k != slab_axis]
         functions = tuple(
-            vectorise([g], tuple(others), modules=[CONTINUED, "numpy"]) for g in curves
+            vectorise([g], tuple(others), modules=[CONTINUED, "numpy"], cse=True) for g in curves
         )
         for i in range(len(breaks[0]) - 1):
             for j in range(len(breaks[1]) - 1):

@@ -109,7 +109,7 @@ class Stratum:
         if not curved:
             return None
         index = [self.sweep.symbols.index(q) for q in curved]
-        return index, vectorise(list(curved.values()), self.free)
+        return index, vectorise(list(curved.values()), self.free, cse=True)
 
     def evaluate(self, uv: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Points, full parameters and validity at an (..., 2) array of free values.
