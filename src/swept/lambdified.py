@@ -95,20 +95,38 @@ def _floats(exprs):
         return type(exprs)(_floats(e) for e in exprs)
     if not isinstance(exprs, sp.Basic):
         return exprs
-    expr = sp.sympify(exprs).evalf(17)
-    special = expr.atoms(sp.Rational, type(sp.zoo))
-    if sp.zoo in special:
-        expr = expr.xreplace({sp.zoo: sp.nan})
-    if any(r.is_Rational and _big(r) for r in special):
-        expr = sp.bottom_up(expr, _evaluated, atoms=True)
-    return expr
+    expr, constant = _constants(sp.sympify(exprs), {})
+    return _evaluated(expr) if constant else expr
+
+
+def _constants(e: sp.Basic, seen: dict) -> tuple[sp.Basic, bool]:
+    """``e`` with each largest constant subexpression evaluated (:func:`_evaluated`), and
+    whether ``e`` is itself constant (then left to the caller). One pass over the tree,
+    shared subexpressions once: ``evalf`` of the whole expression walked every node with
+    mpmath, a fifth of the RRPRR's symbolic stage."""
+    if e in seen:
+        return seen[e]
+    if e.is_Atom or getattr(type(e), "is_number", None) is True:  # a CRootOf holds a Poly
+        out = (e, bool(e.is_number))
+    else:
+        parts = [_constants(a, seen) for a in e.args]
+        if all(constant for _, constant in parts):
+            out = (e, True)
+        else:
+            args = [_evaluated(a) if constant else a for a, constant in parts]
+            changed = any(a is not b for a, b in zip(args, e.args))
+            out = (e.func(*args) if changed else e, False)
+    seen[e] = out
+    return out
 
 
 def _evaluated(e: sp.Basic) -> sp.Basic:
-    """A numeric node as a float, small integers (exponents) kept exact."""
-    if not e.is_number or (e.is_Integer and not _big(e)):
+    """A constant as a float (NaN for complex infinity), small integers (exponents) kept
+    exact."""
+    if e.is_Integer and not _big(e):
         return e
-    return e.evalf(17)
+    value = e.evalf(17)
+    return sp.nan if value.has(sp.zoo) else value
 
 
 def _big(r: sp.Rational) -> bool:

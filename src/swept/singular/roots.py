@@ -104,16 +104,24 @@ def _kills(
     bounds: dict[sp.Symbol, tuple[sp.Expr, sp.Expr]],
 ) -> bool:
     """Whether every coefficient vanishes on ``root`` (sampled over the other parameters):
-    the half-angle gcd can add theta = pi, which need not be a common zero."""
-    exprs = [form.to_expr(c).xreplace({root.parameter: root.value}) for c in coefficients]
-    symbols = sorted(set().union(*(e.free_symbols for e in exprs)), key=str)
+    the half-angle gcd can add theta = pi, which need not be a common zero.
+
+    The root's value is computed first and put in by number: substituted into the
+    coefficients, a constant root made each a large exact number near zero, which SymPy
+    evaluated with ever more digits (half a second a root on the RRPRR)."""
+    exprs = [form.to_expr(c) for c in coefficients]
+    p = root.parameter
+    others = sorted(
+        set().union(root.value.free_symbols, *(e.free_symbols for e in exprs)) - {p}, key=str
+    )
     rng = np.random.default_rng(6)
-    samples = np.empty((64, len(symbols)))  # no columns where the root leaves no parameter
-    for i, x in enumerate(symbols):
+    samples = np.empty((64, len(others)))  # no columns where the root leaves no parameter
+    for i, x in enumerate(others):
         samples[:, i] = rng.uniform(float(bounds[x][0]), float(bounds[x][1]), 64)
     scale = sum(sp.Abs(t) for e in exprs for t in sp.Add.make_args(sp.expand(e)))
     with np.errstate(all="ignore"):
-        values = vectorise([*exprs, scale], tuple(symbols))(samples).T
+        at = vectorise([root.value], tuple(others))(samples)
+        values = vectorise([*exprs, scale], (p, *others))(np.hstack([at, samples])).T
     size = np.maximum(values[-1], 1.0)
     return all(bool(np.all(np.abs(v) <= 1e-9 * size)) for v in values[:-1])
 
