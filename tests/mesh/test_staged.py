@@ -165,6 +165,49 @@ def test_the_last_stage_leaves_out_a_sweep_of_no_volume():
     assert float(note.split("at most ")[1].split()[0]) < 1e-12  # nothing of volume
 
 
+SPHERE_TURNED_THEN_SLID = """
+name = "sphere-turned-then-slid"
+[parameters]
+theta = [0, "pi"]
+phi = [0, "2*pi"]
+q = [0, "pi/2"]
+w = [0, "pi/3"]
+t = [0, 0.5]
+[entity]
+type = "parametric"
+point = ["0.4*sin(theta)*cos(phi)", "0.4*sin(theta)*sin(phi)", "0.4*cos(theta)"]
+[[motions]]
+type = "rotation"
+axis = [1, 0, 0]
+angle = "q"
+[[motions]]
+type = "rotation"
+axis = [0, 0, 1]
+angle = "w"
+[[motions]]
+type = "translation"
+offset = ["t", 0, 0]
+"""
+
+
+def test_a_surface_before_the_last_stage_leaves_its_repeats_out_of_the_union():
+    """A sphere turned about its centre twice is still the sphere: both stages before the
+    last are surfaces, so the last has no solid whose area lays its layer, and the
+    sphere's strata all sweep the same shell along x. The layer lies over a ball of the
+    largest piece's volume; the repeats are left out, and the volume is the capsule's
+    less the lens of the two end balls (no point is nearer both ends than r):
+    pi r^2 L + 4/3 pi r^3 - pi (4 r + L)(2 r - L)^2 / 12."""
+    r, length = 0.4, 0.5
+    lens = math.pi * (4 * r + length) * (2 * r - length) ** 2 / 12
+    exact = math.pi * r**2 * length + 4 / 3 * math.pi * r**3 - lens
+    result = swept.solve(swept.loads(SPHERE_TURNED_THEN_SLID))
+    assert any(n.startswith("built in stages: a surface of theta, phi, q") for n in result.notes)
+    assert any(n.startswith("stage 3:") and "pieces left out" in n for n in result.notes)
+    assert not any("no interior" in n for n in result.notes)  # the stage was, not the solid
+    assert result.certified
+    assert abs(result.volume - exact) <= result.solid.volume_bound
+
+
 def test_sweeps_are_left_out_smallest_first_within_the_budget():
     """Their bounds add up to at most the budget; one that is not finite never is."""
     from swept.mesh import staged

@@ -52,6 +52,7 @@ FLAT = 1e-9  # |det| / (|x_a| |x_b| |x_c|) below this everywhere: a region of no
 MAX_SPLITS = 6  # bisections of a region towards one-to-one parts (up to 64 parts)
 COVER = 0.01  # share of sampled points of x(Q) allowed outside the union (its chordal band)
 OVERLAP = 2.0  # regions whose volumes pass this many times their box's leave out slivers
+NO_INTERIOR = "the image has no interior (every region is flat): zero volume"  # a note
 DUPLICATE = 0.02  # a piece adding under this share of its volume lies on the union but slivers
 
 
@@ -457,7 +458,7 @@ def union_plan(
         for piece in _halves(sweep, whole)  # a turn that _one_to_one left whole
     ]
     if not boxes:
-        notes.append("the image has no interior (every region is flat): zero volume")
+        notes.append(NO_INTERIOR)
         return Plan(sweep, (), (), (), tolerance, tuple(notes))
     if len(boxes) > MAX_PIECES:  # one C++ call for minutes, which no time limit stops
         raise BuildError(

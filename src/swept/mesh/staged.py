@@ -27,6 +27,7 @@ out earlier would be swept on into a volume of its area times the motion.
 
 from __future__ import annotations
 
+import itertools
 from collections.abc import Callable, Iterable, Iterator
 from dataclasses import dataclass, replace
 
@@ -40,6 +41,7 @@ from swept.lambdified import vectorise
 from swept.mesh.classify import boundary_shares
 from swept.mesh.patch import Patch
 from swept.mesh.solid import (
+    NO_INTERIOR,
     Pair,
     Plan,
     Solid,
@@ -111,7 +113,8 @@ def staged_solid(
     first = "a solid" if solid is not None else "a surface"
     if progress:
         progress(first_label, 0, 1)
-    notes = list(analysis.notes) + list(pair.notes)
+    # a surface's flatness is no note: the stages after it sweep its strata on
+    notes = list(analysis.notes) + [n for n in pair.notes if solid is not None or n != NO_INTERIOR]
     skipped = 0.0  # volume bound of the sweeps left out
     for k, stage in enumerate(stages.outer):
         after = stages.sweep_after(k + 1)
@@ -166,17 +169,22 @@ def staged_solid(
         jobs: list[Job] = []
         analysed = _analysed(items, last, budget, sweep.diagonal, tolerance, resolution, jobs)
         done = _ended(progress, label, total) if progress else None
-        if layer:  # regions, then pieces, on the union's surfaces but for slivers
+        if last:  # regions, then pieces, on the union's surfaces but for slivers
             kept_bounds = [bound for i, bound in enumerate(bounds) if i not in left_out]
             fine_union, coarse_union, held, more = _leaving_out(
-                analysed, kept_bounds, fine, coarse, layer - skipped, tolerance, refinement, done
+                analysed,
+                kept_bounds,
+                fine,
+                coarse,
+                layer - skipped if solid is not None else None,
+                tolerance,
+                refinement,
+                done,
             )
             skipped += held
             notes += [f"stage {k + 2}: {note}" for note in more]
         else:
             sub_pairs = each(lambda job: union_pair(*job, tolerance, refinement), analysed, done)
-            if last:
-                _cut(sub_pairs, f"stage {k + 2}")
             fine += [p.fine for p in sub_pairs]
             coarse += [p.coarse for p in sub_pairs]
             fine_union, coarse_union = each(union_meshes, [fine, coarse])
@@ -256,7 +264,7 @@ def _leaving_out(
     bounds: list[float],
     fine: list[trimesh.Trimesh],
     coarse: list[trimesh.Trimesh],
-    budget: float,
+    budget: float | None,
     tolerance: float,
     refinement: float,
     done: Callable[[int], None] | None,
@@ -270,11 +278,20 @@ def _leaving_out(
     left. Only what is kept is built on the fine grid, which costs four times the coarse
     one.
 
+    Where the stage before was a surface (``budget`` None: no solid's area to lay the
+    layer on), no region is left out, and the pieces' layer lies over the area of a ball
+    of the largest piece's volume, which bounds the union's from below (at a tolerance of
+    0.1 the RRPRR's first two stages are thinner than that: its 28 sweeps united whole
+    took 30 s, against 4 s at 1e-2).
+
     Returns the two unions, the volume left out (coarse), and notes saying so.
     """
-    finite = np.where(np.isfinite(bounds), bounds, 0.0)
-    budgets = budget * finite / max(float(finite.sum()), 1e-300)
     thin = tolerance / refinement  # what is left out lies in slivers thinner than this
+    if budget is None:
+        budgets: Iterable[float] = itertools.repeat(0.0)
+    else:
+        finite = np.where(np.isfinite(bounds), bounds, 0.0)
+        budgets = budget * finite / max(float(finite.sum()), 1e-300)
 
     def planned(job_budget: tuple) -> tuple[Plan, tuple[trimesh.Trimesh, list[int], float]]:
         (sub, sub_analysis, sub_patches), budget = job_budget
@@ -296,6 +313,9 @@ def _leaving_out(
             )
         )
     moved = len(coarse)
+    if budget is None:
+        largest = max((abs(mesh.volume) for mesh, _, _ in firsts), default=0.0)
+        budget = NEGLIGIBLE * thin * float((36 * np.pi * largest**2) ** (1 / 3))
     # the pieces by their share alone: their thickness would take one more union of the
     # size of the stage's (the RRPRR at both levels: 55 -> 90 s); the membership test checks
     coarse_union, united, near = union_leaving_out(
