@@ -82,16 +82,23 @@ class Region:
             # from two points a little inside (a hair inside, cos q - 1 rounds to 0 and
             # atan2 lands on the other branch, 2 pi off); elsewhere the graph at the
             # point itself, so that neighbouring boxes share their walls' vertices
-            at = [local[:, j] for j in range(3) if j != k]
-            inside = [lo + np.clip(unit, t, 1 - t) * (hi - lo) for t in (INSIDE, 2 * INSIDE)]
-            steps = [[near[:, j] for j in range(3) if j != k] for near in inside]
+            # (only the points within 2 INSIDE of the box's sides along the walls' own
+            # axes have a limit to take: elsewhere both points are the point itself)
+            others = [j for j in range(3) if j != k]
+            edge = np.flatnonzero(
+                ((unit[:, others] < 2 * INSIDE) | (unit[:, others] > 1 - 2 * INSIDE)).any(1)
+            )
+            at = [local[:, j] for j in others]
+            inside = [lo + np.clip(unit[edge], t, 1 - t) * (hi - lo) for t in (INSIDE, 2 * INSIDE)]
+            steps = [[near[:, j] for j in others] for near in inside]
             sides = [np.full(len(unit), lo[k]), np.full(len(unit), hi[k])]
             for fn in self.functions:
                 g = _graph(fn, at)
-                limit = 2 * _graph(fn, steps[0]) - _graph(fn, steps[1])
-                with np.errstate(invalid="ignore"):
-                    jump = ~(np.abs(g - limit) <= 1e-6 * (hi[k] - lo[k]))
-                g[jump] = limit[jump]
+                if len(edge):
+                    limit = 2 * _graph(fn, steps[0]) - _graph(fn, steps[1])
+                    with np.errstate(invalid="ignore"):
+                        jump = ~(np.abs(g[edge] - limit) <= 1e-6 * (hi[k] - lo[k]))
+                    g[edge[jump]] = limit[jump]
                 sides.append(np.clip(np.nan_to_num(g, nan=hi[k]), lo[k], hi[k]))
             walls = np.sort(np.stack(sides, -1), -1)
             bottom, top = walls[:, self.layer], walls[:, self.layer + 1]
