@@ -30,3 +30,20 @@ def test_complex_values_are_nan_where_not_real():
     assert np.isnan(values[0, 0]) and np.isclose(values[1, 0], 2.0) and values[1, 1] == 5
     root = vectorise([sp.I * x + 1], (x,))(np.array([[0.0], [1.0]]))
     assert root[0, 0] == 1.0 and np.isnan(root[1, 0])
+
+
+def test_constants_inside_functions_of_the_parameters_are_floats():
+    """Each largest constant part is evaluated alone, whatever it holds: a root of a
+    quintic (CRootOf, whose Poly holds a symbol of its own), a near-zero difference of
+    exact numbers, a huge power of a parameter; the parameters' own terms are untouched."""
+    from swept.lambdified import _floats
+
+    t = sp.Symbol("t")
+    quintic = sp.CRootOf(t**5 - t - 1, 0)
+    tiny = sp.cos(sp.pi / 18) ** 2 + sp.sin(sp.pi / 18) ** 2 - 1  # exactly 0, not simplified
+    expr = quintic * x + tiny * x**2 + sp.cos(17 * sp.pi / 18) + x ** (10**30)
+    floats = _floats(expr)
+    assert not floats.atoms(sp.CRootOf) and floats.free_symbols == {x}
+    value = lambdify([x], expr)(0.5)
+    assert np.isclose(value, 1.1673039782614187 * 0.5 + np.cos(17 * np.pi / 18))
+    assert np.isclose(float(_floats(quintic)), 1.1673039782614187, rtol=1e-15, atol=0)
