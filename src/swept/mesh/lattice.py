@@ -28,6 +28,7 @@ from collections.abc import Callable
 import numpy as np
 
 from swept.mesh.regions import SAFETY, Region, grid_images
+from swept.mesh.sagitta import sagittas
 
 Lattice = tuple[np.ndarray, np.ndarray, np.ndarray]  # unit positions per axis, 0 ... 1
 ROUNDS = 3  # refinements of the graded grids where an interval still exceeds the chord
@@ -106,7 +107,7 @@ def interval_errors(evaluate: Callable, box: Region, lattice: Lattice, k: int) -
             grids.append(unit)
     errors = np.zeros(len(along) - 1)
     for x in grid_images(evaluate, box, grids):
-        gap = np.linalg.norm(x[1::2] - 0.5 * (x[:-2:2] + x[2::2]), axis=-1)
+        gap = sagittas(x, 0)
         gap = np.where(np.isfinite(gap), gap, 0.0)
         errors = np.maximum(errors, gap.max(axis=1))
     return errors

@@ -21,6 +21,7 @@ import sympy as sp
 from scipy.optimize import brentq
 
 from swept.lambdified import lambdify, vectorise
+from swept.mesh.sagitta import sagittas
 from swept.model import Sweep
 from swept.singular.analysis import Fold, face_name, faces
 
@@ -324,13 +325,7 @@ def _box_chordal_errors(evaluate: Callable, region: Region, counts: list[int]) -
             axes.append((e1, e2))
     errors = np.zeros(3)
     for x, (e1, e2) in zip(grid_images(evaluate, region, grids), axes):
-        coarse = x[::2, ::2]
-        along = [
-            x[1::2, ::2] - 0.5 * (coarse[:-1] + coarse[1:]),
-            x[::2, 1::2] - 0.5 * (coarse[:, :-1] + coarse[:, 1:]),
-        ]
-        for axis, gap in zip((e1, e2), along):
-            distances = np.linalg.norm(gap, axis=-1)
+        for axis, distances in ((e1, sagittas(x[:, ::2], 0)), (e2, sagittas(x[::2], 1))):
             finite = distances[np.isfinite(distances)]
             if finite.size:
                 errors[axis] = max(errors[axis], float(finite.max()))

@@ -12,6 +12,7 @@ from __future__ import annotations
 import numpy as np
 
 from swept.mesh.patch import Patch
+from swept.mesh.sagitta import sagittas
 from swept.singular.stratum import Stratum
 
 START = 9
@@ -42,13 +43,7 @@ def chordal_errors(stratum: Stratum, nu: int, nv: int) -> tuple[float, float]:
     fine = stratum.grid(2 * nu - 1, 2 * nv - 1)
     points, _, valid = stratum.evaluate(fine)
     points = np.where(valid[..., None], points, np.nan)
-    coarse = points[::2, ::2]
-    mid_u = points[1::2, ::2]
-    mid_v = points[::2, 1::2]
-    with np.errstate(invalid="ignore"):
-        du = np.linalg.norm(mid_u - 0.5 * (coarse[:-1] + coarse[1:]), axis=-1)
-        dv = np.linalg.norm(mid_v - 0.5 * (coarse[:, :-1] + coarse[:, 1:]), axis=-1)
-    return _max(du), _max(dv)
+    return _max(sagittas(points[:, ::2], 0)), _max(sagittas(points[::2], 1))
 
 
 def grid_patch(stratum: Stratum, nu: int, nv: int) -> Patch:
