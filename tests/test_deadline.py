@@ -139,3 +139,18 @@ def test_the_symbolic_budget_counts_cpu_time_not_waiting():
         time.sleep(0.5)  # no CPU: the budget is untouched
     with pytest.raises(OutOfTime), time_limit(0.2):
         spin()
+
+
+def test_a_budget_below_the_clock_s_resolution_is_spent_before_the_block():
+    """A face solved in a millisecond outran a 1e-6 s budget's signal, or not, by chance
+    (a CI flake); below the watcher's resolution the block never starts."""
+    ran = []
+    for _ in range(20):
+        with pytest.raises(OutOfTime), time_limit(1e-6):
+            ran.append(1)
+    assert not ran
+    with time_limit(0.5):  # the outer budget is unharmed by an inner one spent on entry
+        with pytest.raises(OutOfTime), time_limit(1e-6):
+            ran.append(1)
+        ran.append(2)
+    assert ran == [2]

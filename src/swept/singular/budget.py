@@ -98,6 +98,9 @@ def time_limit(seconds: float) -> Iterator[None]:
     Once spent, the signal repeats every ``AGAIN`` seconds until the block is left: an
     exception raised while Python runs a garbage-collector callback or a ``__del__`` is
     printed and dropped, and a single signal landing there left the block unbounded.
+    A limit shorter than the watcher's resolution (``LEAST``) is spent on entry: the
+    block would otherwise run to its end or not by chance, as a face solved in a
+    millisecond outran the signal (``--budget 0.001`` asks for no symbols, and gets none).
     Elsewhere (other threads, no per-thread CPU clock) the block runs unbounded: the
     limit is a guard against hangs, not part of the result.
     """
@@ -112,6 +115,8 @@ def time_limit(seconds: float) -> Iterator[None]:
         yield
         return
     assert SIGNAL is not None
+    if seconds < LEAST:
+        raise OutOfTime(f"symbolic budget of {seconds:g} s is below the clock's {LEAST:g} s")
 
     def expire(signum, frame):
         raise OutOfTime(f"symbolic budget of {seconds:g} s spent")
