@@ -60,3 +60,23 @@ def test_a_piece_that_adds_a_small_share_as_a_lump_is_kept():
     sliver = bar.copy().apply_translation([1e-3, 0, 0])
     union, kept, left = union_leaving_out([bar, sliver], budget=10.0, thin=0.01)
     assert kept == [0] and left == pytest.approx(1e-3)
+
+
+def test_slivers_are_judged_part_by_part_as_manifold3d_decomposes_them():
+    """Each connected part's 2 V / A against ``thin``, as ``Manifold.decompose`` gives the
+    parts (a solid each, too slow for thousands of slivers): two slabs 1e-3 thick are
+    slivers; beside a unit cube they are not; a thin hollow shell is two surfaces, its
+    outer one a whole box."""
+    from swept.mesh.manifold import _slivers
+
+    def box(extents, at):
+        mesh = trimesh.creation.box(extents=extents).apply_translation(at)
+        return solid_of(mesh.vertices, mesh.faces, "a box")
+
+    slabs = unite([box([1, 1, 1e-3], [0, 0, 0]), box([1, 1, 1e-3], [3, 0, 0])])
+    cube = box([1, 1, 1], [0, 3, 0])
+    shell = box([1, 1, 1], [0, 0, 0]) - box([0.998, 0.998, 0.998], [0, 0, 0])
+    for solid, thin in [(slabs, 0.01), (unite([slabs, cube]), 0.01), (shell, 0.01), (slabs, 1e-4)]:
+        reference = all(2 * p.volume() <= thin * p.surface_area() for p in solid.decompose())
+        assert _slivers(solid, thin) == reference
+    assert _slivers(slabs, 0.01) and not _slivers(unite([slabs, cube]), 0.01)

@@ -1,5 +1,10 @@
-"""Mesh work on every core: manifold3d's booleans and NumPy's array loops release the GIL,
-so threads of one process share the cores without copying any mesh.
+"""Mesh work on every core: NumPy's array loops release the GIL, so threads of one
+process share the cores without copying any mesh.
+
+manifold3d (3.5) does not: a boolean holds the GIL to its end (a Python thread spinning
+beside a union ran at 2 % of its idle rate), but runs on every core itself (1.85 cores on
+two). So a union overlaps NumPy work in other threads, never Python work; to run Python
+beside the unions would take processes.
 
 Only mesh work runs here, never symbolic work: the symbolic budget is the main thread's
 CPU time (:mod:`swept.singular.budget`), which it keeps only there.
