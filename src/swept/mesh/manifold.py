@@ -12,6 +12,7 @@ from scipy.sparse import coo_array
 from scipy.sparse.csgraph import connected_components
 
 from swept.errors import BuildError
+from swept.mesh.shell_measures import shell_measures
 
 
 def solid_of(vertices: np.ndarray, faces: np.ndarray, what: str) -> manifold3d.Manifold:
@@ -90,25 +91,22 @@ def _slivers(solid: manifold3d.Manifold, thin: float) -> bool:
     """Whether every part of ``solid`` is thinner than ``thin`` on average (2 V / A).
 
     The parts are the triangles' connected components, their volumes and areas summed
-    per component in NumPy: ``Manifold.decompose`` made a solid of each of the thousands
-    of slivers that a shell-covering region adds to a large union, 10 to 80 s for one of
-    the RRPRR's (measured on its last union; its per-sweep unions, 1.3 s less in all).
+    per component in NumPy (:func:`swept.mesh.shell_measures.shell_measures`):
+    ``Manifold.decompose`` made a solid of each of the thousands of slivers that a
+    shell-covering region adds to a large union, 10 to 80 s for one of the RRPRR's
+    (measured on its last union; its per-sweep unions, 1.3 s less in all).
     """
     vertices, faces = arrays_of(solid)
     if not len(faces):
         return True
-    count, label = connected_components(
+    _, label = connected_components(
         coo_array(
             (np.ones(2 * len(faces)), (faces[:, [0, 1]].ravel(), faces[:, [1, 2]].ravel())),
             shape=(len(vertices), len(vertices)),
         ),
         directed=False,
     )
-    a, b, c = (vertices[faces[:, k], :3] for k in range(3))
-    cross = np.cross(b - a, c - a)
-    part = label[faces[:, 0]]
-    volume = np.bincount(part, np.einsum("ij,ij->i", a, cross), count) / 6
-    area = np.bincount(part, np.linalg.norm(cross, axis=1), count) / 2
+    volume, area = shell_measures(vertices[faces, :3], label[faces[:, 0]])
     return bool((2 * volume <= thin * area).all())
 
 

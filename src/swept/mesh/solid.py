@@ -40,6 +40,7 @@ from swept.mesh.regions import (
     regions,
     triple,
 )
+from swept.mesh.shell_measures import shell_measures
 from swept.mesh.threads import each
 from swept.mesh.weld import align, weld
 from swept.mesh.winding import winding_numbers
@@ -680,17 +681,9 @@ def _without_membranes(mesh: trimesh.Trimesh, thin: float) -> Solid:
         return Solid(mesh, 0, 0)
     shell = trimesh.graph.connected_component_labels(mesh.face_adjacency, len(mesh.faces))
     corners = mesh.vertices[mesh.faces]  # (F, 3, 3)
-    # each shell's volume about a point of its own: about the origin, a speck of a shell
-    # 1.6 away kept 1e-16 of rounding per triangle against an area of 1e-14, and passed
-    # for a component and a void (a 5-joint arm's shell reported 2 voids for 1)
-    first = np.full(shell.max() + 1, len(shell))
-    np.minimum.at(first, shell, np.arange(len(shell)))
-    a, b, c = (corners[:, i] - corners[first[shell], 0] for i in range(3))
-    signed = np.einsum("ij,ij->i", a, np.cross(b, c)) / 6.0
-    volumes = np.bincount(shell, weights=signed)
-    areas = np.bincount(shell, weights=mesh.area_faces)
-    lower = np.full((len(first), 3), np.inf)
-    upper = np.full((len(first), 3), -np.inf)
+    volumes, areas = shell_measures(corners, shell)
+    lower = np.full((len(volumes), 3), np.inf)
+    upper = np.full((len(volumes), 3), -np.inf)
     np.minimum.at(lower, shell, corners.min(axis=1))
     np.maximum.at(upper, shell, corners.max(axis=1))
     extent = np.linalg.norm(upper - lower, axis=1)
